@@ -1,0 +1,194 @@
+//! Bed preparation: seeded deposition of grains into the groove, settled under a
+//! stronger gravity that is then ramped down slowly with damping to the target, and
+//! finished when the mean grain speed is below a threshold (MODEL.md "Bed
+//! preparation": gravity is never switched abruptly, so the bed does not spring apart).
+
+use crate::grains::GrainRecord;
+use crate::params::{InvalidField, Scenario};
+use crate::world::{StepError, World};
+use glam::DVec3;
+use rand_core::{RngCore, SeedableRng};
+use rand_pcg::Pcg64;
+use thiserror::Error;
+
+/// Why a bed could not be prepared.
+#[derive(Debug, Error)]
+pub enum BedError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Invalid(#[from] InvalidField),
+    /// The deposition became unstable.
+    #[error("bed preparation failed: {0}")]
+    Unstable(#[from] StepError),
+}
+
+/// A prepared bed and how it was made.
+#[derive(Clone, Debug)]
+pub struct PreparedBed {
+    /// The grains, at rest.
+    pub grains: Vec<GrainRecord>,
+    /// Simulated preparation time (s).
+    pub prep_time_s: f64,
+    /// Mean grain speed at the end (m/s).
+    pub mean_speed_m_s: f64,
+    /// Whether the mean speed fell below `bed.rest_speed_m_s` before
+    /// `bed.max_settle_time_s` ran out.
+    pub settled: bool,
+}
+
+/// Uniform f64 in [0, 1) from 53 random bits.
+fn uniform(rng: &mut Pcg64) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// The loose initial lattice: grains on a jittered cubic lattice over the groove,
+/// layer after layer, with random radii in d/2·(1 ± spread).
+pub fn initial_lattice(s: &Scenario) -> Vec<GrainRecord> {
+    let g = &s.grains;
+    let mut rng = Pcg64::seed_from_u64(s.bed.seed);
+    let r_mean = 0.5 * g.diameter_m;
+    let r_max = r_mean * (1.0 + g.diameter_spread);
+    let v_mean = 4.0 / 3.0 * core::f64::consts::PI * r_mean.powi(3) * (1.0 + g.diameter_spread.powi(2));
+    // Over-fill to 0.62 packing; the grains above the target depth are trimmed later.
+    let volume = s.groove.length_x_m * s.groove.width_z_m * s.bed.depth_m;
+    let n = (0.62 * volume / v_mean).round() as usize;
+    let spacing = 2.2 * r_max;
+    let nx = ((s.groove.length_x_m - 2.0 * r_max) / spacing).floor().max(1.0) as usize;
+    let nz = ((s.groove.width_z_m - 2.0 * r_max) / spacing).floor().max(1.0) as usize;
+    let x0 = 0.5 * (s.groove.length_x_m - (nx - 1) as f64 * spacing);
+    let z0 = 0.5 * (s.groove.width_z_m - (nz - 1) as f64 * spacing);
+    let jitter = 0.09 * r_max;
+    let mut out = Vec::with_capacity(n);
+    let mut layer = 0;
+    while out.len() < n {
+        for iz in 0..nz {
+            for ix in 0..nx {
+                if out.len() == n {
+                    break;
+                }
+                let r = r_mean * (1.0 + g.diameter_spread * (2.0 * uniform(&mut rng) - 1.0));
+                let j = DVec3::new(2.0 * uniform(&mut rng) - 1.0, 0.0, 2.0 * uniform(&mut rng) - 1.0) * jitter;
+                let pos = DVec3::new(
+                    x0 + ix as f64 * spacing,
+                    r_max * 1.05 + layer as f64 * spacing,
+                    z0 + iz as f64 * spacing,
+                ) + j;
+                out.push(GrainRecord { pos, radius: r, vel: DVec3::ZERO, omega: DVec3::ZERO });
+            }
+        }
+        layer += 1;
+    }
+    out
+}
+
+/// The scenario used while preparing: grains and walls only, with a time step checked
+/// against the deposition's impact speed.
+fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
+    let mut p = s.clone();
+    p.detectors.enabled = false;
+    p.tether.enabled = false;
+    p.groove.walls = true;
+    let b = &s.bed;
+    let fall = (2.0 * b.prep_gravity_m_s2 * fill_height).sqrt();
+    let terminal = if b.prep_damping_per_s > 0.0 { b.prep_gravity_m_s2 / b.prep_damping_per_s } else { f64::INFINITY };
+    p.time_step.max_speed_m_s = Some(fall.min(terminal).max(0.05));
+    p
+}
+
+/// Prepares the bed of scenario `s`; `progress` is called with the simulated
+/// preparation time (s) now and then.
+pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<PreparedBed, BedError> {
+    s.validate()?;
+    let lattice = initial_lattice(s);
+    let fill = lattice.iter().map(|g| g.pos.y).fold(0.0, f64::max);
+    let ps = prep_scenario(s, fill);
+    let mut w = World::new(&ps, &lattice)?;
+    let b = &s.bed;
+    let target = s.gravity();
+    let down = if target.length() > 0.0 { target.normalize() } else { -DVec3::Y };
+    let g_prep = b.prep_gravity_m_s2;
+    let g_end = target.length();
+    let dt = w.dt;
+    let report = ((0.05 / dt).ceil() as u64).max(1);
+
+    // Deposition under the stronger gravity, with less friction and damping.
+    w.gravity = down * g_prep;
+    w.damping_per_s = b.prep_damping_per_s;
+    w.set_grain_friction(b.prep_friction);
+    let deposit_steps = (b.deposit_time_s / dt).ceil() as u64;
+    for k in 0..deposit_steps {
+        w.step()?;
+        if k % report == 0 {
+            progress(w.time_s);
+        }
+    }
+    w.restore_constants();
+
+    // Trim to the target depth (with the optional roughness) while the bed is packed.
+    let r_mean = 0.5 * s.grains.diameter_m;
+    let lambda = 0.25 * s.groove.length_x_m.max(s.groove.width_z_m);
+    let keep: Vec<bool> = w
+        .grains
+        .pos
+        .iter()
+        .map(|p| {
+            let tau = 2.0 * core::f64::consts::PI / lambda;
+            let rough = b.roughness_m * libm::sin(tau * p.x) * libm::sin(tau * p.z);
+            p.y <= b.depth_m - r_mean + rough
+        })
+        .collect();
+    w.retain_grains(&keep);
+
+    // Ramp gravity down geometrically (linearly if the target is zero), still damped.
+    let ramp_steps = (b.ramp_time_s / dt).ceil() as u64;
+    for k in 0..ramp_steps {
+        let f = (k + 1) as f64 / ramp_steps as f64;
+        let g = if g_end > 0.0 { g_prep * libm::pow(g_end / g_prep, f) } else { g_prep * (1.0 - f) };
+        w.gravity = down * g;
+        w.step()?;
+        if k % report == 0 {
+            progress(w.time_s);
+        }
+    }
+
+    // Settle under the target gravity, damping fading out, until at rest.
+    w.gravity = target;
+    let settle_steps = (b.max_settle_time_s / dt).ceil() as u64;
+    let fade = (0.5 / dt).ceil() as u64;
+    let mut settled = false;
+    for k in 0..settle_steps {
+        w.damping_per_s = b.prep_damping_per_s * (1.0 - (k as f64 / fade as f64)).max(0.0);
+        w.step()?;
+        if k % report == 0 {
+            progress(w.time_s);
+            if k >= fade && w.grains.mean_speed() < b.rest_speed_m_s {
+                settled = true;
+                break;
+            }
+        }
+    }
+    w.damping_per_s = 0.0;
+    Ok(PreparedBed {
+        mean_speed_m_s: w.grains.mean_speed(),
+        prep_time_s: w.time_s,
+        grains: w.grains.records(),
+        settled,
+    })
+}
+
+/// Height of the bed surface (m): the highest grain top.
+pub fn surface_height(grains: &[GrainRecord]) -> f64 {
+    grains.iter().map(|g| g.pos.y + g.radius).fold(0.0, f64::max)
+}
+
+/// Packing fraction inside the box [lo, hi]: grain volume whose centres lie inside,
+/// divided by the box volume. Keep the box a few diameters from walls and surface.
+pub fn packing_fraction(grains: &[GrainRecord], lo: DVec3, hi: DVec3) -> f64 {
+    let vol: f64 = grains
+        .iter()
+        .filter(|g| g.pos.cmpge(lo).all() && g.pos.cmple(hi).all())
+        .map(|g| 4.0 / 3.0 * core::f64::consts::PI * g.radius.powi(3))
+        .sum();
+    let d = hi - lo;
+    vol / (d.x * d.y * d.z)
+}

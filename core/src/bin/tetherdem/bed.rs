@@ -1,0 +1,68 @@
+//! `tetherdem bed`: prepare a settled bed and write it as CSV.
+
+use crate::common::{load_scenario, set_time, time_bar, CliResult};
+use clap::Args;
+use std::path::PathBuf;
+use tetherdem::bed::{packing_fraction, prepare_bed, surface_height};
+use tetherdem::io::write_bed;
+use tetherdem::DVec3;
+
+/// Arguments of `tetherdem bed`.
+#[derive(Args)]
+pub struct BedArgs {
+    /// Scenario TOML whose grains and bed settings to use (default: the full-scale
+    /// grains of MODEL.md).
+    scenario: Option<PathBuf>,
+    /// Side of the square groove (m).
+    #[arg(long)]
+    side: f64,
+    /// Bed depth (m).
+    #[arg(long)]
+    depth: f64,
+    /// Seed of the deposition.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Target gravity magnitude along −Y (m/s²).
+    #[arg(long, default_value_t = 0.01)]
+    gravity: f64,
+    /// Output CSV (x,y,z,radius,vx,vy,vz,wx,wy,wz; SI).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Prepares the bed and writes it.
+pub fn bed(a: BedArgs) -> CliResult<()> {
+    let mut s = match a.scenario.as_deref() {
+        Some(p) => load_scenario(Some(p))?,
+        None => tetherdem::Scenario::preset(tetherdem::Scale::Full),
+    };
+    s.groove.length_x_m = a.side;
+    s.groove.width_z_m = a.side;
+    s.groove.walls = true;
+    s.bed.depth_m = a.depth;
+    s.bed.seed = a.seed;
+    s.bed.file = None;
+    s.gravity_m_s2 = [0.0, -a.gravity, 0.0];
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    s.validate().map_err(|e| e.to_string())?;
+    let total = s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s;
+    let pb = time_bar(total, "bed");
+    let started = std::time::Instant::now();
+    let bed = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
+    pb.finish_and_clear();
+    write_bed(&a.out, &bed.grains).map_err(|e| e.to_string())?;
+    let d = 2.0 * s.grains.diameter_m;
+    let top = surface_height(&bed.grains);
+    let phi = packing_fraction(&bed.grains, DVec3::new(d, d, d), DVec3::new(a.side - d, top - d, a.side - d));
+    println!(
+        "{}: {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated in {:.1} s",
+        a.out.display(),
+        bed.grains.len(),
+        bed.mean_speed_m_s,
+        if bed.settled { "" } else { " (NOT settled within bed.max_settle_time_s)" },
+        bed.prep_time_s,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

@@ -1,0 +1,62 @@
+//! `tetherdem bench`: the shared benchmark bed stepped in a box, as
+//! `../shared/bench/lammps_bench.py` steps it in LAMMPS.
+
+use crate::common::{cpu_seconds, peak_rss_bytes, CliResult};
+use clap::Args;
+use std::path::PathBuf;
+use tetherdem::{io::read_bed, Scenario, World};
+
+/// Arguments of `tetherdem bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Bed CSV (x,y,z,radius in m).
+    #[arg(long)]
+    bed: PathBuf,
+    /// Box side (m): walls at x = 0, x = S, z = 0, z = S, floor y = 0.
+    #[arg(long)]
+    side: f64,
+    /// Steps to time.
+    #[arg(long, default_value_t = 2000)]
+    steps: u64,
+    /// Gravity magnitude along −Y (m/s²).
+    #[arg(long, default_value_t = 9.81)]
+    gravity: f64,
+    /// Time step (s).
+    #[arg(long, default_value_t = 5e-5)]
+    dt: f64,
+}
+
+/// Runs the benchmark and prints `natoms=N steps=S cpu_s=T particle_steps_per_cpu_s=R`.
+pub fn bench(a: BenchArgs) -> CliResult<()> {
+    let grains = read_bed(&a.bed).map_err(|e| e.to_string())?;
+    let mut s = Scenario::preset(tetherdem::Scale::Full);
+    s.name = "bench".into();
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    s.groove.length_x_m = a.side;
+    s.groove.width_z_m = a.side;
+    s.gravity_m_s2 = [0.0, -a.gravity, 0.0];
+    s.time_step.dt_s = Some(a.dt);
+    s.bed.file = Some(a.bed.display().to_string());
+    let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
+    let t0 = cpu_seconds();
+    for _ in 0..a.steps {
+        w.step().map_err(|e| e.to_string())?;
+    }
+    let cpu = cpu_seconds() - t0;
+    let n = w.grains.len();
+    println!(
+        "natoms={n} steps={} cpu_s={cpu:.3} particle_steps_per_cpu_s={:.4e}",
+        a.steps,
+        n as f64 * a.steps as f64 / cpu
+    );
+    eprintln!(
+        "neighbour builds={} listed pairs={} contacts={} state bytes/grain={} peak_rss_bytes={}",
+        w.neighbours.builds,
+        w.neighbours.pairs(),
+        w.stats.count,
+        w.memory_bytes() / n.max(1),
+        peak_rss_bytes().map_or("?".into(), |b| b.to_string())
+    );
+    Ok(())
+}

@@ -1,0 +1,44 @@
+//! The `tetherdem` command line: run a scenario, prepare a bed, benchmark the DEM,
+//! and run the study's operating conditions.
+
+mod bench;
+mod common;
+mod run;
+mod bed;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Two tethered detectors landing on asteroid regolith, simulated with DEM.
+#[derive(Parser)]
+#[command(name = "tetherdem", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scenario and write the final grains and a time series.
+    Run(run::RunArgs),
+    /// Prepare a settled bed and write it as CSV.
+    Bed(bed::BedArgs),
+    /// Step a bed in a box and print the throughput (particle steps per CPU second).
+    Bench(bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Bed(a) => bed::bed(a),
+        Command::Bench(a) => bench::bench(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

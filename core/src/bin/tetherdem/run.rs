@@ -1,0 +1,120 @@
+//! `tetherdem run`: one scenario, its final grains and its time series.
+
+use crate::common::{load_scenario, set_time, time_bar, CliResult};
+use clap::Args;
+use std::io::Write;
+use std::path::PathBuf;
+use tetherdem::bed::prepare_bed;
+use tetherdem::io::{read_bed, write_bed};
+use tetherdem::World;
+
+/// Arguments of `tetherdem run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// Scenario TOML (default: the reduced preset).
+    scenario: Option<PathBuf>,
+    /// Bed CSV to start from (overrides `bed.file`).
+    #[arg(long)]
+    grains: Option<PathBuf>,
+    /// Gravity magnitude along −Y (m/s²), overriding `gravity_m_s2`.
+    #[arg(long)]
+    gravity: Option<f64>,
+    /// Remove the floor and the side walls.
+    #[arg(long)]
+    no_walls: bool,
+    /// Simulated duration (s), overriding `duration_s`.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Time step (s), overriding `time_step.dt_s`.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "out/run")]
+    out: PathBuf,
+}
+
+/// Runs the scenario.
+pub fn run(a: RunArgs) -> CliResult<()> {
+    let mut s = load_scenario(a.scenario.as_deref())?;
+    if let Some(g) = &a.grains {
+        s.bed.file = Some(g.display().to_string());
+    }
+    if let Some(g) = a.gravity {
+        s.gravity_m_s2 = [0.0, -g, 0.0];
+    }
+    if a.no_walls {
+        s.groove.walls = false;
+    }
+    if let Some(t) = a.duration {
+        s.duration_s = t;
+    }
+    if let Some(dt) = a.dt {
+        s.time_step.dt_s = Some(dt);
+    }
+    s.validate().map_err(|e| e.to_string())?;
+    let grains = match &s.bed.file {
+        Some(f) => read_bed(std::path::Path::new(f)).map_err(|e| e.to_string())?,
+        None => {
+            let pb = time_bar(s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s, "bed");
+            let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
+            pb.finish_and_clear();
+            b.grains
+        }
+    };
+    let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
+    let ts_path = a.out.join("timeseries.csv");
+    let file = std::fs::File::create(&ts_path).map_err(|e| format!("{}: {e}", ts_path.display()))?;
+    let mut ts = std::io::BufWriter::new(file);
+    let io = |e: std::io::Error| format!("{}: {e}", ts_path.display());
+    writeln!(ts, "t_s,kinetic_energy_j,contacts,mean_speed_m_s,max_overlap_ratio").map_err(io)?;
+    let row = |w: &World, ts: &mut std::io::BufWriter<std::fs::File>| {
+        writeln!(
+            ts,
+            "{:.6},{:.9e},{},{:.6e},{:.6e}",
+            w.time_s,
+            w.kinetic_energy(),
+            w.stats.count,
+            w.grains.mean_speed(),
+            w.stats.max_overlap_ratio
+        )
+    };
+    row(&w, &mut ts).map_err(io)?;
+    let steps = (s.duration_s / w.dt).round() as u64;
+    let every = ((s.output_interval_s / w.dt).round() as u64).max(1);
+    let pb = time_bar(s.duration_s, "run");
+    let mut last_good = w.grains.records();
+    let mut last_good_t = 0.0;
+    for k in 1..=steps {
+        if let Err(e) = w.step() {
+            pb.abandon();
+            ts.flush().map_err(io)?;
+            let p = a.out.join("grains_last_good.csv");
+            write_bed(&p, &last_good).map_err(|e| e.to_string())?;
+            return Err(format!(
+                "{e}\n  time series up to t = {last_good_t:.4} s kept in {}; grains at that time in {}",
+                ts_path.display(),
+                p.display()
+            ));
+        }
+        if k % every == 0 || k == steps {
+            row(&w, &mut ts).map_err(io)?;
+            last_good = w.grains.records();
+            last_good_t = w.time_s;
+            set_time(&pb, w.time_s);
+        }
+    }
+    pb.finish_and_clear();
+    ts.flush().map_err(io)?;
+    let gf = a.out.join("grains_final.csv");
+    write_bed(&gf, &w.grains.records()).map_err(|e| e.to_string())?;
+    println!(
+        "ran {} grains for {:.3} s in {steps} steps of {:.3e} s\n  {}\n  {}",
+        w.grains.len(),
+        w.time_s,
+        w.dt,
+        gf.display(),
+        ts_path.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,136 @@
+//! Grain state as struct-of-arrays, allocated once.
+
+use crate::material::Material;
+use glam::DVec3;
+
+/// All grains of the bed. Each quantity is one `Vec`, indexed by grain.
+#[derive(Clone, Debug, Default)]
+pub struct Grains {
+    /// Centre positions (m).
+    pub pos: Vec<DVec3>,
+    /// Velocities (m/s).
+    pub vel: Vec<DVec3>,
+    /// Angular velocities (rad/s).
+    pub omega: Vec<DVec3>,
+    /// Force accumulated this step (N).
+    pub force: Vec<DVec3>,
+    /// Torque accumulated this step (N·m).
+    pub torque: Vec<DVec3>,
+    /// Magnitude of the constant rolling-friction torque accumulated this step (N·m);
+    /// it acts against each grain's own ω (see [`crate::rolling_friction`]).
+    pub roll: Vec<f64>,
+    /// Radii (m).
+    pub radius: Vec<f64>,
+    /// 1 / mass (1/kg).
+    pub inv_mass: Vec<f64>,
+    /// 1 / moment of inertia, 1 / (2/5 m r²) (1/(kg·m²)).
+    pub inv_inertia: Vec<f64>,
+}
+
+/// One grain as read from or written to a bed file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GrainRecord {
+    /// Centre (m).
+    pub pos: DVec3,
+    /// Radius (m).
+    pub radius: f64,
+    /// Velocity (m/s).
+    pub vel: DVec3,
+    /// Angular velocity (rad/s).
+    pub omega: DVec3,
+}
+
+impl Grains {
+    /// Grains of material `m` from records.
+    pub fn from_records(records: &[GrainRecord], m: &Material) -> Self {
+        let mut g = Grains::default();
+        for r in records {
+            g.push(r, m);
+        }
+        g
+    }
+
+    /// Appends one grain of material `m`.
+    pub fn push(&mut self, r: &GrainRecord, m: &Material) {
+        let mass = m.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * r.radius.powi(3);
+        self.pos.push(r.pos);
+        self.vel.push(r.vel);
+        self.omega.push(r.omega);
+        self.force.push(DVec3::ZERO);
+        self.torque.push(DVec3::ZERO);
+        self.roll.push(0.0);
+        self.radius.push(r.radius);
+        self.inv_mass.push(1.0 / mass);
+        self.inv_inertia.push(1.0 / (0.4 * mass * r.radius * r.radius));
+    }
+
+    /// Number of grains.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when there are no grains.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Grain `i` as a record.
+    pub fn record(&self, i: usize) -> GrainRecord {
+        GrainRecord {
+            pos: self.pos[i],
+            radius: self.radius[i],
+            vel: self.vel[i],
+            omega: self.omega[i],
+        }
+    }
+
+    /// All grains as records.
+    pub fn records(&self) -> Vec<GrainRecord> {
+        (0..self.len()).map(|i| self.record(i)).collect()
+    }
+
+    /// Keeps only the grains for which `keep` is true (deferred deletion by mask).
+    pub fn retain(&mut self, keep: &[bool], m: &Material) {
+        let records: Vec<GrainRecord> = (0..self.len())
+            .filter(|&i| keep[i])
+            .map(|i| self.record(i))
+            .collect();
+        *self = Grains::from_records(&records, m);
+    }
+
+    /// Mass of grain `i` (kg).
+    pub fn mass(&self, i: usize) -> f64 {
+        1.0 / self.inv_mass[i]
+    }
+
+    /// Translational plus rotational kinetic energy of all grains (J).
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|i| {
+                0.5 * self.vel[i].length_squared() / self.inv_mass[i]
+                    + 0.5 * self.omega[i].length_squared() / self.inv_inertia[i]
+            })
+            .sum()
+    }
+
+    /// Mean speed |v| of the grains (m/s).
+    pub fn mean_speed(&self) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        self.vel.iter().map(|v| v.length()).sum::<f64>() / self.len() as f64
+    }
+
+    /// Largest radius (m), 0 without grains.
+    pub fn max_radius(&self) -> f64 {
+        self.radius.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// Smallest radius (m), 0 without grains.
+    pub fn min_radius(&self) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        self.radius.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+}

@@ -1,0 +1,148 @@
+//! The Hertz–Mindlin (no-slip) contact law with damping from the restitution
+//! coefficient and the Coulomb limit, as MODEL.md states it.
+//!
+//! One function, [`contact_force`], serves every kind of contact (grain–grain,
+//! grain–wall, grain–detector, grain–tether, detector–wall, detector–detector). The
+//! caller supplies the geometry (overlap, normal, effective radius and mass), the
+//! relative velocity of the contact points and the pair's tangential history ξ, and
+//! turns the force into torques.
+
+use crate::material::PairConstants;
+use glam::DVec3;
+
+/// The force on body i of one contact, and what the rolling friction needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactForce {
+    /// Total force on i (N): normal elastic + normal damping + tangential.
+    pub force: DVec3,
+    /// Tangential part of `force` (N); it alone makes a torque about the centres.
+    pub tangential: DVec3,
+    /// Magnitude of the normal elastic force |Fn| (N), for the Coulomb and rolling limits.
+    pub normal_elastic: f64,
+}
+
+/// Evaluates Hertz–Mindlin for a contact with overlap `overlap` (m, > 0), unit normal
+/// `n` pointing from j to i, effective radius `r_eff` (m) and mass `m_eff` (kg),
+/// contact-point velocity of i relative to j `v_rel` (m/s), over a step `dt` (s).
+///
+/// `xi` is the tangential displacement (m) of the pair: it is rotated into the current
+/// tangent plane keeping its length, incremented by vt·dt, and rescaled to the Coulomb
+/// limit when the contact slides.
+#[inline(always)]
+pub fn contact_force(
+    c: &PairConstants,
+    overlap: f64,
+    n: DVec3,
+    r_eff: f64,
+    m_eff: f64,
+    v_rel: DVec3,
+    xi: &mut DVec3,
+    dt: f64,
+) -> ContactForce {
+    // a = √(R* δn): Sn = 2E*a, St = 8G*a, Fn = 4/3 E* √R* δ^{3/2} = (2/3) Sn δ.
+    let a = (r_eff * overlap).sqrt();
+    let sn = 2.0 * c.e_star * a;
+    let st = 8.0 * c.g_star * a;
+    let fn_elastic = (2.0 / 3.0) * sn * overlap;
+    let sqrt_m = m_eff.sqrt();
+    let gamma_n = c.damping * (sn).sqrt() * sqrt_m;
+    let gamma_t = c.damping * (st).sqrt() * sqrt_m;
+
+    let vn_mag = v_rel.dot(n);
+    let vt = v_rel - vn_mag * n;
+    let normal = (fn_elastic - gamma_n * vn_mag) * n;
+
+    // Rotate the history into the tangent plane, keeping its length, then add vt·dt.
+    let len2 = xi.length_squared();
+    if len2 > 0.0 {
+        let proj = *xi - xi.dot(n) * n;
+        let p2 = proj.length_squared();
+        *xi = if p2 > 0.0 {
+            proj * (len2 / p2).sqrt()
+        } else {
+            DVec3::ZERO
+        };
+    }
+    *xi += vt * dt;
+
+    let mut ft = -st * *xi - gamma_t * vt;
+    let limit = c.friction * fn_elastic;
+    let ft2 = ft.length_squared();
+    if ft2 > limit * limit {
+        // Sliding: the spring alone gives the limit force, damping is dropped.
+        let dir = ft / ft2.sqrt();
+        ft = limit * dir;
+        *xi = -ft / st;
+    }
+    ContactForce {
+        force: normal + ft,
+        tangential: ft,
+        normal_elastic: fn_elastic,
+    }
+}
+
+/// Elastic energy stored in a Hertz contact of overlap δ (J): U = 8/15 E* √R* δ^{5/2}.
+pub fn hertz_energy(c: &PairConstants, overlap: f64, r_eff: f64) -> f64 {
+    (8.0 / 15.0) * c.e_star * (r_eff * overlap).sqrt() * overlap * overlap
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{Material, PairProps, Partner};
+
+    fn grains() -> PairConstants {
+        PairConstants::new(
+            &Material::GRAIN,
+            Partner::Body(Material::GRAIN),
+            &PairProps::GRAIN_GRAIN,
+        )
+    }
+
+    /// Hertz: at rest, Fn = 4/3 E* √R* δ^{3/2}.
+    #[test]
+    fn static_normal_force_is_hertz() {
+        let c = grains();
+        let mut xi = DVec3::ZERO;
+        let (d, r) = (1e-4, 0.005);
+        let f = contact_force(&c, d, DVec3::Y, r, 0.01, DVec3::ZERO, &mut xi, 1e-4);
+        let expect = 4.0 / 3.0 * c.e_star * r.sqrt() * d.powf(1.5);
+        assert!((f.force.y - expect).abs() < 1e-12 * expect, "Fn = {}", f.force.y);
+        assert_eq!(f.force.x, 0.0);
+    }
+
+    /// Mindlin: a small tangential displacement gives Ft = −8 G* √(R* δ) ξ.
+    #[test]
+    fn tangential_spring_is_mindlin() {
+        let c = grains();
+        let (d, r, dt) = (1e-4, 0.005, 1e-6);
+        let mut xi = DVec3::new(1e-7, 0.0, 0.0);
+        let f = contact_force(&c, d, DVec3::Y, r, 0.01, DVec3::ZERO, &mut xi, dt);
+        let expect = -8.0 * c.g_star * (r * d).sqrt() * 1e-7;
+        assert!((f.tangential.x - expect).abs() < 1e-12 * expect.abs(), "Ft = {}", f.tangential.x);
+    }
+
+    /// Coulomb: a large tangential displacement is capped at μs |Fn| and ξ rescaled.
+    #[test]
+    fn coulomb_limit_caps_the_tangential_force() {
+        let c = grains();
+        let (d, r) = (1e-4, 0.005);
+        let mut xi = DVec3::new(0.0, 0.0, 1e-2);
+        let f = contact_force(&c, d, DVec3::Y, r, 0.01, DVec3::ZERO, &mut xi, 1e-4);
+        let limit = 1.5 * f.normal_elastic;
+        assert!((f.tangential.length() - limit).abs() < 1e-12 * limit);
+        let st = 8.0 * c.g_star * (r * d).sqrt();
+        assert!((xi.length() * st - limit).abs() < 1e-9 * limit, "|ξ| = {}", xi.length());
+    }
+
+    /// The history is rotated into the new tangent plane with its length kept.
+    #[test]
+    fn history_rotates_keeping_length() {
+        let c = grains();
+        let mut xi = DVec3::new(1e-7, 1e-7, 0.0);
+        let len = xi.length();
+        contact_force(&c, 1e-4, DVec3::Y, 0.005, 0.01, DVec3::ZERO, &mut xi, 1e-4);
+        assert!(xi.y.abs() < 1e-20, "ξ·n = {}", xi.y);
+        assert!((xi.length() - len).abs() < 1e-15, "|ξ| = {}", xi.length());
+    }
+}

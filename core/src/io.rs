@@ -1,0 +1,80 @@
+//! Bed files: CSV `x,y,z,radius[,vx,vy,vz,wx,wy,wz]` in SI units (native builds only).
+
+use crate::grains::GrainRecord;
+use glam::DVec3;
+use std::path::Path;
+use thiserror::Error;
+
+/// A bed file that cannot be read or written.
+#[derive(Debug, Error)]
+pub enum BedFileError {
+    /// The file cannot be opened or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The content is not a bed.
+    #[error("{path}, line {line}: {message}")]
+    Format {
+        /// The file.
+        path: String,
+        /// 1-based line number.
+        line: u64,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional.
+pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
+    let p = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| BedFileError::Io { path: p.clone(), source: e })?;
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(file);
+    let mut out = Vec::new();
+    for (k, rec) in rdr.records().enumerate() {
+        let line = k as u64 + 2;
+        let fmt = |message: String| BedFileError::Format { path: p.clone(), line, message };
+        let rec = rec.map_err(|e| fmt(e.to_string()))?;
+        if rec.len() != 4 && rec.len() != 10 {
+            return Err(fmt(format!("expected 4 columns (x,y,z,radius) or 10 (with vx..wz), found {}", rec.len())));
+        }
+        let mut v = [0.0f64; 10];
+        for (c, field) in rec.iter().enumerate() {
+            v[c] = field
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| fmt(format!("column {} is not a finite number: {field:?}", c + 1)))?;
+        }
+        if v[3] <= 0.0 {
+            return Err(fmt(format!("radius must be > 0 m, found {}", v[3])));
+        }
+        out.push(GrainRecord {
+            pos: DVec3::new(v[0], v[1], v[2]),
+            radius: v[3],
+            vel: DVec3::new(v[4], v[5], v[6]),
+            omega: DVec3::new(v[7], v[8], v[9]),
+        });
+    }
+    if out.is_empty() {
+        return Err(BedFileError::Format { path: p, line: 1, message: "no grains".into() });
+    }
+    Ok(out)
+}
+
+/// Writes a bed CSV with all ten columns.
+pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
+    let p = path.display().to_string();
+    let io = |e: std::io::Error| BedFileError::Io { path: p.clone(), source: e };
+    let mut w = csv::Writer::from_path(path).map_err(|e| io(e.into()))?;
+    w.write_record(["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"]).map_err(|e| io(e.into()))?;
+    for g in grains {
+        let row = [g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y, g.omega.z];
+        w.write_record(row.iter().map(|x| format!("{x:e}"))).map_err(|e| io(e.into()))?;
+    }
+    w.flush().map_err(io)
+}

@@ -1,0 +1,28 @@
+//! tetherdem: two small spacecraft joined by a steel tether landing on the granular
+//! soil of an asteroid — DEM soil (Hertz–Mindlin with rolling friction), rigid
+//! detectors, a chain-rod tether, and the study's operating conditions and metrics.
+//!
+//! The solver is deterministic and single-threaded, has no clock, and uses only
+//! + − × ÷ and sqrt in its step (anything transcendental goes through `libm`), so
+//! native and wasm runs of one scenario are bit-identical.
+
+pub mod bed;
+pub mod contacts;
+pub mod grains;
+pub mod hash;
+pub mod hertz_mindlin;
+pub mod integrate;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod io;
+pub mod material;
+pub mod neighbour_grid;
+pub mod params;
+pub mod rolling_friction;
+pub mod time_step;
+pub mod walls;
+pub mod world;
+
+pub use glam::DVec3;
+pub use grains::GrainRecord;
+pub use params::{InvalidField, OperatingCondition, Scale, Scenario, OPERATING_CONDITIONS};
+pub use world::{StepError, World};

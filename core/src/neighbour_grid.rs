@@ -1,0 +1,298 @@
+//! Neighbour search: a cell grid binned by counting sort, and a Verlet list with a
+//! skin that carries each pair's contact history.
+//!
+//! Everything here is deterministic (cells and neighbour lists are ordered by grain
+//! index; no hashing) and scales linearly with the grain count. The list is rebuilt
+//! only when some grain has moved more than half the skin since the last build.
+//! Buffers are reused, so a warmed-up list allocates nothing.
+
+use glam::DVec3;
+
+/// A uniform grid of cubic cells over the grains' bounding box, built by counting sort.
+#[derive(Clone, Debug, Default)]
+pub struct CellGrid {
+    origin: DVec3,
+    inv_cell: f64,
+    cell: f64,
+    dims: [usize; 3],
+    /// Start of each cell's items in `items` (len = cells + 1).
+    cell_start: Vec<u32>,
+    /// Grain indices ordered by cell, ascending within a cell.
+    items: Vec<u32>,
+    cell_of: Vec<u32>,
+    next: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Bins `pos` into cells of edge at least `min_cell` (m).
+    pub fn build(&mut self, pos: &[DVec3], min_cell: f64) {
+        let n = pos.len();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for p in pos {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        if n == 0 {
+            lo = DVec3::ZERO;
+            hi = DVec3::ZERO;
+        }
+        let mut cell = min_cell.max(1e-9);
+        let ext = hi - lo;
+        // Keep the cell count proportional to the grain count, whatever the spread.
+        let max_cells = 4 * n + 64;
+        let dims = loop {
+            let d = [
+                (ext.x / cell) as usize + 1,
+                (ext.y / cell) as usize + 1,
+                (ext.z / cell) as usize + 1,
+            ];
+            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells {
+                break d;
+            }
+            cell *= 1.25;
+        };
+        self.origin = lo;
+        self.cell = cell;
+        self.inv_cell = 1.0 / cell;
+        self.dims = dims;
+        let cells = dims[0] * dims[1] * dims[2];
+        self.cell_start.clear();
+        self.cell_start.resize(cells + 1, 0);
+        self.cell_of.clear();
+        for p in pos {
+            let c = self.cell_index(*p);
+            self.cell_of.push(c as u32);
+            self.cell_start[c + 1] += 1;
+        }
+        for c in 0..cells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.items.clear();
+        self.items.resize(n, 0);
+        // Counting sort: `next` walks each cell's slots in grain order.
+        self.next.clear();
+        self.next.extend_from_slice(&self.cell_start);
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            self.items[self.next[c] as usize] = i as u32;
+            self.next[c] += 1;
+        }
+    }
+
+    #[inline(always)]
+    fn coords(&self, p: DVec3) -> [usize; 3] {
+        let q = (p - self.origin) * self.inv_cell;
+        [
+            (q.x.max(0.0) as usize).min(self.dims[0] - 1),
+            (q.y.max(0.0) as usize).min(self.dims[1] - 1),
+            (q.z.max(0.0) as usize).min(self.dims[2] - 1),
+        ]
+    }
+
+    #[inline(always)]
+    fn cell_index(&self, p: DVec3) -> usize {
+        let [x, y, z] = self.coords(p);
+        (z * self.dims[1] + y) * self.dims[0] + x
+    }
+
+    /// Calls `f` with every grain binned in a cell that overlaps the box [lo, hi], in
+    /// a fixed order.
+    pub fn for_each_in_box(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(usize)) {
+        if self.items.is_empty() {
+            return;
+        }
+        let ext = self.origin + DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.cell;
+        if hi.x < self.origin.x || hi.y < self.origin.y || hi.z < self.origin.z || lo.x > ext.x || lo.y > ext.y || lo.z > ext.z {
+            return;
+        }
+        let a = self.coords(lo);
+        let b = self.coords(hi);
+        for z in a[2]..=b[2] {
+            for y in a[1]..=b[1] {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let s = self.cell_start[row + a[0]] as usize;
+                let e = self.cell_start[row + b[0] + 1] as usize;
+                for &g in &self.items[s..e] {
+                    f(g as usize);
+                }
+            }
+        }
+    }
+
+    /// Edge of one cell (m).
+    pub fn cell_size(&self) -> f64 {
+        self.cell
+    }
+}
+
+/// Verlet neighbour list in compressed-row form: for grain i, the grains j > i within
+/// ri + rj + skin, ascending, each with its pair's tangential history ξ (m).
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList {
+    /// Skin distance (m) added to the contact distance.
+    pub skin: f64,
+    /// Row starts (len = grains + 1).
+    pub start: Vec<u32>,
+    /// Partner indices j.
+    pub partner: Vec<u32>,
+    /// Tangential displacement history ξ of each pair (m); zero when not in contact.
+    pub history: Vec<DVec3>,
+    /// The cell grid of the last build.
+    pub grid: CellGrid,
+    ref_pos: Vec<DVec3>,
+    new_start: Vec<u32>,
+    new_partner: Vec<u32>,
+    new_history: Vec<DVec3>,
+    /// Number of builds so far.
+    pub builds: u64,
+    valid: bool,
+}
+
+impl NeighbourList {
+    /// A list with skin `skin` (m), built on the first [`NeighbourList::update`].
+    pub fn new(skin: f64) -> Self {
+        NeighbourList {
+            skin,
+            ..Default::default()
+        }
+    }
+
+    /// Forces a rebuild at the next update (after grains are added or removed; the
+    /// history is dropped).
+    pub fn invalidate(&mut self) {
+        self.valid = false;
+        self.start.clear();
+        self.partner.clear();
+        self.history.clear();
+    }
+
+    /// Largest displacement (m) since the last build, squared, compared with (skin/2)².
+    fn needs_rebuild(&self, pos: &[DVec3]) -> bool {
+        if !self.valid || self.ref_pos.len() != pos.len() {
+            return true;
+        }
+        let lim = 0.25 * self.skin * self.skin;
+        pos.iter()
+            .zip(&self.ref_pos)
+            .any(|(p, r)| (*p - *r).length_squared() > lim)
+    }
+
+    /// Rebuilds the list if needed; returns true when it did.
+    pub fn update(&mut self, pos: &[DVec3], radius: &[f64], max_radius: f64) -> bool {
+        if !self.needs_rebuild(pos) {
+            return false;
+        }
+        self.rebuild(pos, radius, max_radius);
+        true
+    }
+
+    fn rebuild(&mut self, pos: &[DVec3], radius: &[f64], max_radius: f64) {
+        let n = pos.len();
+        let reach = 2.0 * max_radius + self.skin;
+        self.grid.build(pos, reach);
+        self.new_start.clear();
+        self.new_partner.clear();
+        self.new_history.clear();
+        let keep_history = self.valid && self.start.len() == n + 1;
+        for i in 0..n {
+            self.new_start.push(self.new_partner.len() as u32);
+            let p = pos[i];
+            let ri = radius[i] + self.skin;
+            let row = self.new_partner.len();
+            let lo = p - DVec3::splat(reach);
+            let hi = p + DVec3::splat(reach);
+            let partner = &mut self.new_partner;
+            self.grid.for_each_in_box(lo, hi, |j| {
+                if j > i {
+                    let cut = ri + radius[j];
+                    if (pos[j] - p).length_squared() < cut * cut {
+                        partner.push(j as u32);
+                    }
+                }
+            });
+            self.new_partner[row..].sort_unstable();
+            // Carry the history of pairs that were already listed (both rows sorted).
+            if keep_history {
+                let (os, oe) = (self.start[i] as usize, self.start[i + 1] as usize);
+                let mut k = os;
+                for &j in &self.new_partner[row..] {
+                    while k < oe && self.partner[k] < j {
+                        k += 1;
+                    }
+                    let h = if k < oe && self.partner[k] == j {
+                        self.history[k]
+                    } else {
+                        DVec3::ZERO
+                    };
+                    self.new_history.push(h);
+                }
+            } else {
+                self.new_history
+                    .resize(self.new_partner.len(), DVec3::ZERO);
+            }
+        }
+        self.new_start.push(self.new_partner.len() as u32);
+        std::mem::swap(&mut self.start, &mut self.new_start);
+        std::mem::swap(&mut self.partner, &mut self.new_partner);
+        std::mem::swap(&mut self.history, &mut self.new_history);
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(pos);
+        self.valid = true;
+        self.builds += 1;
+    }
+
+    /// Number of listed pairs.
+    pub fn pairs(&self) -> usize {
+        self.partner.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Verlet list finds exactly the pairs a brute-force search finds.
+    #[test]
+    fn list_matches_brute_force() {
+        let mut pos = Vec::new();
+        let mut radius = Vec::new();
+        let mut s = 12345u64;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..500 {
+            pos.push(DVec3::new(rnd(), rnd() * 0.5, rnd() * 0.3));
+            radius.push(0.01 + 0.01 * rnd());
+        }
+        let mut list = NeighbourList::new(0.004);
+        list.update(&pos, &radius, 0.02);
+        let mut found = 0;
+        for i in 0..pos.len() {
+            for j in i + 1..pos.len() {
+                let near = (pos[i] - pos[j]).length() < radius[i] + radius[j] + 0.004;
+                let row = &list.partner[list.start[i] as usize..list.start[i + 1] as usize];
+                assert_eq!(near, row.contains(&(j as u32)), "pair {i},{j}");
+                found += near as usize;
+            }
+        }
+        assert_eq!(found, list.pairs());
+    }
+}
+
+impl NeighbourList {
+    /// Bytes held by the list, its scratch buffers and the grid.
+    pub fn memory_bytes(&self) -> usize {
+        let v3 = std::mem::size_of::<DVec3>();
+        (self.start.capacity() + self.partner.capacity() + self.new_start.capacity() + self.new_partner.capacity()) * 4
+            + (self.history.capacity() + self.new_history.capacity() + self.ref_pos.capacity()) * v3
+            + self.grid.memory_bytes()
+    }
+}
+
+impl CellGrid {
+    /// Bytes held by the grid.
+    pub fn memory_bytes(&self) -> usize {
+        (self.cell_start.capacity() + self.items.capacity() + self.cell_of.capacity() + self.next.capacity()) * 4
+    }
+}

@@ -1,0 +1,571 @@
+//! Scenario parameters: one serde struct per subsystem, each with its defaults, the
+//! `reduced` (default) and `paper` (full-scale) presets, the six operating conditions,
+//! and validation that names the field, the value and the allowed range.
+//!
+//! Keys carry their unit in their name (`duration_s`, `gravity_m_s2`); every field's
+//! doc states its unit and default. All values are SI.
+
+use crate::material::{Material, PairProps};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A scenario value outside its allowed range.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[error("invalid scenario: `{field}` = {value}; allowed: {allowed}")]
+pub struct InvalidField {
+    /// Dotted path of the field, as in the TOML file (`grains.diameter_m`).
+    pub field: String,
+    /// The rejected value, printed.
+    pub value: String,
+    /// The allowed range, in words.
+    pub allowed: String,
+}
+
+/// The whole scenario: world, time step, groove, grains, bed, pairs, detectors, tether.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// Free-form name written into outputs (default: `"reduced"`).
+    pub name: String,
+    /// Gravity vector (m/s²) (default: `[0, -0.01, 0]`, i.e. 0.01 m/s² along −Y).
+    pub gravity_m_s2: [f64; 3],
+    /// Simulated duration (s) (default: `20`).
+    pub duration_s: f64,
+    /// Interval between output rows (s) (default: `0.05`).
+    pub output_interval_s: f64,
+    /// Time step.
+    pub time_step: TimeStepParams,
+    /// Groove geometry and walls.
+    pub groove: GrooveParams,
+    /// Grain size and material.
+    pub grains: GrainParams,
+    /// Bed source and preparation.
+    pub bed: BedParams,
+    /// Restitution and friction per pair type.
+    pub pairs: PairTable,
+    /// The two detectors.
+    pub detectors: DetectorParams,
+    /// The tether between them.
+    pub tether: TetherParams,
+}
+
+/// How the time step is chosen and checked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TimeStepParams {
+    /// Explicit time step (s); when absent, `rayleigh_fraction` × the Rayleigh step
+    /// of the smallest grain (default: absent).
+    pub dt_s: Option<f64>,
+    /// Fraction of the Rayleigh step used when `dt_s` is absent (default: `0.2`;
+    /// allowed 0.01–1).
+    pub rayleigh_fraction: f64,
+    /// Largest impact speed the step must resolve (m/s); when absent, the largest of
+    /// the detectors' initial speed, the grains' initial speeds and 0.05 m/s
+    /// (default: absent).
+    pub max_speed_m_s: Option<f64>,
+    /// A binary Hertz contact at the largest speed must span at least this many steps
+    /// (default: `10`).
+    pub min_steps_per_contact: f64,
+    /// A run stops as unstable when an overlap exceeds this fraction of the smaller
+    /// radius (default: `0.05`).
+    pub max_overlap_ratio: f64,
+}
+
+/// The groove: a box footprint on the floor y = 0.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GrooveParams {
+    /// Length along X, the detectors' forward direction (m) (default: `2`).
+    pub length_x_m: f64,
+    /// Width along Z, along the tether (m) (default: `2`).
+    pub width_z_m: f64,
+    /// Whether the floor and the four side walls exist (default: `true`).
+    pub walls: bool,
+}
+
+/// The grains.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GrainParams {
+    /// Mean diameter (m) (default: `0.02`).
+    pub diameter_m: f64,
+    /// Relative size spread: diameters are uniform in d·(1 ± spread) (default: `0`;
+    /// allowed 0–0.5).
+    pub diameter_spread: f64,
+    /// Grain material (default: ρ = 2790 kg/m³, E = 2.6e7 Pa, ν = 0.3).
+    pub material: Material,
+}
+
+/// Where the bed comes from and how it is prepared.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BedParams {
+    /// A bed CSV (`x,y,z,radius[,vx,vy,vz,wx,wy,wz]`, SI) to load instead of
+    /// preparing one (default: absent).
+    pub file: Option<String>,
+    /// Bed depth (m) (default: `0.3`).
+    pub depth_m: f64,
+    /// Seed of the deposition (default: `1`).
+    pub seed: u64,
+    /// Gravity magnitude of the deposition, ramped down afterwards to the scenario's
+    /// (m/s²) (default: `1`).
+    pub prep_gravity_m_s2: f64,
+    /// Time of the deposition under `prep_gravity_m_s2` (s) (default: `1.5`).
+    pub deposit_time_s: f64,
+    /// Time of the ramp from the deposition gravity to the target (s) (default: `1.5`).
+    pub ramp_time_s: f64,
+    /// Artificial viscous damping during deposition and ramp (1/s) (default: `4`).
+    pub prep_damping_per_s: f64,
+    /// Grain–grain friction during deposition only; lower values pack denser
+    /// (default: `0.3`).
+    pub prep_friction: f64,
+    /// Preparation ends when the mean grain speed is below this (m/s) (default: `1e-4`).
+    pub rest_speed_m_s: f64,
+    /// Longest settling after the ramp before giving up (s) (default: `20`).
+    pub max_settle_time_s: f64,
+    /// Amplitude of an optional sinusoidal surface roughness (m) (default: `0`).
+    pub roughness_m: f64,
+}
+
+/// Pair properties for each kind of grain contact, and for the detectors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PairTable {
+    /// Grain–grain (default: e = 0.8, μs = 1.5, μr = 0.1).
+    pub grain_grain: PairProps,
+    /// Grain–wall (default: as grain–detector, assumed).
+    pub grain_wall: PairProps,
+    /// Grain–detector, P–D (default: e = 0.8, μs = 1.2, μr = 0.25).
+    pub grain_detector: PairProps,
+    /// Grain–tether, P–T (default: e = 0.8, μs = 1.2, μr = 0.25).
+    pub grain_tether: PairProps,
+    /// Detector–wall and detector–detector (default: as grain–detector, assumed).
+    pub detector_detector: PairProps,
+}
+
+/// The two detectors a and b.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DetectorParams {
+    /// Whether the detectors exist (default: `true`).
+    pub enabled: bool,
+    /// Sphere radius (m) (default: `0.1`).
+    pub radius_m: f64,
+    /// Mass (kg) (default: `10`).
+    pub mass_kg: f64,
+    /// Inertia tensor about the centre of mass, body frame (kg·m²) (default:
+    /// diag(0.04, 0.04, 0.04)).
+    pub inertia_kg_m2: [[f64; 3]; 3],
+    /// Material of the shell (default: aluminium, E = 70 GPa, ν = 0.33, assumed).
+    pub material: Material,
+    /// Initial velocity of both detectors (m/s) (default: `[0.3, -0.1, 0]`, OC 1/2).
+    pub velocity_m_s: [f64; 3],
+    /// Gap between each sphere and the top grain at the start (m) (default: `0.005`).
+    pub start_gap_m: f64,
+    /// Distance of the detector centres from the rear wall x = 0 (m) (default: `0.3`).
+    pub start_from_rear_wall_m: f64,
+    /// Constant control force on each detector, world frame (N) (default: `[0, 0, 0]`).
+    pub control_force_n: [f64; 3],
+}
+
+/// The tether: a chain of rods joined by ball joints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TetherParams {
+    /// Whether the tether joins the detectors (default: `true`).
+    pub enabled: bool,
+    /// Number of rods (default: `10`; allowed 1–200).
+    pub segments: usize,
+    /// Total length (m) (default: `0.5`).
+    pub length_m: f64,
+    /// Rod diameter (m) (default: `0.004`, assumed).
+    pub diameter_m: f64,
+    /// Rod material (default: steel, E = 200 GPa, ρ = 7850 kg/m³, ν = 0.285).
+    pub material: Material,
+    /// Stiffness-proportional damping time (s): axial damping force = this × EA/L ×
+    /// elongation rate (default: `1e-4`).
+    pub damping_s: f64,
+}
+
+impl Default for TimeStepParams {
+    fn default() -> Self {
+        TimeStepParams {
+            dt_s: None,
+            rayleigh_fraction: 0.2,
+            max_speed_m_s: None,
+            min_steps_per_contact: 10.0,
+            max_overlap_ratio: 0.05,
+        }
+    }
+}
+
+impl Default for GrooveParams {
+    fn default() -> Self {
+        GrooveParams {
+            length_x_m: 2.0,
+            width_z_m: 2.0,
+            walls: true,
+        }
+    }
+}
+
+impl Default for GrainParams {
+    fn default() -> Self {
+        GrainParams {
+            diameter_m: 0.02,
+            diameter_spread: 0.0,
+            material: Material::GRAIN,
+        }
+    }
+}
+
+impl Default for BedParams {
+    fn default() -> Self {
+        BedParams {
+            file: None,
+            depth_m: 0.3,
+            seed: 1,
+            prep_gravity_m_s2: 1.0,
+            deposit_time_s: 1.5,
+            ramp_time_s: 1.5,
+            prep_damping_per_s: 4.0,
+            prep_friction: 0.3,
+            rest_speed_m_s: 1e-4,
+            max_settle_time_s: 20.0,
+            roughness_m: 0.0,
+        }
+    }
+}
+
+impl Default for PairTable {
+    fn default() -> Self {
+        PairTable {
+            grain_grain: PairProps::GRAIN_GRAIN,
+            grain_wall: PairProps::GRAIN_DETECTOR,
+            grain_detector: PairProps::GRAIN_DETECTOR,
+            grain_tether: PairProps::GRAIN_TETHER,
+            detector_detector: PairProps::GRAIN_DETECTOR,
+        }
+    }
+}
+
+impl Default for DetectorParams {
+    fn default() -> Self {
+        DetectorParams {
+            enabled: true,
+            radius_m: 0.1,
+            mass_kg: 10.0,
+            inertia_kg_m2: [[0.04, 0.0, 0.0], [0.0, 0.04, 0.0], [0.0, 0.0, 0.04]],
+            material: Material::ALUMINIUM,
+            velocity_m_s: [0.3, -0.1, 0.0],
+            start_gap_m: 0.005,
+            start_from_rear_wall_m: 0.3,
+            control_force_n: [0.0; 3],
+        }
+    }
+}
+
+impl Default for TetherParams {
+    fn default() -> Self {
+        TetherParams {
+            enabled: true,
+            segments: 10,
+            length_m: 0.5,
+            diameter_m: 0.004,
+            material: Material::STEEL,
+            damping_s: 1e-4,
+        }
+    }
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario::preset(Scale::Reduced)
+    }
+}
+
+/// The two scales of the study.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// The default: at most a few thousand grains, the same materials (see
+    /// [`Scenario::preset`]).
+    Reduced,
+    /// MODEL.md at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (~170,000).
+    Full,
+}
+
+impl Scale {
+    /// Lower-case name, as on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scale::Reduced => "reduced",
+            Scale::Full => "full",
+        }
+    }
+}
+
+/// One of MODEL.md's six operating conditions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OperatingCondition {
+    /// 1 to 6.
+    pub id: u8,
+    /// Whether the tether is present.
+    pub tethered: bool,
+    /// Forward speed (m/s).
+    pub vx_m_s: f64,
+    /// Vertical speed (m/s), negative downwards.
+    pub vy_m_s: f64,
+}
+
+/// OC 1–6 of MODEL.md: odd without tether, even with; Vx = 300, 200, 100 mm/s by
+/// pair; Vy = −100 mm/s.
+pub const OPERATING_CONDITIONS: [OperatingCondition; 6] = {
+    const fn oc(id: u8, tethered: bool, vx: f64) -> OperatingCondition {
+        OperatingCondition {
+            id,
+            tethered,
+            vx_m_s: vx,
+            vy_m_s: -0.1,
+        }
+    }
+    [
+        oc(1, false, 0.3),
+        oc(2, true, 0.3),
+        oc(3, false, 0.2),
+        oc(4, true, 0.2),
+        oc(5, false, 0.1),
+        oc(6, true, 0.1),
+    ]
+};
+
+impl OperatingCondition {
+    /// The condition with id `id` (1–6).
+    pub fn get(id: u8) -> Result<OperatingCondition, InvalidField> {
+        OPERATING_CONDITIONS
+            .iter()
+            .find(|o| o.id == id)
+            .copied()
+            .ok_or_else(|| InvalidField {
+                field: "oc".into(),
+                value: id.to_string(),
+                allowed: "1 to 6".into(),
+            })
+    }
+}
+
+impl Scenario {
+    /// A preset.
+    ///
+    /// `Full` is MODEL.md as written. `Reduced` keeps every material, pair property,
+    /// the detectors, the tether, gravity and the 20 s duration, and changes only the
+    /// bed so that it has about 2,000 grains and runs in real time in a browser:
+    /// - grain diameter 50 mm instead of 20 mm (2.5×), so the Rayleigh step, and the
+    ///   time step with it, is 2.5× longer;
+    /// - groove 1.6 m (X) × 1.2 m (Z) instead of 2 m × 2 m: the detectors sit
+    ///   0.25 m from the side walls and have 1.2 m of bed ahead of them;
+    /// - bed depth 0.1 m instead of 0.3 m (two grain layers): the detectors and the
+    ///   sagging tether only touch the top layer within 20 s;
+    /// - time step 0.3 of the Rayleigh step instead of 0.2 (still ≥ 10 steps per
+    ///   binary contact at 0.3 m/s).
+    ///
+    /// The tether (4 mm) still meets grains much larger than itself, as in the full
+    /// bed, so its drag is still a capsule ploughing through a layer of spheres.
+    pub fn preset(scale: Scale) -> Scenario {
+        let mut s = Scenario {
+            name: scale.name().into(),
+            gravity_m_s2: [0.0, -0.01, 0.0],
+            duration_s: 20.0,
+            output_interval_s: 0.05,
+            time_step: TimeStepParams::default(),
+            groove: GrooveParams::default(),
+            grains: GrainParams::default(),
+            bed: BedParams::default(),
+            pairs: PairTable::default(),
+            detectors: DetectorParams::default(),
+            tether: TetherParams::default(),
+        };
+        if scale == Scale::Reduced {
+            s.grains.diameter_m = 0.05;
+            s.groove.length_x_m = 1.6;
+            s.groove.width_z_m = 1.2;
+            s.bed.depth_m = 0.1;
+            s.time_step.rayleigh_fraction = 0.3;
+        }
+        s
+    }
+
+    /// The preset `scale` set up for operating condition `oc`.
+    pub fn for_condition(scale: Scale, oc: &OperatingCondition) -> Scenario {
+        let mut s = Scenario::preset(scale);
+        s.apply_condition(oc);
+        s
+    }
+
+    /// Sets the detectors' initial velocity and the tether from `oc`.
+    pub fn apply_condition(&mut self, oc: &OperatingCondition) {
+        self.detectors.enabled = true;
+        self.detectors.velocity_m_s = [oc.vx_m_s, oc.vy_m_s, 0.0];
+        self.tether.enabled = oc.tethered;
+        self.name = format!("{} OC{}", self.name, oc.id);
+    }
+
+    /// Gravity as a vector (m/s²).
+    pub fn gravity(&self) -> glam::DVec3 {
+        glam::DVec3::from_array(self.gravity_m_s2)
+    }
+
+    /// Checks every field; the first one out of range is returned.
+    pub fn validate(&self) -> Result<(), InvalidField> {
+        let mut v = Validator::default();
+        for (k, g) in self.gravity_m_s2.iter().enumerate() {
+            v.finite_in(&format!("gravity_m_s2[{k}]"), *g, -100.0, 100.0);
+        }
+        v.in_range("duration_s", self.duration_s, 0.0, false, 1e5, "> 0 and ≤ 1e5 s");
+        v.in_range("output_interval_s", self.output_interval_s, 0.0, false, 1e5, "> 0 s");
+        let t = &self.time_step;
+        if let Some(dt) = t.dt_s {
+            v.in_range("time_step.dt_s", dt, 0.0, false, 1.0, "> 0 and ≤ 1 s");
+        }
+        v.in_range("time_step.rayleigh_fraction", t.rayleigh_fraction, 0.01, true, 1.0, "0.01 to 1");
+        if let Some(s) = t.max_speed_m_s {
+            v.in_range("time_step.max_speed_m_s", s, 0.0, false, 1e3, "> 0 and ≤ 1000 m/s");
+        }
+        v.in_range("time_step.min_steps_per_contact", t.min_steps_per_contact, 1.0, true, 1e4, "1 to 1e4");
+        v.in_range("time_step.max_overlap_ratio", t.max_overlap_ratio, 0.0, false, 0.5, "> 0 and ≤ 0.5");
+        let gr = &self.groove;
+        v.in_range("groove.length_x_m", gr.length_x_m, 0.0, false, 100.0, "> 0 and ≤ 100 m");
+        v.in_range("groove.width_z_m", gr.width_z_m, 0.0, false, 100.0, "> 0 and ≤ 100 m");
+        let g = &self.grains;
+        v.in_range("grains.diameter_m", g.diameter_m, 0.0, false, 1.0, "> 0 and ≤ 1 m");
+        v.in_range("grains.diameter_spread", g.diameter_spread, 0.0, true, 0.5, "0 to 0.5");
+        v.material("grains.material", &g.material);
+        let b = &self.bed;
+        if b.file.is_none() {
+            let min_depth = g.diameter_m;
+            v.in_range("bed.depth_m", b.depth_m, min_depth, true, 10.0, &format!("{min_depth} m (one grain) to 10 m"));
+            let fits = gr.length_x_m.min(gr.width_z_m) >= 3.0 * g.diameter_m;
+            if !fits {
+                v.fail("groove.length_x_m", gr.length_x_m.min(gr.width_z_m), &format!("at least 3 grain diameters ({} m) in X and Z", 3.0 * g.diameter_m));
+            }
+        }
+        v.in_range("bed.prep_gravity_m_s2", b.prep_gravity_m_s2, 0.0, false, 100.0, "> 0 and ≤ 100 m/s²");
+        v.in_range("bed.deposit_time_s", b.deposit_time_s, 0.0, false, 1e3, "> 0 and ≤ 1000 s");
+        v.in_range("bed.ramp_time_s", b.ramp_time_s, 0.0, true, 1e3, "0 to 1000 s");
+        v.in_range("bed.prep_damping_per_s", b.prep_damping_per_s, 0.0, true, 1e3, "0 to 1000 1/s");
+        v.in_range("bed.prep_friction", b.prep_friction, 0.0, true, 10.0, "0 to 10");
+        v.in_range("bed.rest_speed_m_s", b.rest_speed_m_s, 0.0, false, 1.0, "> 0 and ≤ 1 m/s");
+        v.in_range("bed.max_settle_time_s", b.max_settle_time_s, 0.0, true, 1e4, "0 to 1e4 s");
+        v.in_range("bed.roughness_m", b.roughness_m, 0.0, true, b.depth_m, "0 to bed.depth_m");
+        let p = &self.pairs;
+        for (name, pp) in [
+            ("pairs.grain_grain", &p.grain_grain),
+            ("pairs.grain_wall", &p.grain_wall),
+            ("pairs.grain_detector", &p.grain_detector),
+            ("pairs.grain_tether", &p.grain_tether),
+            ("pairs.detector_detector", &p.detector_detector),
+        ] {
+            v.in_range(&format!("{name}.restitution"), pp.restitution, 0.0, false, 1.0, "> 0 and ≤ 1");
+            v.in_range(&format!("{name}.friction"), pp.friction, 0.0, true, 10.0, "0 to 10");
+            v.in_range(&format!("{name}.rolling_friction"), pp.rolling_friction, 0.0, true, 10.0, "0 to 10");
+        }
+        let d = &self.detectors;
+        if d.enabled {
+            v.in_range("detectors.radius_m", d.radius_m, 0.0, false, 10.0, "> 0 and ≤ 10 m");
+            v.in_range("detectors.mass_kg", d.mass_kg, 0.0, false, 1e6, "> 0 and ≤ 1e6 kg");
+            v.material("detectors.material", &d.material);
+            v.inertia("detectors.inertia_kg_m2", &d.inertia_kg_m2);
+            for (k, c) in d.velocity_m_s.iter().enumerate() {
+                v.finite_in(&format!("detectors.velocity_m_s[{k}]"), *c, -10.0, 10.0);
+            }
+            for (k, c) in d.control_force_n.iter().enumerate() {
+                v.finite_in(&format!("detectors.control_force_n[{k}]"), *c, -1e4, 1e4);
+            }
+            v.in_range("detectors.start_gap_m", d.start_gap_m, 0.0, true, 10.0, "0 to 10 m");
+            v.in_range("detectors.start_from_rear_wall_m", d.start_from_rear_wall_m, d.radius_m, true, gr.length_x_m - d.radius_m, "detectors.radius_m to groove.length_x_m − detectors.radius_m");
+            let span = self.detector_centre_distance() + 2.0 * d.radius_m;
+            if self.groove.walls && span > gr.width_z_m {
+                v.fail("groove.width_z_m", gr.width_z_m, &format!("≥ {span} m: both detectors and the straight tether must fit"));
+            }
+        }
+        let te = &self.tether;
+        if te.enabled {
+            if !d.enabled {
+                v.fail("tether.enabled", "true", "false when detectors.enabled = false");
+            }
+            if !(1..=200).contains(&te.segments) {
+                v.fail("tether.segments", te.segments, "1 to 200");
+            }
+            v.in_range("tether.length_m", te.length_m, 0.0, false, 100.0, "> 0 and ≤ 100 m");
+            v.in_range("tether.diameter_m", te.diameter_m, 0.0, false, 0.1, "> 0 and ≤ 0.1 m");
+            v.material("tether.material", &te.material);
+            v.in_range("tether.damping_s", te.damping_s, 0.0, true, 1.0, "0 to 1 s");
+        }
+        v.done()
+    }
+
+    /// Distance between the detector centres: tether length + 2 radii (m).
+    pub fn detector_centre_distance(&self) -> f64 {
+        self.tether.length_m + 2.0 * self.detectors.radius_m
+    }
+}
+
+#[derive(Default)]
+struct Validator {
+    first: Option<InvalidField>,
+}
+
+impl Validator {
+    fn fail(&mut self, field: &str, value: impl std::fmt::Display, allowed: &str) {
+        if self.first.is_none() {
+            self.first = Some(InvalidField {
+                field: field.into(),
+                value: value.to_string(),
+                allowed: allowed.into(),
+            });
+        }
+    }
+
+    fn in_range(&mut self, field: &str, x: f64, lo: f64, lo_inclusive: bool, hi: f64, allowed: &str) {
+        let ok = x.is_finite() && (if lo_inclusive { x >= lo } else { x > lo }) && x <= hi;
+        if !ok {
+            self.fail(field, x, allowed);
+        }
+    }
+
+    fn finite_in(&mut self, field: &str, x: f64, lo: f64, hi: f64) {
+        if !(x.is_finite() && x >= lo && x <= hi) {
+            self.fail(field, x, &format!("{lo} to {hi}"));
+        }
+    }
+
+    fn material(&mut self, field: &str, m: &Material) {
+        self.in_range(&format!("{field}.density_kg_m3"), m.density_kg_m3, 0.0, false, 1e5, "> 0 and ≤ 1e5 kg/m³");
+        self.in_range(&format!("{field}.youngs_modulus_pa"), m.youngs_modulus_pa, 0.0, false, 1e13, "> 0 and ≤ 1e13 Pa");
+        self.in_range(&format!("{field}.poisson_ratio"), m.poisson_ratio, 0.0, true, 0.5, "0 to 0.5 (exclusive)");
+        if m.poisson_ratio >= 0.5 {
+            self.fail(&format!("{field}.poisson_ratio"), m.poisson_ratio, "0 to 0.5 (exclusive)");
+        }
+    }
+
+    fn inertia(&mut self, field: &str, i: &[[f64; 3]; 3]) {
+        let m = glam::DMat3::from_cols_array_2d(i);
+        let sym = (0..3).all(|a| (0..3).all(|b| (i[a][b] - i[b][a]).abs() <= 1e-12 * (1.0 + i[a][b].abs())));
+        // Positive definite (Sylvester) and the triangle inequality of principal moments.
+        let d1 = i[0][0];
+        let d2 = i[0][0] * i[1][1] - i[0][1] * i[1][0];
+        let d3 = m.determinant();
+        let finite = i.iter().flatten().all(|x| x.is_finite());
+        let tri = i[0][0] + i[1][1] >= i[2][2] && i[1][1] + i[2][2] >= i[0][0] && i[0][0] + i[2][2] >= i[1][1];
+        if !(finite && sym && d1 > 0.0 && d2 > 0.0 && d3 > 0.0 && tri) {
+            self.fail(field, format!("{i:?}"), "a symmetric positive-definite tensor whose diagonal obeys Ixx + Iyy ≥ Izz (and cyclic)");
+        }
+    }
+
+    fn done(self) -> Result<(), InvalidField> {
+        match self.first {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! Constant-torque rolling friction: Tr = −μr |Fn| ri ω̂i, capped so that it cannot
+//! reverse ωi within one step (otherwise a resting grain jitters).
+//!
+//! Contacts add μr |Fn| ri to a body's rolling budget (N·m); the integrator then
+//! applies the budget against the body's own angular velocity at the start of the
+//! step with [`rolling_decrement`].
+
+use glam::DVec3;
+
+/// Below this angular speed (rad/s) a body is taken as not rolling: no torque.
+pub const OMEGA_EPS: f64 = 1e-12;
+
+/// The rolling impulse (N·m·s) to remove along ω̂ (the unit angular velocity at the
+/// start of the step) for a budget `budget_nm` over `dt`, capped so that the new
+/// angular velocity keeps a non-negative component along ω̂.
+///
+/// `along` is ω_pre·ω̂, the component along ω̂ after all other torques are applied
+/// (rad/s); `inv_inertia_along` is ω̂·I⁻¹ω̂ (1/(kg·m²)).
+#[inline(always)]
+pub fn rolling_decrement(budget_nm: f64, dt: f64, along: f64, inv_inertia_along: f64) -> f64 {
+    let wanted = budget_nm * dt;
+    let cap = along.max(0.0) / inv_inertia_along;
+    wanted.min(cap)
+}
+
+/// Applies a rolling budget to a sphere (scalar inverse inertia): returns the new ω.
+#[inline(always)]
+pub fn apply_to_sphere(
+    omega_start: DVec3,
+    omega_pre: DVec3,
+    budget_nm: f64,
+    inv_inertia: f64,
+    dt: f64,
+) -> DVec3 {
+    let w2 = omega_start.length_squared();
+    if budget_nm <= 0.0 || w2 <= OMEGA_EPS * OMEGA_EPS {
+        return omega_pre;
+    }
+    let dir = omega_start / w2.sqrt();
+    let dl = rolling_decrement(budget_nm, dt, omega_pre.dot(dir), inv_inertia);
+    omega_pre - dl * inv_inertia * dir
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A constant torque slows ω linearly: Δω = T dt / I.
+    #[test]
+    fn constant_torque_slows_linearly() {
+        let w = DVec3::new(0.0, 0.0, 10.0);
+        let out = apply_to_sphere(w, w, 2.0, 0.5, 0.1);
+        assert!((out.z - (10.0 - 2.0 * 0.1 * 0.5)).abs() < 1e-12, "ω = {out}");
+    }
+
+    /// The cap stops the spin at zero instead of reversing it.
+    #[test]
+    fn cap_prevents_reversal() {
+        let w = DVec3::new(0.0, 0.01, 0.0);
+        let out = apply_to_sphere(w, w, 100.0, 1.0, 1.0);
+        assert!(out.length() < 1e-15, "ω = {out}");
+    }
+
+    /// No torque on a body that does not spin.
+    #[test]
+    fn no_torque_at_rest() {
+        let out = apply_to_sphere(DVec3::ZERO, DVec3::X, 1.0, 1.0, 1.0);
+        assert_eq!(out, DVec3::X);
+    }
+}

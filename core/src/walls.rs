@@ -1,0 +1,95 @@
+//! Rigid plane walls (the groove floor and its four side walls) and the grain–wall
+//! contact stage.
+//!
+//! A wall has infinite radius and mass (1/R = 1/m = 0) and, for the effective
+//! modulus, the grains' own E and ν (see [`crate::material::Partner::Wall`]).
+
+use crate::contacts::ContactStats;
+use crate::grains::Grains;
+use crate::hertz_mindlin::contact_force;
+use crate::material::PairConstants;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// A plane {x : n·x = offset}; the side the normal points to is inside.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plane {
+    /// Unit normal, pointing into the domain.
+    pub normal: DVec3,
+    /// n·x on the plane (m).
+    pub offset: f64,
+}
+
+impl Plane {
+    /// Signed distance of `p` from the plane, positive inside (m).
+    #[inline(always)]
+    pub fn distance(&self, p: DVec3) -> f64 {
+        self.normal.dot(p) - self.offset
+    }
+}
+
+/// The walls of a groove of `length_x` × `width_z` (m) with its floor at y = 0: the
+/// floor, then x = 0, x = length_x, z = 0, z = width_z.
+pub fn groove_planes(length_x: f64, width_z: f64) -> Vec<Plane> {
+    vec![
+        Plane { normal: DVec3::Y, offset: 0.0 },
+        Plane { normal: DVec3::X, offset: 0.0 },
+        Plane { normal: -DVec3::X, offset: -length_x },
+        Plane { normal: DVec3::Z, offset: 0.0 },
+        Plane { normal: -DVec3::Z, offset: -width_z },
+    ]
+}
+
+/// The walls and the grain–wall contact histories (one ξ per grain and wall).
+#[derive(Clone, Debug, Default)]
+pub struct Walls {
+    /// The planes.
+    pub planes: Vec<Plane>,
+    /// ξ of grain g against plane w at `g * planes.len() + w` (m).
+    pub history: Vec<DVec3>,
+}
+
+impl Walls {
+    /// Walls from planes, for `grains` grains.
+    pub fn new(planes: Vec<Plane>, grains: usize) -> Self {
+        let history = vec![DVec3::ZERO; planes.len() * grains];
+        Walls { planes, history }
+    }
+
+    /// Resizes the history after grains were added or removed (history is dropped).
+    pub fn reset_history(&mut self, grains: usize) {
+        self.history.clear();
+        self.history.resize(self.planes.len() * grains, DVec3::ZERO);
+    }
+}
+
+/// Grain–wall Hertz–Mindlin contacts: adds forces, torques and rolling budgets.
+pub fn grain_wall_contacts(
+    g: &mut Grains,
+    walls: &mut Walls,
+    c: &PairConstants,
+    dt: f64,
+    stats: &mut ContactStats,
+) {
+    let nw = walls.planes.len();
+    for i in 0..g.len() {
+        let p = g.pos[i];
+        let r = g.radius[i];
+        for (w, plane) in walls.planes.iter().enumerate() {
+            let xi = &mut walls.history[i * nw + w];
+            let overlap = r - plane.distance(p);
+            if overlap <= 0.0 {
+                *xi = DVec3::ZERO;
+                continue;
+            }
+            let n = plane.normal;
+            let ci = r - 0.5 * overlap;
+            let v_rel = g.vel[i] - ci * g.omega[i].cross(n);
+            let f = contact_force(c, overlap, n, r, 1.0 / g.inv_mass[i], v_rel, xi, dt);
+            g.force[i] += f.force;
+            g.torque[i] += -ci * n.cross(f.tangential);
+            g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
+            stats.record(overlap / r, i);
+        }
+    }
+}

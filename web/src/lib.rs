@@ -1,0 +1,1 @@
+//! Browser bindings of tetherdem (built in the browser issue).
