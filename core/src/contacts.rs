@@ -19,12 +19,14 @@ pub struct ContactStats {
 }
 
 impl ContactStats {
-    /// Records one contact with overlap ratio `ratio` involving grain `grain`.
+    /// Records one contact with overlap `overlap` (m) between bodies whose smaller
+    /// radius is `r_min` (m), involving grain `grain`.
     #[inline(always)]
-    pub fn record(&mut self, ratio: f64, grain: usize) {
+    pub fn record(&mut self, overlap: f64, r_min: f64, grain: usize) {
         self.count += 1;
-        if ratio > self.max_overlap_ratio {
-            self.max_overlap_ratio = ratio;
+        // overlap / r_min > max, without a division in the common case.
+        if overlap > self.max_overlap_ratio * r_min {
+            self.max_overlap_ratio = overlap / r_min;
             self.worst_grain = grain;
         }
     }
@@ -42,48 +44,57 @@ pub fn grain_grain_contacts(
 ) {
     let n = g.len();
     let mu_r = c.rolling_friction;
+    // Slices of one length n let the compiler share the bounds checks.
+    let (pos, radius, vel, omega, inv_mass) = (&g.pos[..n], &g.radius[..n], &g.vel[..n], &g.omega[..n], &g.inv_mass[..n]);
+    let (force, torque, roll) = (&mut g.force[..n], &mut g.torque[..n], &mut g.roll[..n]);
+    let start = &list.start[..n + 1];
+    let partner = &list.partner[..];
+    let history = &mut list.history[..partner.len()];
     for i in 0..n {
-        let (s, e) = (list.start[i] as usize, list.start[i + 1] as usize);
+        let (s, e) = (start[i] as usize, start[i + 1] as usize);
         if s == e {
             continue;
         }
-        let pi = g.pos[i];
-        let ri = g.radius[i];
-        let vi = g.vel[i];
-        let wi = g.omega[i];
-        let inv_mi = g.inv_mass[i];
+        let pi = pos[i];
+        let ri = radius[i];
+        let vi = vel[i];
+        let wi = omega[i];
+        let inv_mi = inv_mass[i];
         let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-        for k in s..e {
-            let j = list.partner[k] as usize;
-            let d = pi - g.pos[j];
-            let rj = g.radius[j];
+        for (&j, xi) in partner[s..e].iter().zip(history[s..e].iter_mut()) {
+            let j = j as usize;
+            let d = pi - pos[j];
+            let rj = radius[j];
             let rsum = ri + rj;
             let d2 = d.length_squared();
             if d2 >= rsum * rsum {
-                list.history[k] = DVec3::ZERO;
+                *xi = DVec3::ZERO;
                 continue;
             }
             let dist = d2.sqrt();
-            let nrm = d / dist;
+            let nrm = d * (1.0 / dist);
             let overlap = rsum - dist;
             let ci = ri - 0.5 * overlap;
             let cj = rj - 0.5 * overlap;
-            let v_rel = vi - g.vel[j] - (ci * wi + cj * g.omega[j]).cross(nrm);
-            let r_eff = ri * rj / rsum;
-            let m_eff = 1.0 / (inv_mi + g.inv_mass[j]);
-            let f = contact_force(c, overlap, nrm, r_eff, m_eff, v_rel, &mut list.history[k], dt);
+            let v_rel = vi - vel[j] - (ci * wi + cj * omega[j]).cross(nrm);
+            // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) with one division.
+            let msum = inv_mi + inv_mass[j];
+            let inv = 1.0 / (rsum * msum);
+            let r_eff = ri * rj * msum * inv;
+            let m_eff = rsum * inv;
+            let f = contact_force(c, overlap, nrm, r_eff, m_eff, v_rel, xi, dt);
             let arm = nrm.cross(f.tangential);
             fi += f.force;
             ti -= ci * arm;
             roll_i += mu_r * f.normal_elastic * ci;
-            g.force[j] -= f.force;
-            g.torque[j] -= cj * arm;
-            g.roll[j] += mu_r * f.normal_elastic * cj;
-            stats.record(overlap / ri.min(rj), i);
+            force[j] -= f.force;
+            torque[j] -= cj * arm;
+            roll[j] += mu_r * f.normal_elastic * cj;
+            stats.record(overlap, ri.min(rj), i);
         }
-        g.force[i] += fi;
-        g.torque[i] += ti;
-        g.roll[i] += roll_i;
+        force[i] += fi;
+        torque[i] += ti;
+        roll[i] += roll_i;
     }
 }
 

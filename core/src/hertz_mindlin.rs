@@ -44,20 +44,28 @@ pub fn contact_force(
     let sn = 2.0 * c.e_star * a;
     let st = 8.0 * c.g_star * a;
     let fn_elastic = (2.0 / 3.0) * sn * overlap;
-    let sqrt_m = m_eff.sqrt();
-    let gamma_n = c.damping * (sn).sqrt() * sqrt_m;
-    let gamma_t = c.damping * (st).sqrt() * sqrt_m;
+    // γ = damping √(S m*), with √(Sn m*) = √(2E*) √(a m*) and √(St m*) = √(8G*) √(a m*).
+    let sqrt_am = (a * m_eff).sqrt();
+    let gamma_n = c.damping_n * sqrt_am;
+    let gamma_t = c.damping_t * sqrt_am;
 
     let vn_mag = v_rel.dot(n);
     let vt = v_rel - vn_mag * n;
     let normal = (fn_elastic - gamma_n * vn_mag) * n;
 
     // Rotate the history into the tangent plane, keeping its length, then add vt·dt.
-    let len2 = xi.length_squared();
-    if len2 > 0.0 {
-        let proj = *xi - xi.dot(n) * n;
-        let p2 = proj.length_squared();
-        *xi = if p2 > 0.0 {
+    let off = xi.dot(n);
+    if off != 0.0 {
+        let len2 = xi.length_squared();
+        let proj = *xi - off * n;
+        let p2 = len2 - off * off;
+        // Rescale to the old length: √(len2/p2) = 1/√(1−x), x = off²/len2. The tangent
+        // plane turns little in one step, so x is tiny and the series
+        // 1 + x/2 + 3x²/8 is exact to round-off there (error < 2e-16 for x < 1e-6).
+        let x = off * off / len2;
+        *xi = if x < 1e-6 {
+            proj * (1.0 + x * (0.5 + 0.375 * x))
+        } else if p2 > 0.0 {
             proj * (len2 / p2).sqrt()
         } else {
             DVec3::ZERO

@@ -10,38 +10,31 @@ use crate::grains::Grains;
 use crate::rolling_friction;
 use glam::DVec3;
 
-/// Velocity update of every grain; clears the force, torque and rolling buffers for
-/// the next step. `damping_per_s` (1/s) is an artificial viscous damping used only in
-/// bed preparation (0 in runs), applied implicitly: v ← v / (1 + c Δt).
-pub fn kick_grains(g: &mut Grains, gravity: DVec3, damping_per_s: f64, dt: f64) {
+/// Kick and drift of every grain in one pass; clears the force, torque and rolling
+/// buffers for the next step. `damping_per_s` (1/s) is an artificial viscous damping
+/// used only in bed preparation (0 in runs), applied implicitly: v ← v / (1 + c Δt).
+/// Returns the first grain whose new state is not finite, if any.
+pub fn integrate_grains(g: &mut Grains, gravity: DVec3, damping_per_s: f64, dt: f64) -> Option<usize> {
     let damp = 1.0 / (1.0 + damping_per_s * dt);
+    let mut bad = None;
     for i in 0..g.len() {
-        let v = g.vel[i] + dt * (g.force[i] * g.inv_mass[i] + gravity);
+        let mut v = g.vel[i] + dt * (g.force[i] * g.inv_mass[i] + gravity);
         let w0 = g.omega[i];
         let inv_i = g.inv_inertia[i];
         let w_pre = w0 + dt * inv_i * g.torque[i];
-        let w = rolling_friction::apply_to_sphere(w0, w_pre, g.roll[i], inv_i, dt);
+        let mut w = rolling_friction::apply_to_sphere(w0, w_pre, g.roll[i], inv_i, dt);
         if damping_per_s > 0.0 {
-            g.vel[i] = v * damp;
-            g.omega[i] = w * damp;
-        } else {
-            g.vel[i] = v;
-            g.omega[i] = w;
+            v *= damp;
+            w *= damp;
         }
+        let p = g.pos[i] + dt * v;
+        g.vel[i] = v;
+        g.omega[i] = w;
+        g.pos[i] = p;
         g.force[i] = DVec3::ZERO;
         g.torque[i] = DVec3::ZERO;
         g.roll[i] = 0.0;
-    }
-}
-
-/// Position update of every grain. Returns the first grain whose new position or
-/// velocity is not finite, if any.
-pub fn drift_grains(g: &mut Grains, dt: f64) -> Option<usize> {
-    let mut bad = None;
-    for i in 0..g.len() {
-        let p = g.pos[i] + dt * g.vel[i];
-        g.pos[i] = p;
-        if bad.is_none() && !(p.is_finite() && g.vel[i].is_finite() && g.omega[i].is_finite()) {
+        if bad.is_none() && !(p.is_finite() && v.is_finite() && w.is_finite()) {
             bad = Some(i);
         }
     }

@@ -116,6 +116,11 @@ pub struct PairConstants {
     pub friction: f64,
     /// Rolling friction μr.
     pub rolling_friction: f64,
+    /// Normal damping per √(a m*) (kg^½/s·…): damping × √(2E*), so that
+    /// −2√(5/6) β √(Sn m*) = `damping_n` √(a m*) with a = √(R* δn).
+    pub damping_n: f64,
+    /// Tangential damping per √(a m*): damping × √(8G*).
+    pub damping_t: f64,
 }
 
 impl PairConstants {
@@ -129,12 +134,16 @@ impl PairConstants {
             + (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus_pa;
         let inv_g = (2.0 - a.poisson_ratio) / a.shear_modulus()
             + (2.0 - b.poisson_ratio) / b.shear_modulus();
+        let (e_star, g_star) = (1.0 / inv_e, 1.0 / inv_g);
+        let damping = -2.0 * (5.0f64 / 6.0).sqrt() * props.beta();
         PairConstants {
-            e_star: 1.0 / inv_e,
-            g_star: 1.0 / inv_g,
-            damping: -2.0 * (5.0f64 / 6.0).sqrt() * props.beta(),
+            e_star,
+            g_star,
+            damping,
             friction: props.friction,
             rolling_friction: props.rolling_friction,
+            damping_n: damping * (2.0 * e_star).sqrt(),
+            damping_t: damping * (8.0 * g_star).sqrt(),
         }
     }
 

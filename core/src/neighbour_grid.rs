@@ -166,6 +166,11 @@ impl NeighbourList {
         self.history.clear();
     }
 
+    /// Rebuilds at the next update, keeping the history of existing rows.
+    pub fn force_rebuild(&mut self) {
+        self.ref_pos.clear();
+    }
+
     /// Largest displacement (m) since the last build, squared, compared with (skin/2)².
     fn needs_rebuild(&self, pos: &[DVec3]) -> bool {
         if !self.valid || self.ref_pos.len() != pos.len() {
@@ -193,7 +198,9 @@ impl NeighbourList {
         self.new_start.clear();
         self.new_partner.clear();
         self.new_history.clear();
-        let keep_history = self.valid && self.start.len() == n + 1;
+        // Rows of grains that were already listed keep their pairs' history (grains
+        // are only ever appended between invalidations).
+        let old_rows = if self.valid { self.start.len().saturating_sub(1) } else { 0 };
         for i in 0..n {
             self.new_start.push(self.new_partner.len() as u32);
             let p = pos[i];
@@ -212,7 +219,7 @@ impl NeighbourList {
             });
             self.new_partner[row..].sort_unstable();
             // Carry the history of pairs that were already listed (both rows sorted).
-            if keep_history {
+            if i < old_rows {
                 let (os, oe) = (self.start[i] as usize, self.start[i + 1] as usize);
                 let mut k = os;
                 for &j in &self.new_partner[row..] {

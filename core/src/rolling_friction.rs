@@ -36,7 +36,7 @@ pub fn apply_to_sphere(
     if budget_nm <= 0.0 || w2 <= OMEGA_EPS * OMEGA_EPS {
         return omega_pre;
     }
-    let dir = omega_start / w2.sqrt();
+    let dir = omega_start * (1.0 / w2.sqrt());
     let dl = rolling_decrement(budget_nm, dt, omega_pre.dot(dir), inv_inertia);
     omega_pre - dl * inv_inertia * dir
 }

@@ -47,19 +47,56 @@ pub struct Walls {
     pub planes: Vec<Plane>,
     /// ξ of grain g against plane w at `g * planes.len() + w` (m).
     pub history: Vec<DVec3>,
+    /// Bit w of grain g is set while the grain's history against plane w is live, so
+    /// that grains far from every wall touch one byte per step, not the histories.
+    pub live: Vec<u8>,
+    /// Grains within their radius plus the skin of some wall at the last neighbour
+    /// build; only they can touch a wall until the next build, since no grain moves
+    /// more than half the skin in between.
+    pub candidates: Vec<u32>,
 }
 
 impl Walls {
     /// Walls from planes, for `grains` grains.
     pub fn new(planes: Vec<Plane>, grains: usize) -> Self {
+        assert!(planes.len() <= 8, "at most 8 walls");
         let history = vec![DVec3::ZERO; planes.len() * grains];
-        Walls { planes, history }
+        Walls { planes, history, live: vec![0; grains], candidates: (0..grains as u32).collect() }
     }
 
     /// Resizes the history after grains were added or removed (history is dropped).
     pub fn reset_history(&mut self, grains: usize) {
         self.history.clear();
         self.history.resize(self.planes.len() * grains, DVec3::ZERO);
+        self.live.clear();
+        self.live.resize(grains, 0);
+        self.candidates.clear();
+        self.candidates.extend(0..grains as u32);
+    }
+
+    /// Makes room for appended grains (their history is empty); every grain is a
+    /// candidate until the next neighbour build.
+    pub fn grow(&mut self, grains: usize) {
+        self.history.resize(self.planes.len() * grains, DVec3::ZERO);
+        self.live.resize(grains, 0);
+        self.candidates.clear();
+        self.candidates.extend(0..grains as u32);
+    }
+
+    /// Rebuilds the candidate list from the grains' positions (after a neighbour
+    /// build with skin `skin`, m).
+    pub fn update_candidates(&mut self, pos: &[DVec3], radius: &[f64], skin: f64) {
+        let nw = self.planes.len();
+        self.candidates.clear();
+        for (i, (p, r)) in pos.iter().zip(radius).enumerate() {
+            let near = self.planes.iter().any(|pl| pl.distance(*p) < r + skin);
+            if near {
+                self.candidates.push(i as u32);
+            } else if self.live[i] != 0 {
+                self.history[i * nw..(i + 1) * nw].fill(DVec3::ZERO);
+                self.live[i] = 0;
+            }
+        }
     }
 }
 
@@ -72,16 +109,22 @@ pub fn grain_wall_contacts(
     stats: &mut ContactStats,
 ) {
     let nw = walls.planes.len();
-    for i in 0..g.len() {
+    for &i in &walls.candidates {
+        let i = i as usize;
         let p = g.pos[i];
         let r = g.radius[i];
         for (w, plane) in walls.planes.iter().enumerate() {
-            let xi = &mut walls.history[i * nw + w];
             let overlap = r - plane.distance(p);
+            let bit = 1u8 << w;
             if overlap <= 0.0 {
-                *xi = DVec3::ZERO;
+                if walls.live[i] & bit != 0 {
+                    walls.history[i * nw + w] = DVec3::ZERO;
+                    walls.live[i] &= !bit;
+                }
                 continue;
             }
+            walls.live[i] |= bit;
+            let xi = &mut walls.history[i * nw + w];
             let n = plane.normal;
             let ci = r - 0.5 * overlap;
             let v_rel = g.vel[i] - ci * g.omega[i].cross(n);
@@ -89,7 +132,7 @@ pub fn grain_wall_contacts(
             g.force[i] += f.force;
             g.torque[i] += -ci * n.cross(f.tangential);
             g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
-            stats.record(overlap / r, i);
+            stats.record(overlap, r, i);
         }
     }
 }

@@ -4,7 +4,7 @@
 use crate::contacts::{grain_grain_contacts, ContactStats};
 use crate::grains::{GrainRecord, Grains};
 use crate::hash::StateHasher;
-use crate::integrate::{drift_grains, kick_grains};
+use crate::integrate::integrate_grains;
 use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario};
@@ -122,7 +122,7 @@ impl World {
         } else {
             grains.min_radius()
         };
-        Ok(World {
+        let mut w = World {
             scenario: scenario.clone(),
             time_s: 0.0,
             steps: 0,
@@ -135,7 +135,9 @@ impl World {
             neighbours: NeighbourList::new(0.2 * r_min),
             constants,
             stats: ContactStats::default(),
-        })
+        };
+        w.update_neighbours();
+        Ok(w)
     }
 
     fn choose_step(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
@@ -192,7 +194,9 @@ impl World {
     /// half the skin.
     fn update_neighbours(&mut self) {
         let r_max = self.grains.max_radius();
-        self.neighbours.update(&self.grains.pos, &self.grains.radius, r_max);
+        if self.neighbours.update(&self.grains.pos, &self.grains.radius, r_max) {
+            self.walls.update_candidates(&self.grains.pos, &self.grains.radius, self.neighbours.skin);
+        }
     }
 
     /// Stage 2, contacts: grain–grain and grain–wall Hertz–Mindlin.
@@ -204,8 +208,7 @@ impl World {
 
     /// Stage 3, integrate: symplectic Euler kick and drift of the grains.
     fn integrate(&mut self) -> Result<(), StepError> {
-        kick_grains(&mut self.grains, self.gravity, self.damping_per_s, self.dt);
-        if let Some(i) = drift_grains(&mut self.grains, self.dt) {
+        if let Some(i) = integrate_grains(&mut self.grains, self.gravity, self.damping_per_s, self.dt) {
             let p = self.grains.pos[i];
             return Err(StepError::NonFinite {
                 time_s: self.time_s + self.dt,
@@ -254,6 +257,15 @@ impl World {
         self.walls.reset_history(self.grains.len());
     }
 
+    /// Appends grains (pouring); existing contact histories are kept.
+    pub fn add_grains(&mut self, records: &[GrainRecord]) {
+        for r in records {
+            self.grains.push(r, &self.scenario.grains.material);
+        }
+        self.walls.grow(self.grains.len());
+        self.neighbours.force_rebuild();
+    }
+
     /// Kinetic energy of everything that moves (J).
     pub fn kinetic_energy(&self) -> f64 {
         self.grains.kinetic_energy()
@@ -288,5 +300,7 @@ impl World {
             + (g.roll.capacity() + g.radius.capacity() + g.inv_mass.capacity() + g.inv_inertia.capacity()) * 8
             + self.neighbours.memory_bytes()
             + self.walls.history.capacity() * v3
+            + self.walls.live.capacity()
+            + self.walls.candidates.capacity() * 4
     }
 }

@@ -1,1 +1,54 @@
-//! Shared helpers of the workspace-level tests.
+//! Shared helpers of the workspace-level tests: scenarios stripped to what a test
+//! needs, and small deterministic random numbers.
+
+use tetherdem::{DVec3, GrainRecord, Scale, Scenario};
+
+/// The full-scale grain scenario with no detectors, no tether, no walls and no
+/// gravity; tests switch on what they need.
+pub fn bare_scenario() -> Scenario {
+    let mut s = Scenario::preset(Scale::Full);
+    s.name = "test".into();
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    s.groove.walls = false;
+    s.gravity_m_s2 = [0.0; 3];
+    s
+}
+
+/// A grain at rest at `pos` with radius `r`.
+pub fn grain(pos: DVec3, r: f64) -> GrainRecord {
+    GrainRecord { pos, radius: r, vel: DVec3::ZERO, omega: DVec3::ZERO }
+}
+
+/// A small linear congruential generator: uniform numbers in [0, 1).
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// Next number in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Next number in [−1, 1).
+    pub fn sym(&mut self) -> f64 {
+        2.0 * self.next() - 1.0
+    }
+}
+
+/// Grains on a jittered cubic lattice of spacing `spacing` (m), `n` per side, with
+/// random velocities up to `v` (m/s) and spins up to `w` (rad/s).
+pub fn lattice(n: usize, spacing: f64, r: f64, v: f64, w: f64, rng: &mut Lcg) -> Vec<GrainRecord> {
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let pos = DVec3::new(i as f64, j as f64, k as f64) * spacing + DVec3::splat(spacing);
+                let vel = DVec3::new(rng.sym(), rng.sym(), rng.sym()) * v;
+                let omega = DVec3::new(rng.sym(), rng.sym(), rng.sym()) * w;
+                out.push(GrainRecord { pos, radius: r, vel, omega });
+            }
+        }
+    }
+    out
+}

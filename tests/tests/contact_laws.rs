@@ -1,0 +1,178 @@
+//! Contact laws against independent results: Hertz impacts against an RK4 integration
+//! of the contact ODE written here, Coulomb sliding on a wall against the impulse
+//! solution, constant-torque rolling friction against its analytic deceleration.
+
+use tetherdem::material::{Material, PairProps, PairConstants, Partner};
+use tetherdem::{DVec3, World};
+use tetherdem_tests::{bare_scenario, grain};
+
+/// Contact ODE of two spheres along the normal: m* δ'' = −(Fn(δ) + γn(δ) δ'),
+/// Fn = 4/3 E* √R* δ^{3/2}, γn = −2√(5/6) β √(Sn m*), Sn = 2E*√(R*δ).
+/// Integrated with classical RK4 at a step far finer than the solver's. Returns
+/// (restitution, peak overlap m, contact duration s).
+fn rk4_impact(e_star: f64, r_eff: f64, m_eff: f64, restitution: f64, v0: f64) -> (f64, f64, f64) {
+    let ln_e = restitution.ln();
+    let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt();
+    let acc = |d: f64, v: f64| -> f64 {
+        if d <= 0.0 {
+            return 0.0;
+        }
+        let sn = 2.0 * e_star * (r_eff * d).sqrt();
+        let fn_ = 4.0 / 3.0 * e_star * r_eff.sqrt() * d.powf(1.5);
+        let gamma = -2.0 * (5.0f64 / 6.0).sqrt() * beta * (sn * m_eff).sqrt();
+        -(fn_ + gamma * v) / m_eff
+    };
+    // Rough duration to size the step: 2.87 (m*²/(R* E*² v))^{1/5}.
+    let tc = 2.87 * (m_eff * m_eff / (r_eff * e_star * e_star * v0)).powf(0.2);
+    let h = tc / 200_000.0;
+    let (mut d, mut v, mut t, mut peak) = (0.0f64, v0, 0.0f64, 0.0f64);
+    loop {
+        let (k1d, k1v) = (v, acc(d, v));
+        let (k2d, k2v) = (v + 0.5 * h * k1v, acc(d + 0.5 * h * k1d, v + 0.5 * h * k1v));
+        let (k3d, k3v) = (v + 0.5 * h * k2v, acc(d + 0.5 * h * k2d, v + 0.5 * h * k2v));
+        let (k4d, k4v) = (v + h * k3v, acc(d + h * k3d, v + h * k3v));
+        let dn = d + h / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
+        let vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        t += h;
+        if dn <= 0.0 && t > 10.0 * h {
+            // Interpolate the exit time linearly within the last step.
+            t -= h * dn / (dn - d);
+            return (-vn / v0, peak, t);
+        }
+        d = dn;
+        v = vn;
+        peak = peak.max(d);
+    }
+}
+
+/// Hertz normal law with restitution damping: for head-on impacts of two grains at
+/// 0.01–1 m/s, the solver's restitution, peak overlap and contact duration match an
+/// RK4 integration of the contact ODE, and the restitution equals e = 0.8.
+#[test]
+fn head_on_impact_matches_rk4_and_restitution() {
+    let r: f64 = 0.01;
+    let m = Material::GRAIN.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let c = PairConstants::new(&Material::GRAIN, Partner::Body(Material::GRAIN), &PairProps::GRAIN_GRAIN);
+    for v0 in [0.01, 0.1, 0.3, 1.0] {
+        let (e_ref, peak_ref, tc_ref) = rk4_impact(c.e_star, 0.5 * r, 0.5 * m, 0.8, v0);
+        let mut s = bare_scenario();
+        s.time_step.dt_s = Some(tc_ref / 500.0);
+        s.time_step.max_speed_m_s = Some(v0);
+        let gap = 1e-4;
+        let mut a = grain(DVec3::new(-r - gap, 0.0, 0.0), r);
+        let mut b = grain(DVec3::new(r + gap, 0.0, 0.0), r);
+        a.vel.x = 0.5 * v0;
+        b.vel.x = -0.5 * v0;
+        let mut w = World::new(&s, &[a, b]).expect("valid scenario");
+        let (mut peak, mut touching_steps) = (0.0f64, 0u64);
+        let limit = ((4.0 * gap / v0 + 3.0 * tc_ref) / w.dt) as u64;
+        for _ in 0..limit {
+            w.step().expect("stable");
+            let overlap = 2.0 * r - (w.grains.pos[1] - w.grains.pos[0]).length();
+            if overlap > 0.0 {
+                touching_steps += 1;
+                peak = peak.max(overlap);
+            }
+        }
+        let e = (w.grains.vel[1].x - w.grains.vel[0].x) / v0;
+        let tc = touching_steps as f64 * w.dt;
+        println!("v0 = {v0} m/s: e = {e:.5} (RK4 {e_ref:.5}), peak = {peak:.4e} m (RK4 {peak_ref:.4e}), tc = {tc:.4e} s (RK4 {tc_ref:.4e})");
+        assert!((e - e_ref).abs() < 0.005, "v0 = {v0}: restitution {e} vs RK4 {e_ref}");
+        assert!((e_ref - 0.8).abs() < 0.002, "v0 = {v0}: RK4 restitution {e_ref} vs e = 0.8");
+        assert!((peak / peak_ref - 1.0).abs() < 0.01, "v0 = {v0}: peak overlap {peak} vs RK4 {peak_ref}");
+        assert!((tc / tc_ref - 1.0).abs() < 0.01, "v0 = {v0}: contact duration {tc} vs RK4 {tc_ref}");
+    }
+}
+
+/// Coulomb limit on an oblique wall impact. Sliding throughout (steep incidence):
+/// the tangential impulse is μ times the normal one, so vt' = vt − μ(1+e)vn and
+/// ω' = 5μ(1+e)vn / (2r). Sticking (shallow incidence): the tangential impulse stays
+/// below μ times the normal one. In both, angular momentum about the contact point
+/// is conserved (no rolling friction), to O(δ/r) since the contact point sits δ/2
+/// inside the floor.
+#[test]
+fn oblique_wall_impact_slides_and_sticks() {
+    let r: f64 = 0.01;
+    let mut s = bare_scenario();
+    s.groove.walls = true;
+    s.groove.length_x_m = 10.0;
+    s.groove.width_z_m = 10.0;
+    s.pairs.grain_wall.rolling_friction = 0.0;
+    let (mu, e) = (s.pairs.grain_wall.friction, s.pairs.grain_wall.restitution);
+    let vn = 0.1;
+    for (vt, sliding) in [(2.0, true), (0.01, false)] {
+        s.time_step.dt_s = Some(2e-6);
+        s.time_step.max_speed_m_s = Some(vt + vn);
+        let mut g = grain(DVec3::new(5.0, r + 1e-5, 5.0), r);
+        g.vel = DVec3::new(vt, -vn, 0.0);
+        let mut w = World::new(&s, &[g]).expect("valid");
+        let m = w.grains.mass(0);
+        let inertia = 0.4 * m * r * r;
+        // L about the contact point on the floor below the centre, z component.
+        let l_contact = |w: &World| inertia * w.grains.omega[0].z - m * r * w.grains.vel[0].x;
+        let l0 = l_contact(&w);
+        for _ in 0..3000 {
+            w.step().expect("stable");
+        }
+        let v = w.grains.vel[0];
+        let omega = w.grains.omega[0].z;
+        let l1 = l_contact(&w);
+        let e_meas = v.y / vn;
+        println!("vt = {vt}: v' = {v}, ω' = {omega}, e = {e_meas}, L_P {l0:.6e} → {l1:.6e}");
+        assert!(v.y > 0.0, "the grain must have left the floor: {v}");
+        assert!((l1 - l0).abs() < 1e-2 * l0.abs(), "angular momentum about the contact point: {l0} → {l1}");
+        let jn = m * (v.y + vn);
+        let jt = m * (vt - v.x);
+        if sliding {
+            let vt_ref = vt - mu * (1.0 + e_meas) * vn;
+            let w_ref = -5.0 * mu * (1.0 + e_meas) * vn / (2.0 * r);
+            assert!((v.x - vt_ref).abs() < 2e-3 * vt, "sliding: vt' = {} vs {vt_ref}", v.x);
+            assert!((omega / w_ref - 1.0).abs() < 0.01, "sliding: ω' = {omega} vs {w_ref}");
+            assert!((jt / jn - mu).abs() < 0.01 * mu, "sliding: impulse ratio {} vs μ = {mu}", jt / jn);
+        } else {
+            assert!(jt.abs() < 0.5 * mu * jn, "sticking: impulse ratio {} not well below μ = {mu}", jt / jn);
+        }
+        assert!((e_meas - e).abs() < 0.02, "normal restitution {e_meas} vs {e}");
+    }
+}
+
+/// Constant-torque rolling friction: a sphere rolling without slip on the floor
+/// under gravity g decelerates at a = (5/7) μr g and then stays at rest.
+#[test]
+fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
+    let r: f64 = 0.01;
+    let g = 9.81;
+    let mut s = bare_scenario();
+    s.groove.walls = true;
+    s.groove.length_x_m = 10.0;
+    s.groove.width_z_m = 10.0;
+    s.gravity_m_s2 = [0.0, -g, 0.0];
+    let mu_r = s.pairs.grain_wall.rolling_friction;
+    let v0 = 0.2;
+    let mut gr = grain(DVec3::new(1.0, r - 1.4e-5, 5.0), r);
+    gr.vel.x = v0;
+    gr.omega.z = -v0 / r;
+    s.time_step.max_speed_m_s = Some(v0);
+    let mut w = World::new(&s, &[gr]).expect("valid");
+    // Let the static overlap settle, then time the deceleration.
+    let a_ref = 5.0 / 7.0 * mu_r * g;
+    let settle = (0.01 / w.dt) as u64;
+    for _ in 0..settle {
+        w.step().expect("stable");
+    }
+    let (t0, v_a) = (w.time_s, w.grains.vel[0].x);
+    let span = (0.5 * v0 / a_ref / w.dt) as u64;
+    for _ in 0..span {
+        w.step().expect("stable");
+    }
+    let (t1, v_b) = (w.time_s, w.grains.vel[0].x);
+    let a = (v_a - v_b) / (t1 - t0);
+    println!("rolling deceleration {a:.5} m/s² vs (5/7) μr g = {a_ref:.5} m/s²");
+    assert!((a / a_ref - 1.0).abs() < 0.02, "deceleration {a} vs {a_ref}");
+    for _ in 0..(2.0 * v0 / a_ref / w.dt) as u64 {
+        w.step().expect("stable");
+    }
+    let v = w.grains.vel[0].length();
+    let omega = w.grains.omega[0].length();
+    assert!(v < 1e-4 && omega < 1e-2, "after stopping: |v| = {v} m/s, |ω| = {omega} rad/s");
+}
