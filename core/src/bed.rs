@@ -29,6 +29,8 @@ pub struct PreparedBed {
     pub grains: Vec<GrainRecord>,
     /// Simulated preparation time (s).
     pub prep_time_s: f64,
+    /// When the deposition under the stronger gravity ended (s).
+    pub deposit_time_s: f64,
     /// Mean grain speed at the end (m/s).
     pub mean_speed_m_s: f64,
     /// Whether the mean speed fell below `bed.rest_speed_m_s` before
@@ -52,12 +54,12 @@ pub fn initial_lattice(s: &Scenario) -> Vec<GrainRecord> {
     // Over-fill to 0.62 packing; the grains above the target depth are trimmed later.
     let volume = s.groove.length_x_m * s.groove.width_z_m * s.bed.depth_m;
     let n = (0.62 * volume / v_mean).round() as usize;
-    let spacing = 2.2 * r_max;
+    let spacing = 2.3 * r_max;
     let nx = ((s.groove.length_x_m - 2.0 * r_max) / spacing).floor().max(1.0) as usize;
     let nz = ((s.groove.width_z_m - 2.0 * r_max) / spacing).floor().max(1.0) as usize;
     let x0 = 0.5 * (s.groove.length_x_m - (nx - 1) as f64 * spacing);
     let z0 = 0.5 * (s.groove.width_z_m - (nz - 1) as f64 * spacing);
-    let jitter = 0.09 * r_max;
+    let jitter = 0.14 * r_max;
     let mut out = Vec::with_capacity(n);
     let mut layer = 0;
     while out.len() < n {
@@ -68,12 +70,14 @@ pub fn initial_lattice(s: &Scenario) -> Vec<GrainRecord> {
                 }
                 let r = r_mean * (1.0 + g.diameter_spread * (2.0 * uniform(&mut rng) - 1.0));
                 let j = DVec3::new(2.0 * uniform(&mut rng) - 1.0, 0.0, 2.0 * uniform(&mut rng) - 1.0) * jitter;
-                let pos = DVec3::new(
-                    x0 + ix as f64 * spacing,
-                    r_max * 1.05 + layer as f64 * spacing,
-                    z0 + iz as f64 * spacing,
-                ) + j;
-                out.push(GrainRecord { pos, radius: r, vel: DVec3::ZERO, omega: DVec3::ZERO });
+                // Odd layers sit over the holes of even ones; a random sideways
+                // velocity stops grains from stacking in columns.
+                let shift = if layer % 2 == 1 { 0.5 * spacing } else { 0.0 };
+                let x = (x0 + ix as f64 * spacing + shift).min(s.groove.length_x_m - r_max);
+                let z = (z0 + iz as f64 * spacing + shift).min(s.groove.width_z_m - r_max);
+                let pos = DVec3::new(x, r_max * 1.05 + layer as f64 * spacing, z) + j;
+                let vel = DVec3::new(2.0 * uniform(&mut rng) - 1.0, 0.0, 2.0 * uniform(&mut rng) - 1.0) * 0.05;
+                out.push(GrainRecord { pos, radius: r, vel, omega: DVec3::ZERO });
             }
         }
         layer += 1;
@@ -115,13 +119,19 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     w.gravity = down * g_prep;
     w.damping_per_s = b.prep_damping_per_s;
     w.set_grain_friction(b.prep_friction);
+    // At least `deposit_time_s`, then until the packed bed is nearly still (mean
+    // speed below 10 × the rest threshold), at most four times as long.
     let deposit_steps = (b.deposit_time_s / dt).ceil() as u64;
-    for k in 0..deposit_steps {
+    for k in 0..4 * deposit_steps {
         w.step()?;
         if k % report == 0 {
             progress(w.time_s);
+            if k >= deposit_steps && w.grains.mean_speed() < 10.0 * b.rest_speed_m_s {
+                break;
+            }
         }
     }
+    let deposited_at = w.time_s;
     w.restore_constants();
 
     // Trim to the target depth (with the optional roughness) while the bed is packed.
@@ -170,6 +180,7 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     w.damping_per_s = 0.0;
     Ok(PreparedBed {
         mean_speed_m_s: w.grains.mean_speed(),
+        deposit_time_s: deposited_at,
         prep_time_s: w.time_s,
         grains: w.grains.records(),
         settled,
@@ -182,7 +193,8 @@ pub fn surface_height(grains: &[GrainRecord]) -> f64 {
 }
 
 /// Packing fraction inside the box [lo, hi]: grain volume whose centres lie inside,
-/// divided by the box volume. Keep the box a few diameters from walls and surface.
+/// divided by the box volume. For the bulk packing of a bed, take the box from the
+/// floor to the surface and a few diameters in from the side walls.
 pub fn packing_fraction(grains: &[GrainRecord], lo: DVec3, hi: DVec3) -> f64 {
     let vol: f64 = grains
         .iter()

@@ -67,7 +67,7 @@ pub struct TimeStepParams {
     /// (default: `10`).
     pub min_steps_per_contact: f64,
     /// A run stops as unstable when an overlap exceeds this fraction of the smaller
-    /// radius (default: `0.05`).
+    /// radius (default: `0.1`).
     pub max_overlap_ratio: f64,
 }
 
@@ -103,7 +103,7 @@ pub struct BedParams {
     /// A bed CSV (`x,y,z,radius[,vx,vy,vz,wx,wy,wz]`, SI) to load instead of
     /// preparing one (default: absent).
     pub file: Option<String>,
-    /// Bed depth (m) (default: `0.3`).
+    /// Bed depth (m) (default: `1.0`).
     pub depth_m: f64,
     /// Seed of the deposition (default: `1`).
     pub seed: u64,
@@ -117,7 +117,7 @@ pub struct BedParams {
     /// Artificial viscous damping during deposition and ramp (1/s) (default: `4`).
     pub prep_damping_per_s: f64,
     /// Grain–grain friction during deposition only; lower values pack denser
-    /// (default: `0.3`).
+    /// (default: `1.0`).
     pub prep_friction: f64,
     /// Preparation ends when the mean grain speed is below this (m/s) (default: `1e-4`).
     pub rest_speed_m_s: f64,
@@ -162,7 +162,7 @@ pub struct DetectorParams {
     pub velocity_m_s: [f64; 3],
     /// Gap between each sphere and the top grain at the start (m) (default: `0.005`).
     pub start_gap_m: f64,
-    /// Distance of the detector centres from the rear wall x = 0 (m) (default: `0.3`).
+    /// Distance of the detector centres from the rear wall x = 0 (m) (default: `1.0`).
     pub start_from_rear_wall_m: f64,
     /// Constant control force on each detector, world frame (N) (default: `[0, 0, 0]`).
     pub control_force_n: [f64; 3],
@@ -176,7 +176,7 @@ pub struct TetherParams {
     pub enabled: bool,
     /// Number of rods (default: `10`; allowed 1–200).
     pub segments: usize,
-    /// Total length (m) (default: `0.5`).
+    /// Total length (m) (default: `1.0`).
     pub length_m: f64,
     /// Rod diameter (m) (default: `0.004`, assumed).
     pub diameter_m: f64,
@@ -194,7 +194,7 @@ impl Default for TimeStepParams {
             rayleigh_fraction: 0.2,
             max_speed_m_s: None,
             min_steps_per_contact: 10.0,
-            max_overlap_ratio: 0.05,
+            max_overlap_ratio: 0.1,
         }
     }
 }
@@ -229,7 +229,7 @@ impl Default for BedParams {
             deposit_time_s: 1.5,
             ramp_time_s: 1.5,
             prep_damping_per_s: 4.0,
-            prep_friction: 0.3,
+            prep_friction: 1.0,
             rest_speed_m_s: 1e-4,
             max_settle_time_s: 20.0,
             roughness_m: 0.0,

@@ -54,14 +54,15 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
     write_bed(&a.out, &bed.grains).map_err(|e| e.to_string())?;
     let d = 2.0 * s.grains.diameter_m;
     let top = surface_height(&bed.grains);
-    let phi = packing_fraction(&bed.grains, DVec3::new(d, d, d), DVec3::new(a.side - d, top - d, a.side - d));
+    let phi = packing_fraction(&bed.grains, DVec3::new(d, 0.0, d), DVec3::new(a.side - d, top, a.side - d));
     println!(
-        "{}: {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated in {:.1} s",
+        "{}: {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated (deposition {:.2} s) in {:.1} s",
         a.out.display(),
         bed.grains.len(),
         bed.mean_speed_m_s,
         if bed.settled { "" } else { " (NOT settled within bed.max_settle_time_s)" },
         bed.prep_time_s,
+        bed.deposit_time_s,
         started.elapsed().as_secs_f64()
     );
     Ok(())
