@@ -50,13 +50,18 @@ pub fn initial_lattice(s: &Scenario) -> Vec<GrainRecord> {
     let mut rng = Pcg64::seed_from_u64(s.bed.seed);
     let r_mean = 0.5 * g.diameter_m;
     let r_max = r_mean * (1.0 + g.diameter_spread);
-    let v_mean = 4.0 / 3.0 * core::f64::consts::PI * r_mean.powi(3) * (1.0 + g.diameter_spread.powi(2));
+    let v_mean =
+        4.0 / 3.0 * core::f64::consts::PI * r_mean.powi(3) * (1.0 + g.diameter_spread.powi(2));
     // Over-fill to 0.62 packing; the grains above the target depth are trimmed later.
     let volume = s.groove.length_x_m * s.groove.width_z_m * s.bed.depth_m;
     let n = (0.62 * volume / v_mean).round() as usize;
     let spacing = 2.3 * r_max;
-    let nx = ((s.groove.length_x_m - 2.0 * r_max) / spacing).floor().max(1.0) as usize;
-    let nz = ((s.groove.width_z_m - 2.0 * r_max) / spacing).floor().max(1.0) as usize;
+    let nx = ((s.groove.length_x_m - 2.0 * r_max) / spacing)
+        .floor()
+        .max(1.0) as usize;
+    let nz = ((s.groove.width_z_m - 2.0 * r_max) / spacing)
+        .floor()
+        .max(1.0) as usize;
     let x0 = 0.5 * (s.groove.length_x_m - (nx - 1) as f64 * spacing);
     let z0 = 0.5 * (s.groove.width_z_m - (nz - 1) as f64 * spacing);
     let jitter = 0.14 * r_max;
@@ -69,15 +74,30 @@ pub fn initial_lattice(s: &Scenario) -> Vec<GrainRecord> {
                     break;
                 }
                 let r = r_mean * (1.0 + g.diameter_spread * (2.0 * uniform(&mut rng) - 1.0));
-                let j = DVec3::new(2.0 * uniform(&mut rng) - 1.0, 0.0, 2.0 * uniform(&mut rng) - 1.0) * jitter;
+                let j = DVec3::new(
+                    2.0 * uniform(&mut rng) - 1.0,
+                    0.0,
+                    2.0 * uniform(&mut rng) - 1.0,
+                ) * jitter;
                 // Odd layers sit over the holes of even ones; a random sideways
                 // velocity stops grains from stacking in columns.
                 let shift = if layer % 2 == 1 { 0.5 * spacing } else { 0.0 };
-                let x = (x0 + ix as f64 * spacing + shift).min(s.groove.length_x_m - r_max);
-                let z = (z0 + iz as f64 * spacing + shift).min(s.groove.width_z_m - r_max);
-                let pos = DVec3::new(x, r_max * 1.05 + layer as f64 * spacing, z) + j;
-                let vel = DVec3::new(2.0 * uniform(&mut rng) - 1.0, 0.0, 2.0 * uniform(&mut rng) - 1.0) * 0.05;
-                out.push(GrainRecord { pos, radius: r, vel, omega: DVec3::ZERO });
+                let x = (x0 + ix as f64 * spacing + shift + j.x)
+                    .clamp(r_max, s.groove.length_x_m - r_max);
+                let z = (z0 + iz as f64 * spacing + shift + j.z)
+                    .clamp(r_max, s.groove.width_z_m - r_max);
+                let pos = DVec3::new(x, r_max * 1.05 + layer as f64 * spacing, z);
+                let vel = DVec3::new(
+                    2.0 * uniform(&mut rng) - 1.0,
+                    0.0,
+                    2.0 * uniform(&mut rng) - 1.0,
+                ) * 0.05;
+                out.push(GrainRecord {
+                    pos,
+                    radius: r,
+                    vel,
+                    omega: DVec3::ZERO,
+                });
             }
         }
         layer += 1;
@@ -94,7 +114,11 @@ fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
     p.groove.walls = true;
     let b = &s.bed;
     let fall = (2.0 * b.prep_gravity_m_s2 * fill_height).sqrt();
-    let terminal = if b.prep_damping_per_s > 0.0 { b.prep_gravity_m_s2 / b.prep_damping_per_s } else { f64::INFINITY };
+    let terminal = if b.prep_damping_per_s > 0.0 {
+        b.prep_gravity_m_s2 / b.prep_damping_per_s
+    } else {
+        f64::INFINITY
+    };
     p.time_step.max_speed_m_s = Some(fall.min(terminal).max(0.05));
     p
 }
@@ -109,7 +133,11 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     let mut w = World::new(&ps, &lattice)?;
     let b = &s.bed;
     let target = s.gravity();
-    let down = if target.length() > 0.0 { target.normalize() } else { -DVec3::Y };
+    let down = if target.length() > 0.0 {
+        target.normalize()
+    } else {
+        -DVec3::Y
+    };
     let g_prep = b.prep_gravity_m_s2;
     let g_end = target.length();
     let dt = w.dt;
@@ -153,7 +181,11 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     let ramp_steps = (b.ramp_time_s / dt).ceil() as u64;
     for k in 0..ramp_steps {
         let f = (k + 1) as f64 / ramp_steps as f64;
-        let g = if g_end > 0.0 { g_prep * libm::pow(g_end / g_prep, f) } else { g_prep * (1.0 - f) };
+        let g = if g_end > 0.0 {
+            g_prep * libm::pow(g_end / g_prep, f)
+        } else {
+            g_prep * (1.0 - f)
+        };
         w.gravity = down * g;
         w.step()?;
         if k % report == 0 {
@@ -189,7 +221,10 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
 
 /// Height of the bed surface (m): the highest grain top.
 pub fn surface_height(grains: &[GrainRecord]) -> f64 {
-    grains.iter().map(|g| g.pos.y + g.radius).fold(0.0, f64::max)
+    grains
+        .iter()
+        .map(|g| g.pos.y + g.radius)
+        .fold(0.0, f64::max)
 }
 
 /// Packing fraction inside the box [lo, hi]: grain volume whose centres lie inside,

@@ -2,7 +2,7 @@
 //! pair's history walked in list order.
 
 use crate::grains::Grains;
-use crate::hertz_mindlin::{contact_force, hertz_energy};
+use crate::hertz_mindlin::{contact_force, hertz_energy, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
 use glam::DVec3;
@@ -45,7 +45,13 @@ pub fn grain_grain_contacts(
     let n = g.len();
     let mu_r = c.rolling_friction;
     // Slices of one length n let the compiler share the bounds checks.
-    let (pos, radius, vel, omega, inv_mass) = (&g.pos[..n], &g.radius[..n], &g.vel[..n], &g.omega[..n], &g.inv_mass[..n]);
+    let (pos, radius, vel, omega, inv_mass) = (
+        &g.pos[..n],
+        &g.radius[..n],
+        &g.vel[..n],
+        &g.omega[..n],
+        &g.inv_mass[..n],
+    );
     let (force, torque, roll) = (&mut g.force[..n], &mut g.torque[..n], &mut g.roll[..n]);
     let start = &list.start[..n + 1];
     let partner = &list.partner[..];
@@ -82,7 +88,14 @@ pub fn grain_grain_contacts(
             let inv = 1.0 / (rsum * msum);
             let r_eff = ri * rj * msum * inv;
             let m_eff = rsum * inv;
-            let f = contact_force(c, overlap, nrm, r_eff, m_eff, v_rel, xi, dt);
+            let k = Contact {
+                overlap,
+                normal: nrm,
+                r_eff,
+                m_eff,
+                v_rel,
+            };
+            let f = contact_force(c, &k, xi, dt);
             let arm = nrm.cross(f.tangential);
             fi += f.force;
             ti -= ci * arm;

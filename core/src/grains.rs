@@ -61,7 +61,8 @@ impl Grains {
         self.roll.push(0.0);
         self.radius.push(r.radius);
         self.inv_mass.push(1.0 / mass);
-        self.inv_inertia.push(1.0 / (0.4 * mass * r.radius * r.radius));
+        self.inv_inertia
+            .push(1.0 / (0.4 * mass * r.radius * r.radius));
     }
 
     /// Number of grains.

@@ -21,24 +21,35 @@ pub struct ContactForce {
     pub normal_elastic: f64,
 }
 
-/// Evaluates Hertz–Mindlin for a contact with overlap `overlap` (m, > 0), unit normal
-/// `n` pointing from j to i, effective radius `r_eff` (m) and mass `m_eff` (kg),
-/// contact-point velocity of i relative to j `v_rel` (m/s), over a step `dt` (s).
+/// The geometry and kinematics of one contact between bodies i and j.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Normal overlap δn (m, > 0).
+    pub overlap: f64,
+    /// Unit normal from j to i.
+    pub normal: DVec3,
+    /// Effective radius R* (m).
+    pub r_eff: f64,
+    /// Effective mass m* (kg).
+    pub m_eff: f64,
+    /// Velocity of i's contact point relative to j's (m/s).
+    pub v_rel: DVec3,
+}
+
+/// Evaluates Hertz–Mindlin for contact `k` over a step `dt` (s).
 ///
 /// `xi` is the tangential displacement (m) of the pair: it is rotated into the current
 /// tangent plane keeping its length, incremented by vt·dt, and rescaled to the Coulomb
 /// limit when the contact slides.
 #[inline(always)]
-pub fn contact_force(
-    c: &PairConstants,
-    overlap: f64,
-    n: DVec3,
-    r_eff: f64,
-    m_eff: f64,
-    v_rel: DVec3,
-    xi: &mut DVec3,
-    dt: f64,
-) -> ContactForce {
+pub fn contact_force(c: &PairConstants, k: &Contact, xi: &mut DVec3, dt: f64) -> ContactForce {
+    let Contact {
+        overlap,
+        normal: n,
+        r_eff,
+        m_eff,
+        v_rel,
+    } = *k;
     // a = √(R* δn): Sn = 2E*a, St = 8G*a, Fn = 4/3 E* √R* δ^{3/2} = (2/3) Sn δ.
     let a = (r_eff * overlap).sqrt();
     let sn = 2.0 * c.e_star * a;
@@ -99,6 +110,16 @@ mod tests {
     use super::*;
     use crate::material::{Material, PairProps, Partner};
 
+    fn at_rest(overlap: f64, r_eff: f64) -> Contact {
+        Contact {
+            overlap,
+            normal: DVec3::Y,
+            r_eff,
+            m_eff: 0.01,
+            v_rel: DVec3::ZERO,
+        }
+    }
+
     fn grains() -> PairConstants {
         PairConstants::new(
             &Material::GRAIN,
@@ -113,9 +134,13 @@ mod tests {
         let c = grains();
         let mut xi = DVec3::ZERO;
         let (d, r) = (1e-4, 0.005);
-        let f = contact_force(&c, d, DVec3::Y, r, 0.01, DVec3::ZERO, &mut xi, 1e-4);
+        let f = contact_force(&c, &at_rest(d, r), &mut xi, 1e-4);
         let expect = 4.0 / 3.0 * c.e_star * r.sqrt() * d.powf(1.5);
-        assert!((f.force.y - expect).abs() < 1e-12 * expect, "Fn = {}", f.force.y);
+        assert!(
+            (f.force.y - expect).abs() < 1e-12 * expect,
+            "Fn = {}",
+            f.force.y
+        );
         assert_eq!(f.force.x, 0.0);
     }
 
@@ -125,9 +150,13 @@ mod tests {
         let c = grains();
         let (d, r, dt) = (1e-4, 0.005, 1e-6);
         let mut xi = DVec3::new(1e-7, 0.0, 0.0);
-        let f = contact_force(&c, d, DVec3::Y, r, 0.01, DVec3::ZERO, &mut xi, dt);
+        let f = contact_force(&c, &at_rest(d, r), &mut xi, dt);
         let expect = -8.0 * c.g_star * (r * d).sqrt() * 1e-7;
-        assert!((f.tangential.x - expect).abs() < 1e-12 * expect.abs(), "Ft = {}", f.tangential.x);
+        assert!(
+            (f.tangential.x - expect).abs() < 1e-12 * expect.abs(),
+            "Ft = {}",
+            f.tangential.x
+        );
     }
 
     /// Coulomb: a large tangential displacement is capped at μs |Fn| and ξ rescaled.
@@ -136,11 +165,15 @@ mod tests {
         let c = grains();
         let (d, r) = (1e-4, 0.005);
         let mut xi = DVec3::new(0.0, 0.0, 1e-2);
-        let f = contact_force(&c, d, DVec3::Y, r, 0.01, DVec3::ZERO, &mut xi, 1e-4);
+        let f = contact_force(&c, &at_rest(d, r), &mut xi, 1e-4);
         let limit = 1.5 * f.normal_elastic;
         assert!((f.tangential.length() - limit).abs() < 1e-12 * limit);
         let st = 8.0 * c.g_star * (r * d).sqrt();
-        assert!((xi.length() * st - limit).abs() < 1e-9 * limit, "|ξ| = {}", xi.length());
+        assert!(
+            (xi.length() * st - limit).abs() < 1e-9 * limit,
+            "|ξ| = {}",
+            xi.length()
+        );
     }
 
     /// The history is rotated into the new tangent plane with its length kept.
@@ -149,7 +182,7 @@ mod tests {
         let c = grains();
         let mut xi = DVec3::new(1e-7, 1e-7, 0.0);
         let len = xi.length();
-        contact_force(&c, 1e-4, DVec3::Y, 0.005, 0.01, DVec3::ZERO, &mut xi, 1e-4);
+        contact_force(&c, &at_rest(1e-4, 0.005), &mut xi, 1e-4);
         assert!(xi.y.abs() < 1e-20, "ξ·n = {}", xi.y);
         assert!((xi.length() - len).abs() < 1e-15, "|ξ| = {}", xi.length());
     }

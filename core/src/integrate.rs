@@ -14,7 +14,12 @@ use glam::DVec3;
 /// buffers for the next step. `damping_per_s` (1/s) is an artificial viscous damping
 /// used only in bed preparation (0 in runs), applied implicitly: v ← v / (1 + c Δt).
 /// Returns the first grain whose new state is not finite, if any.
-pub fn integrate_grains(g: &mut Grains, gravity: DVec3, damping_per_s: f64, dt: f64) -> Option<usize> {
+pub fn integrate_grains(
+    g: &mut Grains,
+    gravity: DVec3,
+    damping_per_s: f64,
+    dt: f64,
+) -> Option<usize> {
     let damp = 1.0 / (1.0 + damping_per_s * dt);
     let mut bad = None;
     for i in 0..g.len() {

@@ -31,15 +31,28 @@ pub enum BedFileError {
 /// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional.
 pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
     let p = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| BedFileError::Io { path: p.clone(), source: e })?;
-    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(file);
+    let file = std::fs::File::open(path).map_err(|e| BedFileError::Io {
+        path: p.clone(),
+        source: e,
+    })?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(file);
     let mut out = Vec::new();
     for (k, rec) in rdr.records().enumerate() {
         let line = k as u64 + 2;
-        let fmt = |message: String| BedFileError::Format { path: p.clone(), line, message };
+        let fmt = |message: String| BedFileError::Format {
+            path: p.clone(),
+            line,
+            message,
+        };
         let rec = rec.map_err(|e| fmt(e.to_string()))?;
         if rec.len() != 4 && rec.len() != 10 {
-            return Err(fmt(format!("expected 4 columns (x,y,z,radius) or 10 (with vx..wz), found {}", rec.len())));
+            return Err(fmt(format!(
+                "expected 4 columns (x,y,z,radius) or 10 (with vx..wz), found {}",
+                rec.len()
+            )));
         }
         let mut v = [0.0f64; 10];
         for (c, field) in rec.iter().enumerate() {
@@ -48,7 +61,12 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| fmt(format!("column {} is not a finite number: {field:?}", c + 1)))?;
+                .ok_or_else(|| {
+                    fmt(format!(
+                        "column {} is not a finite number: {field:?}",
+                        c + 1
+                    ))
+                })?;
         }
         if v[3] <= 0.0 {
             return Err(fmt(format!("radius must be > 0 m, found {}", v[3])));
@@ -61,7 +79,11 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
         });
     }
     if out.is_empty() {
-        return Err(BedFileError::Format { path: p, line: 1, message: "no grains".into() });
+        return Err(BedFileError::Format {
+            path: p,
+            line: 1,
+            message: "no grains".into(),
+        });
     }
     Ok(out)
 }
@@ -69,12 +91,20 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
 /// Writes a bed CSV with all ten columns.
 pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
     let p = path.display().to_string();
-    let io = |e: std::io::Error| BedFileError::Io { path: p.clone(), source: e };
+    let io = |e: std::io::Error| BedFileError::Io {
+        path: p.clone(),
+        source: e,
+    };
     let mut w = csv::Writer::from_path(path).map_err(|e| io(e.into()))?;
-    w.write_record(["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"]).map_err(|e| io(e.into()))?;
+    w.write_record(["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"])
+        .map_err(|e| io(e.into()))?;
     for g in grains {
-        let row = [g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y, g.omega.z];
-        w.write_record(row.iter().map(|x| format!("{x:e}"))).map_err(|e| io(e.into()))?;
+        let row = [
+            g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y,
+            g.omega.z,
+        ];
+        w.write_record(row.iter().map(|x| format!("{x:e}")))
+            .map_err(|e| io(e.into()))?;
     }
     w.flush().map_err(io)
 }

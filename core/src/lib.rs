@@ -2,9 +2,10 @@
 //! soil of an asteroid — DEM soil (Hertz–Mindlin with rolling friction), rigid
 //! detectors, a chain-rod tether, and the study's operating conditions and metrics.
 //!
-//! The solver is deterministic and single-threaded, has no clock, and uses only
-//! + − × ÷ and sqrt in its step (anything transcendental goes through `libm`), so
-//! native and wasm runs of one scenario are bit-identical.
+//! The solver is deterministic and single-threaded and has no clock. Its step uses
+//! only addition, subtraction, multiplication, division and square roots (anything
+//! transcendental goes through `libm`), so native and wasm runs of one scenario are
+//! bit-identical.
 
 pub mod bed;
 pub mod contacts;

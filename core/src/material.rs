@@ -173,7 +173,11 @@ mod tests {
         );
         let g = Material::GRAIN.shear_modulus();
         let expect = g / (2.0 * (2.0 - 0.3));
-        assert!((c.g_star - expect).abs() < 1e-9 * expect, "G* = {}", c.g_star);
+        assert!(
+            (c.g_star - expect).abs() < 1e-9 * expect,
+            "G* = {}",
+            c.g_star
+        );
         assert!((g - 1e7).abs() < 1e-6, "G = {g}");
     }
 
@@ -182,7 +186,11 @@ mod tests {
     fn wall_modulus_is_the_grains_own() {
         let c = PairConstants::new(&Material::GRAIN, Partner::Wall, &PairProps::GRAIN_DETECTOR);
         let expect = 2.6e7 / (2.0 * (1.0 - 0.09));
-        assert!((c.e_star - expect).abs() < 1e-6 * expect, "E* = {}", c.e_star);
+        assert!(
+            (c.e_star - expect).abs() < 1e-6 * expect,
+            "E* = {}",
+            c.e_star
+        );
     }
 
     /// Rayleigh step of the 20 mm grains is about 5.7e-4 s (MODEL.md).

@@ -101,8 +101,19 @@ impl CellGrid {
         if self.items.is_empty() {
             return;
         }
-        let ext = self.origin + DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.cell;
-        if hi.x < self.origin.x || hi.y < self.origin.y || hi.z < self.origin.z || lo.x > ext.x || lo.y > ext.y || lo.z > ext.z {
+        let ext = self.origin
+            + DVec3::new(
+                self.dims[0] as f64,
+                self.dims[1] as f64,
+                self.dims[2] as f64,
+            ) * self.cell;
+        if hi.x < self.origin.x
+            || hi.y < self.origin.y
+            || hi.z < self.origin.z
+            || lo.x > ext.x
+            || lo.y > ext.y
+            || lo.z > ext.z
+        {
             return;
         }
         let a = self.coords(lo);
@@ -200,7 +211,11 @@ impl NeighbourList {
         self.new_history.clear();
         // Rows of grains that were already listed keep their pairs' history (grains
         // are only ever appended between invalidations).
-        let old_rows = if self.valid { self.start.len().saturating_sub(1) } else { 0 };
+        let old_rows = if self.valid {
+            self.start.len().saturating_sub(1)
+        } else {
+            0
+        };
         for i in 0..n {
             self.new_start.push(self.new_partner.len() as u32);
             let p = pos[i];
@@ -234,8 +249,7 @@ impl NeighbourList {
                     self.new_history.push(h);
                 }
             } else {
-                self.new_history
-                    .resize(self.new_partner.len(), DVec3::ZERO);
+                self.new_history.resize(self.new_partner.len(), DVec3::ZERO);
             }
         }
         self.new_start.push(self.new_partner.len() as u32);
@@ -254,6 +268,31 @@ impl NeighbourList {
     }
 }
 
+impl NeighbourList {
+    /// Bytes held by the list, its scratch buffers and the grid.
+    pub fn memory_bytes(&self) -> usize {
+        let v3 = std::mem::size_of::<DVec3>();
+        (self.start.capacity()
+            + self.partner.capacity()
+            + self.new_start.capacity()
+            + self.new_partner.capacity())
+            * 4
+            + (self.history.capacity() + self.new_history.capacity() + self.ref_pos.capacity()) * v3
+            + self.grid.memory_bytes()
+    }
+}
+
+impl CellGrid {
+    /// Bytes held by the grid.
+    pub fn memory_bytes(&self) -> usize {
+        (self.cell_start.capacity()
+            + self.items.capacity()
+            + self.cell_of.capacity()
+            + self.next.capacity())
+            * 4
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -265,7 +304,9 @@ mod tests {
         let mut radius = Vec::new();
         let mut s = 12345u64;
         let mut rnd = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..500 {
@@ -284,22 +325,5 @@ mod tests {
             }
         }
         assert_eq!(found, list.pairs());
-    }
-}
-
-impl NeighbourList {
-    /// Bytes held by the list, its scratch buffers and the grid.
-    pub fn memory_bytes(&self) -> usize {
-        let v3 = std::mem::size_of::<DVec3>();
-        (self.start.capacity() + self.partner.capacity() + self.new_start.capacity() + self.new_partner.capacity()) * 4
-            + (self.history.capacity() + self.new_history.capacity() + self.ref_pos.capacity()) * v3
-            + self.grid.memory_bytes()
-    }
-}
-
-impl CellGrid {
-    /// Bytes held by the grid.
-    pub fn memory_bytes(&self) -> usize {
-        (self.cell_start.capacity() + self.items.capacity() + self.cell_of.capacity() + self.next.capacity()) * 4
     }
 }

@@ -366,7 +366,7 @@ impl Scenario {
     ///   0.25 m from the side walls and have 1.2 m of bed ahead of them;
     /// - bed depth 0.1 m instead of 0.3 m (two grain layers): the detectors and the
     ///   sagging tether only touch the top layer within 20 s;
-    /// - time step 0.3 of the Rayleigh step instead of 0.2 (still ≥ 10 steps per
+    /// - time step 0.25 of the Rayleigh step instead of 0.2 (still ≥ 10 steps per
     ///   binary contact at 0.3 m/s).
     ///
     /// The tether (4 mm) still meets grains much larger than itself, as in the full
@@ -390,7 +390,7 @@ impl Scenario {
             s.groove.length_x_m = 1.6;
             s.groove.width_z_m = 1.2;
             s.bed.depth_m = 0.1;
-            s.time_step.rayleigh_fraction = 0.3;
+            s.time_step.rayleigh_fraction = 0.25;
         }
         s
     }
@@ -421,42 +421,182 @@ impl Scenario {
         for (k, g) in self.gravity_m_s2.iter().enumerate() {
             v.finite_in(&format!("gravity_m_s2[{k}]"), *g, -100.0, 100.0);
         }
-        v.in_range("duration_s", self.duration_s, 0.0, false, 1e5, "> 0 and ≤ 1e5 s");
-        v.in_range("output_interval_s", self.output_interval_s, 0.0, false, 1e5, "> 0 s");
+        v.in_range(
+            "duration_s",
+            self.duration_s,
+            0.0,
+            false,
+            1e5,
+            "> 0 and ≤ 1e5 s",
+        );
+        v.in_range(
+            "output_interval_s",
+            self.output_interval_s,
+            0.0,
+            false,
+            1e5,
+            "> 0 s",
+        );
         let t = &self.time_step;
         if let Some(dt) = t.dt_s {
             v.in_range("time_step.dt_s", dt, 0.0, false, 1.0, "> 0 and ≤ 1 s");
         }
-        v.in_range("time_step.rayleigh_fraction", t.rayleigh_fraction, 0.01, true, 1.0, "0.01 to 1");
+        v.in_range(
+            "time_step.rayleigh_fraction",
+            t.rayleigh_fraction,
+            0.01,
+            true,
+            1.0,
+            "0.01 to 1",
+        );
         if let Some(s) = t.max_speed_m_s {
-            v.in_range("time_step.max_speed_m_s", s, 0.0, false, 1e3, "> 0 and ≤ 1000 m/s");
+            v.in_range(
+                "time_step.max_speed_m_s",
+                s,
+                0.0,
+                false,
+                1e3,
+                "> 0 and ≤ 1000 m/s",
+            );
         }
-        v.in_range("time_step.min_steps_per_contact", t.min_steps_per_contact, 1.0, true, 1e4, "1 to 1e4");
-        v.in_range("time_step.max_overlap_ratio", t.max_overlap_ratio, 0.0, false, 0.5, "> 0 and ≤ 0.5");
+        v.in_range(
+            "time_step.min_steps_per_contact",
+            t.min_steps_per_contact,
+            1.0,
+            true,
+            1e4,
+            "1 to 1e4",
+        );
+        v.in_range(
+            "time_step.max_overlap_ratio",
+            t.max_overlap_ratio,
+            0.0,
+            false,
+            0.5,
+            "> 0 and ≤ 0.5",
+        );
         let gr = &self.groove;
-        v.in_range("groove.length_x_m", gr.length_x_m, 0.0, false, 100.0, "> 0 and ≤ 100 m");
-        v.in_range("groove.width_z_m", gr.width_z_m, 0.0, false, 100.0, "> 0 and ≤ 100 m");
+        v.in_range(
+            "groove.length_x_m",
+            gr.length_x_m,
+            0.0,
+            false,
+            100.0,
+            "> 0 and ≤ 100 m",
+        );
+        v.in_range(
+            "groove.width_z_m",
+            gr.width_z_m,
+            0.0,
+            false,
+            100.0,
+            "> 0 and ≤ 100 m",
+        );
         let g = &self.grains;
-        v.in_range("grains.diameter_m", g.diameter_m, 0.0, false, 1.0, "> 0 and ≤ 1 m");
-        v.in_range("grains.diameter_spread", g.diameter_spread, 0.0, true, 0.5, "0 to 0.5");
+        v.in_range(
+            "grains.diameter_m",
+            g.diameter_m,
+            0.0,
+            false,
+            1.0,
+            "> 0 and ≤ 1 m",
+        );
+        v.in_range(
+            "grains.diameter_spread",
+            g.diameter_spread,
+            0.0,
+            true,
+            0.5,
+            "0 to 0.5",
+        );
         v.material("grains.material", &g.material);
         let b = &self.bed;
         if b.file.is_none() {
             let min_depth = g.diameter_m;
-            v.in_range("bed.depth_m", b.depth_m, min_depth, true, 10.0, &format!("{min_depth} m (one grain) to 10 m"));
+            v.in_range(
+                "bed.depth_m",
+                b.depth_m,
+                min_depth,
+                true,
+                10.0,
+                &format!("{min_depth} m (one grain) to 10 m"),
+            );
             let fits = gr.length_x_m.min(gr.width_z_m) >= 3.0 * g.diameter_m;
             if !fits {
-                v.fail("groove.length_x_m", gr.length_x_m.min(gr.width_z_m), &format!("at least 3 grain diameters ({} m) in X and Z", 3.0 * g.diameter_m));
+                v.fail(
+                    "groove.length_x_m",
+                    gr.length_x_m.min(gr.width_z_m),
+                    &format!(
+                        "at least 3 grain diameters ({} m) in X and Z",
+                        3.0 * g.diameter_m
+                    ),
+                );
             }
         }
-        v.in_range("bed.prep_gravity_m_s2", b.prep_gravity_m_s2, 0.0, false, 100.0, "> 0 and ≤ 100 m/s²");
-        v.in_range("bed.deposit_time_s", b.deposit_time_s, 0.0, false, 1e3, "> 0 and ≤ 1000 s");
-        v.in_range("bed.ramp_time_s", b.ramp_time_s, 0.0, true, 1e3, "0 to 1000 s");
-        v.in_range("bed.prep_damping_per_s", b.prep_damping_per_s, 0.0, true, 1e3, "0 to 1000 1/s");
-        v.in_range("bed.prep_friction", b.prep_friction, 0.0, true, 10.0, "0 to 10");
-        v.in_range("bed.rest_speed_m_s", b.rest_speed_m_s, 0.0, false, 1.0, "> 0 and ≤ 1 m/s");
-        v.in_range("bed.max_settle_time_s", b.max_settle_time_s, 0.0, true, 1e4, "0 to 1e4 s");
-        v.in_range("bed.roughness_m", b.roughness_m, 0.0, true, b.depth_m, "0 to bed.depth_m");
+        v.in_range(
+            "bed.prep_gravity_m_s2",
+            b.prep_gravity_m_s2,
+            0.0,
+            false,
+            100.0,
+            "> 0 and ≤ 100 m/s²",
+        );
+        v.in_range(
+            "bed.deposit_time_s",
+            b.deposit_time_s,
+            0.0,
+            false,
+            1e3,
+            "> 0 and ≤ 1000 s",
+        );
+        v.in_range(
+            "bed.ramp_time_s",
+            b.ramp_time_s,
+            0.0,
+            true,
+            1e3,
+            "0 to 1000 s",
+        );
+        v.in_range(
+            "bed.prep_damping_per_s",
+            b.prep_damping_per_s,
+            0.0,
+            true,
+            1e3,
+            "0 to 1000 1/s",
+        );
+        v.in_range(
+            "bed.prep_friction",
+            b.prep_friction,
+            0.0,
+            true,
+            10.0,
+            "0 to 10",
+        );
+        v.in_range(
+            "bed.rest_speed_m_s",
+            b.rest_speed_m_s,
+            0.0,
+            false,
+            1.0,
+            "> 0 and ≤ 1 m/s",
+        );
+        v.in_range(
+            "bed.max_settle_time_s",
+            b.max_settle_time_s,
+            0.0,
+            true,
+            1e4,
+            "0 to 1e4 s",
+        );
+        v.in_range(
+            "bed.roughness_m",
+            b.roughness_m,
+            0.0,
+            true,
+            b.depth_m,
+            "0 to bed.depth_m",
+        );
         let p = &self.pairs;
         for (name, pp) in [
             ("pairs.grain_grain", &p.grain_grain),
@@ -465,14 +605,49 @@ impl Scenario {
             ("pairs.grain_tether", &p.grain_tether),
             ("pairs.detector_detector", &p.detector_detector),
         ] {
-            v.in_range(&format!("{name}.restitution"), pp.restitution, 0.0, false, 1.0, "> 0 and ≤ 1");
-            v.in_range(&format!("{name}.friction"), pp.friction, 0.0, true, 10.0, "0 to 10");
-            v.in_range(&format!("{name}.rolling_friction"), pp.rolling_friction, 0.0, true, 10.0, "0 to 10");
+            v.in_range(
+                &format!("{name}.restitution"),
+                pp.restitution,
+                0.0,
+                false,
+                1.0,
+                "> 0 and ≤ 1",
+            );
+            v.in_range(
+                &format!("{name}.friction"),
+                pp.friction,
+                0.0,
+                true,
+                10.0,
+                "0 to 10",
+            );
+            v.in_range(
+                &format!("{name}.rolling_friction"),
+                pp.rolling_friction,
+                0.0,
+                true,
+                10.0,
+                "0 to 10",
+            );
         }
         let d = &self.detectors;
         if d.enabled {
-            v.in_range("detectors.radius_m", d.radius_m, 0.0, false, 10.0, "> 0 and ≤ 10 m");
-            v.in_range("detectors.mass_kg", d.mass_kg, 0.0, false, 1e6, "> 0 and ≤ 1e6 kg");
+            v.in_range(
+                "detectors.radius_m",
+                d.radius_m,
+                0.0,
+                false,
+                10.0,
+                "> 0 and ≤ 10 m",
+            );
+            v.in_range(
+                "detectors.mass_kg",
+                d.mass_kg,
+                0.0,
+                false,
+                1e6,
+                "> 0 and ≤ 1e6 kg",
+            );
             v.material("detectors.material", &d.material);
             v.inertia("detectors.inertia_kg_m2", &d.inertia_kg_m2);
             for (k, c) in d.velocity_m_s.iter().enumerate() {
@@ -481,23 +656,59 @@ impl Scenario {
             for (k, c) in d.control_force_n.iter().enumerate() {
                 v.finite_in(&format!("detectors.control_force_n[{k}]"), *c, -1e4, 1e4);
             }
-            v.in_range("detectors.start_gap_m", d.start_gap_m, 0.0, true, 10.0, "0 to 10 m");
-            v.in_range("detectors.start_from_rear_wall_m", d.start_from_rear_wall_m, d.radius_m, true, gr.length_x_m - d.radius_m, "detectors.radius_m to groove.length_x_m − detectors.radius_m");
+            v.in_range(
+                "detectors.start_gap_m",
+                d.start_gap_m,
+                0.0,
+                true,
+                10.0,
+                "0 to 10 m",
+            );
+            v.in_range(
+                "detectors.start_from_rear_wall_m",
+                d.start_from_rear_wall_m,
+                d.radius_m,
+                true,
+                gr.length_x_m - d.radius_m,
+                "detectors.radius_m to groove.length_x_m − detectors.radius_m",
+            );
             let span = self.detector_centre_distance() + 2.0 * d.radius_m;
             if self.groove.walls && span > gr.width_z_m {
-                v.fail("groove.width_z_m", gr.width_z_m, &format!("≥ {span} m: both detectors and the straight tether must fit"));
+                v.fail(
+                    "groove.width_z_m",
+                    gr.width_z_m,
+                    &format!("≥ {span} m: both detectors and the straight tether must fit"),
+                );
             }
         }
         let te = &self.tether;
         if te.enabled {
             if !d.enabled {
-                v.fail("tether.enabled", "true", "false when detectors.enabled = false");
+                v.fail(
+                    "tether.enabled",
+                    "true",
+                    "false when detectors.enabled = false",
+                );
             }
             if !(1..=200).contains(&te.segments) {
                 v.fail("tether.segments", te.segments, "1 to 200");
             }
-            v.in_range("tether.length_m", te.length_m, 0.0, false, 100.0, "> 0 and ≤ 100 m");
-            v.in_range("tether.diameter_m", te.diameter_m, 0.0, false, 0.1, "> 0 and ≤ 0.1 m");
+            v.in_range(
+                "tether.length_m",
+                te.length_m,
+                0.0,
+                false,
+                100.0,
+                "> 0 and ≤ 100 m",
+            );
+            v.in_range(
+                "tether.diameter_m",
+                te.diameter_m,
+                0.0,
+                false,
+                0.1,
+                "> 0 and ≤ 0.1 m",
+            );
             v.material("tether.material", &te.material);
             v.in_range("tether.damping_s", te.damping_s, 0.0, true, 1.0, "0 to 1 s");
         }
@@ -526,7 +737,15 @@ impl Validator {
         }
     }
 
-    fn in_range(&mut self, field: &str, x: f64, lo: f64, lo_inclusive: bool, hi: f64, allowed: &str) {
+    fn in_range(
+        &mut self,
+        field: &str,
+        x: f64,
+        lo: f64,
+        lo_inclusive: bool,
+        hi: f64,
+        allowed: &str,
+    ) {
         let ok = x.is_finite() && (if lo_inclusive { x >= lo } else { x > lo }) && x <= hi;
         if !ok {
             self.fail(field, x, allowed);
@@ -540,23 +759,51 @@ impl Validator {
     }
 
     fn material(&mut self, field: &str, m: &Material) {
-        self.in_range(&format!("{field}.density_kg_m3"), m.density_kg_m3, 0.0, false, 1e5, "> 0 and ≤ 1e5 kg/m³");
-        self.in_range(&format!("{field}.youngs_modulus_pa"), m.youngs_modulus_pa, 0.0, false, 1e13, "> 0 and ≤ 1e13 Pa");
-        self.in_range(&format!("{field}.poisson_ratio"), m.poisson_ratio, 0.0, true, 0.5, "0 to 0.5 (exclusive)");
+        self.in_range(
+            &format!("{field}.density_kg_m3"),
+            m.density_kg_m3,
+            0.0,
+            false,
+            1e5,
+            "> 0 and ≤ 1e5 kg/m³",
+        );
+        self.in_range(
+            &format!("{field}.youngs_modulus_pa"),
+            m.youngs_modulus_pa,
+            0.0,
+            false,
+            1e13,
+            "> 0 and ≤ 1e13 Pa",
+        );
+        self.in_range(
+            &format!("{field}.poisson_ratio"),
+            m.poisson_ratio,
+            0.0,
+            true,
+            0.5,
+            "0 to 0.5 (exclusive)",
+        );
         if m.poisson_ratio >= 0.5 {
-            self.fail(&format!("{field}.poisson_ratio"), m.poisson_ratio, "0 to 0.5 (exclusive)");
+            self.fail(
+                &format!("{field}.poisson_ratio"),
+                m.poisson_ratio,
+                "0 to 0.5 (exclusive)",
+            );
         }
     }
 
     fn inertia(&mut self, field: &str, i: &[[f64; 3]; 3]) {
         let m = glam::DMat3::from_cols_array_2d(i);
-        let sym = (0..3).all(|a| (0..3).all(|b| (i[a][b] - i[b][a]).abs() <= 1e-12 * (1.0 + i[a][b].abs())));
+        let sym = (0..3)
+            .all(|a| (0..3).all(|b| (i[a][b] - i[b][a]).abs() <= 1e-12 * (1.0 + i[a][b].abs())));
         // Positive definite (Sylvester) and the triangle inequality of principal moments.
         let d1 = i[0][0];
         let d2 = i[0][0] * i[1][1] - i[0][1] * i[1][0];
         let d3 = m.determinant();
         let finite = i.iter().flatten().all(|x| x.is_finite());
-        let tri = i[0][0] + i[1][1] >= i[2][2] && i[1][1] + i[2][2] >= i[0][0] && i[0][0] + i[2][2] >= i[1][1];
+        let tri = i[0][0] + i[1][1] >= i[2][2]
+            && i[1][1] + i[2][2] >= i[0][0]
+            && i[0][0] + i[2][2] >= i[1][1];
         if !(finite && sym && d1 > 0.0 && d2 > 0.0 && d3 > 0.0 && tri) {
             self.fail(field, format!("{i:?}"), "a symmetric positive-definite tensor whose diagonal obeys Ixx + Iyy ≥ Izz (and cyclic)");
         }

@@ -50,7 +50,10 @@ mod tests {
     fn constant_torque_slows_linearly() {
         let w = DVec3::new(0.0, 0.0, 10.0);
         let out = apply_to_sphere(w, w, 2.0, 0.5, 0.1);
-        assert!((out.z - (10.0 - 2.0 * 0.1 * 0.5)).abs() < 1e-12, "ω = {out}");
+        assert!(
+            (out.z - (10.0 - 2.0 * 0.1 * 0.5)).abs() < 1e-12,
+            "ω = {out}"
+        );
     }
 
     /// The cap stops the spin at zero instead of reversing it.

@@ -55,7 +55,9 @@ pub fn choose(
     }
     let mut shortest = f64::INFINITY;
     for p in pairs {
-        let tc = p.constants.hertz_contact_duration(p.r_eff, p.m_eff, max_speed);
+        let tc = p
+            .constants
+            .hertz_contact_duration(p.r_eff, p.m_eff, max_speed);
         shortest = shortest.min(tc);
         if tc < min_steps * dt {
             return Err(InvalidField {

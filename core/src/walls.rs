@@ -6,7 +6,7 @@
 
 use crate::contacts::ContactStats;
 use crate::grains::Grains;
-use crate::hertz_mindlin::contact_force;
+use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -32,11 +32,26 @@ impl Plane {
 /// floor, then x = 0, x = length_x, z = 0, z = width_z.
 pub fn groove_planes(length_x: f64, width_z: f64) -> Vec<Plane> {
     vec![
-        Plane { normal: DVec3::Y, offset: 0.0 },
-        Plane { normal: DVec3::X, offset: 0.0 },
-        Plane { normal: -DVec3::X, offset: -length_x },
-        Plane { normal: DVec3::Z, offset: 0.0 },
-        Plane { normal: -DVec3::Z, offset: -width_z },
+        Plane {
+            normal: DVec3::Y,
+            offset: 0.0,
+        },
+        Plane {
+            normal: DVec3::X,
+            offset: 0.0,
+        },
+        Plane {
+            normal: -DVec3::X,
+            offset: -length_x,
+        },
+        Plane {
+            normal: DVec3::Z,
+            offset: 0.0,
+        },
+        Plane {
+            normal: -DVec3::Z,
+            offset: -width_z,
+        },
     ]
 }
 
@@ -61,7 +76,12 @@ impl Walls {
     pub fn new(planes: Vec<Plane>, grains: usize) -> Self {
         assert!(planes.len() <= 8, "at most 8 walls");
         let history = vec![DVec3::ZERO; planes.len() * grains];
-        Walls { planes, history, live: vec![0; grains], candidates: (0..grains as u32).collect() }
+        Walls {
+            planes,
+            history,
+            live: vec![0; grains],
+            candidates: (0..grains as u32).collect(),
+        }
     }
 
     /// Resizes the history after grains were added or removed (history is dropped).
@@ -128,7 +148,14 @@ pub fn grain_wall_contacts(
             let n = plane.normal;
             let ci = r - 0.5 * overlap;
             let v_rel = g.vel[i] - ci * g.omega[i].cross(n);
-            let f = contact_force(c, overlap, n, r, 1.0 / g.inv_mass[i], v_rel, xi, dt);
+            let k = Contact {
+                overlap,
+                normal: n,
+                r_eff: r,
+                m_eff: 1.0 / g.inv_mass[i],
+                v_rel,
+            };
+            let f = contact_force(c, &k, xi, dt);
             g.force[i] += f.force;
             g.torque[i] += -ci * n.cross(f.tangential);
             g.roll[i] += c.rolling_friction * f.normal_elastic * ci;

@@ -143,7 +143,10 @@ impl World {
     fn choose_step(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
         let (r, m) = if g.is_empty() {
             let r = 0.5 * s.grains.diameter_m * (1.0 - s.grains.diameter_spread);
-            (r, s.grains.material.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * r * r * r)
+            (
+                r,
+                s.grains.material.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * r * r * r,
+            )
         } else {
             let i = (0..g.len())
                 .min_by(|&a, &b| g.radius[a].total_cmp(&g.radius[b]))
@@ -160,11 +163,19 @@ impl World {
             .time_step
             .max_speed_m_s
             .unwrap_or(grain_speed.max(det_speed).max(0.05));
-        let mut checks = vec![
-            PairCheck { name: "grain–grain", constants: c.grain_grain, r_eff: 0.5 * r, m_eff: 0.5 * m },
-        ];
+        let mut checks = vec![PairCheck {
+            name: "grain–grain",
+            constants: c.grain_grain,
+            r_eff: 0.5 * r,
+            m_eff: 0.5 * m,
+        }];
         if s.groove.walls {
-            checks.push(PairCheck { name: "grain–wall", constants: c.grain_wall, r_eff: r, m_eff: m });
+            checks.push(PairCheck {
+                name: "grain–wall",
+                constants: c.grain_wall,
+                r_eff: r,
+                m_eff: m,
+            });
         }
         time_step::choose(
             s.time_step.dt_s,
@@ -194,21 +205,42 @@ impl World {
     /// half the skin.
     fn update_neighbours(&mut self) {
         let r_max = self.grains.max_radius();
-        if self.neighbours.update(&self.grains.pos, &self.grains.radius, r_max) {
-            self.walls.update_candidates(&self.grains.pos, &self.grains.radius, self.neighbours.skin);
+        if self
+            .neighbours
+            .update(&self.grains.pos, &self.grains.radius, r_max)
+        {
+            self.walls.update_candidates(
+                &self.grains.pos,
+                &self.grains.radius,
+                self.neighbours.skin,
+            );
         }
     }
 
     /// Stage 2, contacts: grain–grain and grain–wall Hertz–Mindlin.
     fn grain_contacts(&mut self, stats: &mut ContactStats) {
         let dt = self.dt;
-        grain_grain_contacts(&mut self.grains, &mut self.neighbours, &self.constants.grain_grain, dt, stats);
-        grain_wall_contacts(&mut self.grains, &mut self.walls, &self.constants.grain_wall, dt, stats);
+        grain_grain_contacts(
+            &mut self.grains,
+            &mut self.neighbours,
+            &self.constants.grain_grain,
+            dt,
+            stats,
+        );
+        grain_wall_contacts(
+            &mut self.grains,
+            &mut self.walls,
+            &self.constants.grain_wall,
+            dt,
+            stats,
+        );
     }
 
     /// Stage 3, integrate: symplectic Euler kick and drift of the grains.
     fn integrate(&mut self) -> Result<(), StepError> {
-        if let Some(i) = integrate_grains(&mut self.grains, self.gravity, self.damping_per_s, self.dt) {
+        if let Some(i) =
+            integrate_grains(&mut self.grains, self.gravity, self.damping_per_s, self.dt)
+        {
             let p = self.grains.pos[i];
             return Err(StepError::NonFinite {
                 time_s: self.time_s + self.dt,
@@ -297,7 +329,11 @@ impl World {
         let v3 = std::mem::size_of::<DVec3>();
         let g = &self.grains;
         g.pos.capacity() * v3 * 5
-            + (g.roll.capacity() + g.radius.capacity() + g.inv_mass.capacity() + g.inv_inertia.capacity()) * 8
+            + (g.roll.capacity()
+                + g.radius.capacity()
+                + g.inv_mass.capacity()
+                + g.inv_inertia.capacity())
+                * 8
             + self.neighbours.memory_bytes()
             + self.walls.history.capacity() * v3
             + self.walls.live.capacity()

@@ -17,7 +17,12 @@ pub fn bare_scenario() -> Scenario {
 
 /// A grain at rest at `pos` with radius `r`.
 pub fn grain(pos: DVec3, r: f64) -> GrainRecord {
-    GrainRecord { pos, radius: r, vel: DVec3::ZERO, omega: DVec3::ZERO }
+    GrainRecord {
+        pos,
+        radius: r,
+        vel: DVec3::ZERO,
+        omega: DVec3::ZERO,
+    }
 }
 
 /// A small linear congruential generator: uniform numbers in [0, 1).
@@ -25,14 +30,17 @@ pub struct Lcg(pub u64);
 
 impl Lcg {
     /// Next number in [0, 1).
-    pub fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    pub fn uniform(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 
     /// Next number in [−1, 1).
     pub fn sym(&mut self) -> f64 {
-        2.0 * self.next() - 1.0
+        2.0 * self.uniform() - 1.0
     }
 }
 
@@ -43,10 +51,16 @@ pub fn lattice(n: usize, spacing: f64, r: f64, v: f64, w: f64, rng: &mut Lcg) ->
     for i in 0..n {
         for j in 0..n {
             for k in 0..n {
-                let pos = DVec3::new(i as f64, j as f64, k as f64) * spacing + DVec3::splat(spacing);
+                let pos =
+                    DVec3::new(i as f64, j as f64, k as f64) * spacing + DVec3::splat(spacing);
                 let vel = DVec3::new(rng.sym(), rng.sym(), rng.sym()) * v;
                 let omega = DVec3::new(rng.sym(), rng.sym(), rng.sym()) * w;
-                out.push(GrainRecord { pos, radius: r, vel, omega });
+                out.push(GrainRecord {
+                    pos,
+                    radius: r,
+                    vel,
+                    omega,
+                });
             }
         }
     }

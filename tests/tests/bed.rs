@@ -26,22 +26,39 @@ fn prepared_bed_packs_and_stays_at_rest() {
     let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
     let d = 2.0 * s.grains.diameter_m;
     let top = surface_height(&bed.grains);
-    let phi = packing_fraction(&bed.grains, DVec3::new(d, 0.0, d), DVec3::new(0.3 - d, top, 0.3 - d));
+    let phi = packing_fraction(
+        &bed.grains,
+        DVec3::new(d, 0.0, d),
+        DVec3::new(0.3 - d, top, 0.3 - d),
+    );
     println!(
         "{} grains, surface {top:.4} m, packing {phi:.4}, mean speed {:.3e} m/s after {:.2} s",
         bed.grains.len(),
         bed.mean_speed_m_s,
         bed.prep_time_s
     );
-    assert!(bed.settled, "bed did not settle: mean speed {}", bed.mean_speed_m_s);
+    assert!(
+        bed.settled,
+        "bed did not settle: mean speed {}",
+        bed.mean_speed_m_s
+    );
     assert!((0.55..=0.64).contains(&phi), "packing fraction {phi}");
-    assert!((top - 0.12).abs() < 0.01, "surface at {top} m for a 0.12 m bed");
+    assert!(
+        (top - 0.12).abs() < 0.01,
+        "surface at {top} m for a 0.12 m bed"
+    );
     let mut w = World::new(&s, &bed.grains).expect("valid");
     let start: Vec<DVec3> = w.grains.pos.clone();
     for _ in 0..(1.0 / w.dt).ceil() as u64 {
         w.step().expect("stable");
     }
-    let moves: Vec<f64> = w.grains.pos.iter().zip(&start).map(|(a, b)| (*a - *b).length()).collect();
+    let moves: Vec<f64> = w
+        .grains
+        .pos
+        .iter()
+        .zip(&start)
+        .map(|(a, b)| (*a - *b).length())
+        .collect();
     let moved = moves.iter().copied().fold(0.0, f64::max);
     let mean_move = moves.iter().sum::<f64>() / moves.len() as f64;
     let top1 = surface_height(&w.grains.records());
@@ -49,7 +66,10 @@ fn prepared_bed_packs_and_stays_at_rest() {
     println!("after 1 s at 0.01 m/s²: mean move {mean_move:.3e} m, largest {moved:.3e} m, surface {top1:.4} m, mean speed {speed:.3e} m/s");
     assert!(mean_move < 5e-5, "grains moved {mean_move} m on average");
     assert!(moved < 0.1 * s.grains.diameter_m, "a grain moved {moved} m");
-    assert!((top1 - top).abs() < 1e-3, "surface moved from {top} to {top1} m");
+    assert!(
+        (top1 - top).abs() < 1e-3,
+        "surface moved from {top} to {top1} m"
+    );
     assert!(speed < 1e-4, "mean speed {speed} m/s");
 }
 
@@ -78,23 +98,37 @@ fn poured_pile_angle_of_repose() {
     let target = 800;
     let per_batch = 5;
     let every = (0.02 / w.dt).round() as u64;
-    let near_axis = |p: &DVec3| (p.x - centre.x).powi(2) + (p.z - centre.z).powi(2) < (6.0 * r).powi(2);
+    let near_axis =
+        |p: &DVec3| (p.x - centre.x).powi(2) + (p.z - centre.z).powi(2) < (6.0 * r).powi(2);
     let mut polls = 0;
     while w.grains.len() < target && polls < 5000 {
         polls += 1;
         // Release just above the apex of the grains resting near the axis, once the
         // grains released before have fallen clear of the funnel.
         let g = &w.grains;
-        let apex = (0..g.len()).filter(|&i| g.vel[i].length() < 0.05 && near_axis(&g.pos[i])).map(|i| g.pos[i].y).fold(0.0, f64::max);
+        let apex = (0..g.len())
+            .filter(|&i| g.vel[i].length() < 0.05 && near_axis(&g.pos[i]))
+            .map(|i| g.pos[i].y)
+            .fold(0.0, f64::max);
         let y = apex + 2.5 * r;
-        let clear = g.pos.iter().filter(|p| near_axis(p)).all(|p| p.y < y - 2.2 * r);
+        let clear = g
+            .pos
+            .iter()
+            .filter(|p| near_axis(p))
+            .all(|p| p.y < y - 2.2 * r);
         if clear {
             let mut batch = Vec::new();
             for k in 0..per_batch {
-                let angle = 2.0 * std::f64::consts::PI * (k as f64 + 0.05 * rng.sym()) / per_batch as f64;
+                let angle =
+                    2.0 * std::f64::consts::PI * (k as f64 + 0.05 * rng.sym()) / per_batch as f64;
                 let rho = 2.2 * r + 0.05 * r * rng.sym();
                 let pos = centre + DVec3::new(rho * angle.cos(), y, rho * angle.sin());
-                batch.push(GrainRecord { pos, radius: r, vel: DVec3::new(0.0, -0.2, 0.0), omega: DVec3::ZERO });
+                batch.push(GrainRecord {
+                    pos,
+                    radius: r,
+                    vel: DVec3::new(0.0, -0.2, 0.0),
+                    omega: DVec3::ZERO,
+                });
             }
             w.add_grains(&batch);
         }
@@ -113,18 +147,33 @@ fn poured_pile_angle_of_repose() {
     let profile: Vec<(f64, f64)> = (0..25)
         .map(|b| {
             let (a0, a1) = (2.0 * r * b as f64, 2.0 * r * (b + 1) as f64);
-            let h = recs.iter().filter(|g| (a0..a1).contains(&rad(g.pos))).map(|g| g.pos.y + g.radius).fold(0.0, f64::max);
+            let h = recs
+                .iter()
+                .filter(|g| (a0..a1).contains(&rad(g.pos)))
+                .map(|g| g.pos.y + g.radius)
+                .fold(0.0, f64::max);
             (0.5 * (a0 + a1), h)
         })
         .collect();
     let h_max = profile.iter().map(|p| p.1).fold(0.0, f64::max);
-    let pts: Vec<(f64, f64)> = profile.iter().copied().filter(|p| p.1 > 0.2 * h_max && p.1 < 0.8 * h_max).collect();
+    let pts: Vec<(f64, f64)> = profile
+        .iter()
+        .copied()
+        .filter(|p| p.1 > 0.2 * h_max && p.1 < 0.8 * h_max)
+        .collect();
     assert!(pts.len() >= 3, "too few flank bins: {profile:?}");
     let r_edge = pts.last().map_or(0.0, |p| p.0);
     let n = pts.len() as f64;
-    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
-    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
     let angle = (-slope).atan().to_degrees();
-    println!("{} grains, pile radius {r_edge:.3} m, angle of repose {angle:.1}°", recs.len());
+    println!(
+        "{} grains, pile radius {r_edge:.3} m, angle of repose {angle:.1}°",
+        recs.len()
+    );
     assert!((20.0..=40.0).contains(&angle), "angle of repose {angle}°");
 }

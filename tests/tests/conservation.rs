@@ -9,7 +9,8 @@ use tetherdem_tests::{bare_scenario, lattice, Lcg};
 
 /// Kinetic plus elastic (grain–grain and grain–wall Hertz) energy (J).
 fn total_energy(w: &World) -> f64 {
-    let mut u = w.kinetic_energy() + grain_grain_energy(&w.grains, &w.neighbours, &w.constants.grain_grain);
+    let mut u =
+        w.kinetic_energy() + grain_grain_energy(&w.grains, &w.neighbours, &w.constants.grain_grain);
     for (i, p) in w.grains.pos.iter().enumerate() {
         for pl in &w.walls.planes {
             let d = w.grains.radius[i] - pl.distance(*p);
@@ -37,7 +38,10 @@ fn elastic_box(dt: f64) -> (f64, f64, usize) {
     // A ceiling keeps the box closed: a sixth plane at y = 0.2.
     let grains = lattice(6, 0.03, 0.01, 0.3, 0.0, &mut rng);
     let mut w = World::new(&s, &grains).expect("valid");
-    w.walls.planes.push(tetherdem::walls::Plane { normal: -DVec3::Y, offset: -0.2 });
+    w.walls.planes.push(tetherdem::walls::Plane {
+        normal: -DVec3::Y,
+        offset: -0.2,
+    });
     w.walls.reset_history(w.grains.len());
     let e0 = total_energy(&w);
     let mut worst = 0.0f64;
@@ -61,7 +65,11 @@ fn elastic_frictionless_box_conserves_energy() {
     println!("E0 = {e0:.4e} J; max relative energy error {err1:.3e} at dt = 4e-5 s ({c1} contact-steps), {err2:.3e} at 2e-5 s ({c2})");
     assert!(c1 > 1000, "the grains must collide: {c1} contact-steps");
     assert!(err1 < 1e-2, "energy error {err1} at dt = 4e-5 s");
-    assert!(err1 / err2 > 1.6, "error ratio {} for half the step (first order expects ≥ 2)", err1 / err2);
+    assert!(
+        err1 / err2 > 1.6,
+        "error ratio {} for half the step (first order expects ≥ 2)",
+        err1 / err2
+    );
 }
 
 /// Newton's third law with torque arms on the line of centres: frictional, damped
@@ -86,7 +94,10 @@ fn frictional_contacts_conserve_momentum() {
         (p, l)
     };
     let (p0, l0) = momenta(&w);
-    let (scale_p, scale_l) = (w.grains.len() as f64 * w.grains.mass(0) * 0.2, w.grains.len() as f64 * w.grains.mass(0) * 0.2 * 0.1);
+    let (scale_p, scale_l) = (
+        w.grains.len() as f64 * w.grains.mass(0) * 0.2,
+        w.grains.len() as f64 * w.grains.mass(0) * 0.2 * 0.1,
+    );
     let mut contacts = 0;
     for _ in 0..3000 {
         w.step().expect("stable");
@@ -94,7 +105,9 @@ fn frictional_contacts_conserve_momentum() {
     }
     let (p1, l1) = momenta(&w);
     let (dp, dl) = ((p1 - p0).length() / scale_p, (l1 - l0).length() / scale_l);
-    println!("relative drift: momentum {dp:.3e}, angular momentum {dl:.3e}, {contacts} contact-steps");
+    println!(
+        "relative drift: momentum {dp:.3e}, angular momentum {dl:.3e}, {contacts} contact-steps"
+    );
     assert!(contacts > 3000, "the grains must collide: {contacts}");
     assert!(dp < 1e-12, "linear momentum drift {dp}");
     assert!(dl < 1e-11, "angular momentum drift {dl}");

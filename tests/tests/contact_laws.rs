@@ -2,7 +2,7 @@
 //! of the contact ODE written here, Coulomb sliding on a wall against the impulse
 //! solution, constant-torque rolling friction against its analytic deceleration.
 
-use tetherdem::material::{Material, PairProps, PairConstants, Partner};
+use tetherdem::material::{Material, PairConstants, PairProps, Partner};
 use tetherdem::{DVec3, World};
 use tetherdem_tests::{bare_scenario, grain};
 
@@ -52,7 +52,11 @@ fn rk4_impact(e_star: f64, r_eff: f64, m_eff: f64, restitution: f64, v0: f64) ->
 fn head_on_impact_matches_rk4_and_restitution() {
     let r: f64 = 0.01;
     let m = Material::GRAIN.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-    let c = PairConstants::new(&Material::GRAIN, Partner::Body(Material::GRAIN), &PairProps::GRAIN_GRAIN);
+    let c = PairConstants::new(
+        &Material::GRAIN,
+        Partner::Body(Material::GRAIN),
+        &PairProps::GRAIN_GRAIN,
+    );
     for v0 in [0.01, 0.1, 0.3, 1.0] {
         let (e_ref, peak_ref, tc_ref) = rk4_impact(c.e_star, 0.5 * r, 0.5 * m, 0.8, v0);
         let mut s = bare_scenario();
@@ -77,10 +81,22 @@ fn head_on_impact_matches_rk4_and_restitution() {
         let e = (w.grains.vel[1].x - w.grains.vel[0].x) / v0;
         let tc = touching_steps as f64 * w.dt;
         println!("v0 = {v0} m/s: e = {e:.5} (RK4 {e_ref:.5}), peak = {peak:.4e} m (RK4 {peak_ref:.4e}), tc = {tc:.4e} s (RK4 {tc_ref:.4e})");
-        assert!((e - e_ref).abs() < 0.005, "v0 = {v0}: restitution {e} vs RK4 {e_ref}");
-        assert!((e_ref - 0.8).abs() < 0.002, "v0 = {v0}: RK4 restitution {e_ref} vs e = 0.8");
-        assert!((peak / peak_ref - 1.0).abs() < 0.01, "v0 = {v0}: peak overlap {peak} vs RK4 {peak_ref}");
-        assert!((tc / tc_ref - 1.0).abs() < 0.01, "v0 = {v0}: contact duration {tc} vs RK4 {tc_ref}");
+        assert!(
+            (e - e_ref).abs() < 0.005,
+            "v0 = {v0}: restitution {e} vs RK4 {e_ref}"
+        );
+        assert!(
+            (e_ref - 0.8).abs() < 0.002,
+            "v0 = {v0}: RK4 restitution {e_ref} vs e = 0.8"
+        );
+        assert!(
+            (peak / peak_ref - 1.0).abs() < 0.01,
+            "v0 = {v0}: peak overlap {peak} vs RK4 {peak_ref}"
+        );
+        assert!(
+            (tc / tc_ref - 1.0).abs() < 0.01,
+            "v0 = {v0}: contact duration {tc} vs RK4 {tc_ref}"
+        );
     }
 }
 
@@ -120,19 +136,40 @@ fn oblique_wall_impact_slides_and_sticks() {
         let e_meas = v.y / vn;
         println!("vt = {vt}: v' = {v}, ω' = {omega}, e = {e_meas}, L_P {l0:.6e} → {l1:.6e}");
         assert!(v.y > 0.0, "the grain must have left the floor: {v}");
-        assert!((l1 - l0).abs() < 1e-2 * l0.abs(), "angular momentum about the contact point: {l0} → {l1}");
+        assert!(
+            (l1 - l0).abs() < 1e-2 * l0.abs(),
+            "angular momentum about the contact point: {l0} → {l1}"
+        );
         let jn = m * (v.y + vn);
         let jt = m * (vt - v.x);
         if sliding {
             let vt_ref = vt - mu * (1.0 + e_meas) * vn;
             let w_ref = -5.0 * mu * (1.0 + e_meas) * vn / (2.0 * r);
-            assert!((v.x - vt_ref).abs() < 2e-3 * vt, "sliding: vt' = {} vs {vt_ref}", v.x);
-            assert!((omega / w_ref - 1.0).abs() < 0.01, "sliding: ω' = {omega} vs {w_ref}");
-            assert!((jt / jn - mu).abs() < 0.01 * mu, "sliding: impulse ratio {} vs μ = {mu}", jt / jn);
+            assert!(
+                (v.x - vt_ref).abs() < 2e-3 * vt,
+                "sliding: vt' = {} vs {vt_ref}",
+                v.x
+            );
+            assert!(
+                (omega / w_ref - 1.0).abs() < 0.01,
+                "sliding: ω' = {omega} vs {w_ref}"
+            );
+            assert!(
+                (jt / jn - mu).abs() < 0.01 * mu,
+                "sliding: impulse ratio {} vs μ = {mu}",
+                jt / jn
+            );
         } else {
-            assert!(jt.abs() < 0.5 * mu * jn, "sticking: impulse ratio {} not well below μ = {mu}", jt / jn);
+            assert!(
+                jt.abs() < 0.5 * mu * jn,
+                "sticking: impulse ratio {} not well below μ = {mu}",
+                jt / jn
+            );
         }
-        assert!((e_meas - e).abs() < 0.02, "normal restitution {e_meas} vs {e}");
+        assert!(
+            (e_meas - e).abs() < 0.02,
+            "normal restitution {e_meas} vs {e}"
+        );
     }
 }
 
@@ -168,11 +205,17 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
     let (t1, v_b) = (w.time_s, w.grains.vel[0].x);
     let a = (v_a - v_b) / (t1 - t0);
     println!("rolling deceleration {a:.5} m/s² vs (5/7) μr g = {a_ref:.5} m/s²");
-    assert!((a / a_ref - 1.0).abs() < 0.02, "deceleration {a} vs {a_ref}");
+    assert!(
+        (a / a_ref - 1.0).abs() < 0.02,
+        "deceleration {a} vs {a_ref}"
+    );
     for _ in 0..(2.0 * v0 / a_ref / w.dt) as u64 {
         w.step().expect("stable");
     }
     let v = w.grains.vel[0].length();
     let omega = w.grains.omega[0].length();
-    assert!(v < 1e-4 && omega < 1e-2, "after stopping: |v| = {v} m/s, |ω| = {omega} rad/s");
+    assert!(
+        v < 1e-4 && omega < 1e-2,
+        "after stopping: |v| = {v} m/s, |ω| = {omega} rad/s"
+    );
 }

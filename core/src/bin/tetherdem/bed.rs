@@ -54,7 +54,11 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
     write_bed(&a.out, &bed.grains).map_err(|e| e.to_string())?;
     let d = 2.0 * s.grains.diameter_m;
     let top = surface_height(&bed.grains);
-    let phi = packing_fraction(&bed.grains, DVec3::new(d, 0.0, d), DVec3::new(a.side - d, top, a.side - d));
+    let phi = packing_fraction(
+        &bed.grains,
+        DVec3::new(d, 0.0, d),
+        DVec3::new(a.side - d, top, a.side - d),
+    );
     println!(
         "{}: {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated (deposition {:.2} s) in {:.1} s",
         a.out.display(),

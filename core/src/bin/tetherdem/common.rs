@@ -2,7 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
-use tetherdem::Scenario;
+use tetherdem::{Scale, Scenario};
 
 /// A user-facing error: one readable message.
 pub type CliResult<T> = Result<T, String>;
@@ -13,7 +13,38 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
         None => Ok(Scenario::default()),
         Some(p) => {
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+            scenario_from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))
+        }
+    }
+}
+
+/// Parses a scenario: the optional top-level key `preset` ("reduced", the default,
+/// or "full") picks the base, and every key given replaces the preset's value.
+/// Unknown keys are errors.
+pub fn scenario_from_toml(text: &str) -> Result<Scenario, String> {
+    let mut user: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    let scale = match user.remove("preset") {
+        None => Scale::Reduced,
+        Some(toml::Value::String(s)) if s == "reduced" => Scale::Reduced,
+        Some(toml::Value::String(s)) if s == "full" => Scale::Full,
+        Some(v) => {
+            return Err(format!(
+                "invalid scenario: `preset` = {v}; allowed: \"reduced\" or \"full\""
+            ))
+        }
+    };
+    let mut base = toml::Table::try_from(Scenario::preset(scale)).map_err(|e| e.to_string())?;
+    merge(&mut base, user);
+    base.try_into().map_err(|e: toml::de::Error| e.to_string())
+}
+
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
         }
     }
 }
@@ -22,9 +53,11 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
 pub fn time_bar(total_s: f64, label: &str) -> ProgressBar {
     let pb = ProgressBar::new((total_s * 1000.0).ceil() as u64);
     pb.set_style(
-        ProgressStyle::with_template("{prefix:>14} [{bar:30}] {msg} elapsed {elapsed_precise} eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix:>14} [{bar:30}] {msg} elapsed {elapsed_precise} eta {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
     );
     pb.set_prefix(label.to_string());
     pb
@@ -38,7 +71,10 @@ pub fn set_time(pb: &ProgressBar, t_s: f64) {
 
 /// CPU time of this process (s).
 pub fn cpu_seconds() -> f64 {
-    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
     // SAFETY: clock_gettime writes into the timespec we own.
     unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9

@@ -1,10 +1,10 @@
 //! The `tetherdem` command line: run a scenario, prepare a bed, benchmark the DEM,
 //! and run the study's operating conditions.
 
+mod bed;
 mod bench;
 mod common;
 mod run;
-mod bed;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -55,7 +55,10 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     let grains = match &s.bed.file {
         Some(f) => read_bed(std::path::Path::new(f)).map_err(|e| e.to_string())?,
         None => {
-            let pb = time_bar(s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s, "bed");
+            let pb = time_bar(
+                s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s,
+                "bed",
+            );
             let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
             pb.finish_and_clear();
             b.grains
@@ -64,10 +67,15 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
     let ts_path = a.out.join("timeseries.csv");
-    let file = std::fs::File::create(&ts_path).map_err(|e| format!("{}: {e}", ts_path.display()))?;
+    let file =
+        std::fs::File::create(&ts_path).map_err(|e| format!("{}: {e}", ts_path.display()))?;
     let mut ts = std::io::BufWriter::new(file);
     let io = |e: std::io::Error| format!("{}: {e}", ts_path.display());
-    writeln!(ts, "t_s,kinetic_energy_j,contacts,mean_speed_m_s,max_overlap_ratio").map_err(io)?;
+    writeln!(
+        ts,
+        "t_s,kinetic_energy_j,contacts,mean_speed_m_s,max_overlap_ratio"
+    )
+    .map_err(io)?;
     let row = |w: &World, ts: &mut std::io::BufWriter<std::fs::File>| {
         writeln!(
             ts,

@@ -1,0 +1,30 @@
+//! Determinism: the same scenario run twice gives a bit-identical state.
+
+use tetherdem::bed::prepare_bed;
+use tetherdem::{Scale, Scenario, World};
+
+fn run_once() -> u64 {
+    let mut s = Scenario::preset(Scale::Full);
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    s.groove.length_x_m = 0.2;
+    s.groove.width_z_m = 0.2;
+    s.bed.depth_m = 0.06;
+    s.bed.deposit_time_s = 0.3;
+    s.bed.ramp_time_s = 0.2;
+    s.bed.max_settle_time_s = 0.5;
+    let bed = prepare_bed(&s, &mut |_| {}).expect("bed");
+    let mut w = World::new(&s, &bed.grains).expect("valid");
+    for _ in 0..500 {
+        w.step().expect("stable");
+    }
+    w.state_hash()
+}
+
+/// The same scenario, bed preparation included, twice: identical state hashes.
+#[test]
+fn same_scenario_gives_identical_state_hash() {
+    let (a, b) = (run_once(), run_once());
+    println!("state hashes {a:#018x} {b:#018x}");
+    assert_eq!(a, b, "hashes differ: {a:#018x} vs {b:#018x}");
+}
