@@ -9,6 +9,8 @@
 
 pub mod bed;
 pub mod contacts;
+pub mod detector_contacts;
+pub mod dual_quat;
 pub mod grains;
 pub mod hash;
 pub mod hertz_mindlin;
@@ -16,9 +18,13 @@ pub mod integrate;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod io;
 pub mod material;
+pub mod metrics;
 pub mod neighbour_grid;
 pub mod params;
+pub mod rigid_body;
 pub mod rolling_friction;
+pub mod run;
+pub mod tether;
 pub mod time_step;
 pub mod walls;
 pub mod world;

@@ -387,9 +387,9 @@ impl Scenario {
         };
         if scale == Scale::Reduced {
             s.grains.diameter_m = 0.05;
-            s.groove.length_x_m = 1.6;
-            s.groove.width_z_m = 1.2;
-            s.bed.depth_m = 0.1;
+            s.groove.length_x_m = 1.4;
+            s.groove.width_z_m = 1.1;
+            s.bed.depth_m = 0.15;
             s.time_step.rayleigh_fraction = 0.25;
         }
         s

@@ -2,12 +2,17 @@
 //! the list of its stages.
 
 use crate::contacts::{grain_grain_contacts, ContactStats};
+use crate::detector_contacts::{
+    detector_detector_contact, detector_wall_contacts, grain_detector_contacts, DetectorHistory,
+};
 use crate::grains::{GrainRecord, Grains};
 use crate::hash::StateHasher;
 use crate::integrate::integrate_grains;
 use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario};
+use crate::rigid_body::RigidBody;
+use crate::tether::{Anchor, Tether};
 use crate::time_step::{self, PairCheck, StepChoice};
 use crate::walls::{grain_wall_contacts, groove_planes, Walls};
 use glam::DVec3;
@@ -61,15 +66,33 @@ pub struct Constants {
     pub grain_grain: PairConstants,
     /// Grain–wall.
     pub grain_wall: PairConstants,
+    /// Grain–detector (P–D).
+    pub grain_detector: PairConstants,
+    /// Grain–tether (P–T): the rod is the transition layer of infinite radius.
+    pub grain_tether: PairConstants,
+    /// Detector–wall (the wall carries the grains' modulus).
+    pub detector_wall: PairConstants,
+    /// Detector–detector.
+    pub detector_detector: PairConstants,
 }
 
 impl Constants {
     /// From the scenario's materials and pair table.
     pub fn new(s: &Scenario) -> Self {
         let gm = s.grains.material;
+        let dm = s.detectors.material;
+        let tm = s.tether.material;
         Constants {
             grain_grain: PairConstants::new(&gm, Partner::Body(gm), &s.pairs.grain_grain),
             grain_wall: PairConstants::new(&gm, Partner::Wall, &s.pairs.grain_wall),
+            grain_detector: PairConstants::new(&gm, Partner::Body(dm), &s.pairs.grain_detector),
+            grain_tether: PairConstants::new(&gm, Partner::Body(tm), &s.pairs.grain_tether),
+            detector_wall: PairConstants::new(&dm, Partner::Body(gm), &s.pairs.detector_detector),
+            detector_detector: PairConstants::new(
+                &dm,
+                Partner::Body(dm),
+                &s.pairs.detector_detector,
+            ),
         }
     }
 }
@@ -101,6 +124,14 @@ pub struct World {
     pub constants: Constants,
     /// Contact statistics of the last step.
     pub stats: ContactStats,
+    /// The detectors a and b (empty when disabled).
+    pub detectors: Vec<RigidBody>,
+    /// Their contact histories.
+    pub detector_history: Vec<DetectorHistory>,
+    /// History of the detector–detector contact (m).
+    pub detector_pair_xi: DVec3,
+    /// The tether, when present.
+    pub tether: Option<Tether>,
 }
 
 impl World {
@@ -122,6 +153,8 @@ impl World {
         } else {
             grains.min_radius()
         };
+        let (detectors, tether) =
+            Self::build_detectors(scenario, &grains, &constants, step_choice.dt);
         let mut w = World {
             scenario: scenario.clone(),
             time_s: 0.0,
@@ -135,13 +168,95 @@ impl World {
             neighbours: NeighbourList::new(0.2 * r_min),
             constants,
             stats: ContactStats::default(),
+            detector_history: vec![DetectorHistory::default(); detectors.len()],
+            detectors,
+            detector_pair_xi: DVec3::ZERO,
+            tether,
         };
         w.update_neighbours();
         Ok(w)
     }
 
-    fn choose_step(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
-        let (r, m) = if g.is_empty() {
+    /// Detectors just above the bed, `start_from_rear_wall_m` from x = 0, symmetric in
+    /// Z about the groove's centre line with the tether straight between them.
+    fn build_detectors(
+        s: &Scenario,
+        g: &Grains,
+        c: &Constants,
+        dt: f64,
+    ) -> (Vec<RigidBody>, Option<Tether>) {
+        let d = &s.detectors;
+        if !d.enabled {
+            return (Vec::new(), None);
+        }
+        let half = 0.5 * s.detector_centre_distance();
+        let zc = 0.5 * s.groove.width_z_m;
+        let v = DVec3::from_array(d.velocity_m_s);
+        let inertia = glam::DMat3::from_cols_array_2d(&d.inertia_kg_m2);
+        let x = d.start_from_rear_wall_m;
+        // The lowest centre height at which the sphere clears every grain below it,
+        // plus the gap.
+        let clear_height = |z: f64| {
+            (0..g.len())
+                .filter_map(|i| {
+                    let reach = d.radius_m + g.radius[i];
+                    let dh2 = (g.pos[i].x - x).powi(2) + (g.pos[i].z - z).powi(2);
+                    (dh2 < reach * reach).then(|| g.pos[i].y + (reach * reach - dh2).sqrt())
+                })
+                .fold(d.radius_m, f64::max)
+        };
+        let mut bodies: Vec<RigidBody> = [zc - half, zc + half]
+            .iter()
+            .map(|&z| {
+                RigidBody::new(
+                    d.mass_kg,
+                    inertia,
+                    d.radius_m,
+                    DVec3::new(x, clear_height(z) + d.start_gap_m, z),
+                    v,
+                )
+            })
+            .collect();
+        for b in &mut bodies {
+            b.control_force = DVec3::from_array(d.control_force_n);
+        }
+        let t = &s.tether;
+        let tether = t.enabled.then(|| {
+            let (pa, pb) = (
+                DVec3::new(0.0, 0.0, d.radius_m),
+                DVec3::new(0.0, 0.0, -d.radius_m),
+            );
+            let mut te = Tether::straight(
+                bodies[0].position() + pa,
+                bodies[1].position() + pb,
+                t.segments,
+                t.diameter_m,
+                t.material.youngs_modulus_pa,
+                t.material.density_kg_m3,
+                t.damping_s,
+                v,
+                [Anchor::Body(0, pa), Anchor::Body(1, pb)],
+            );
+            te.substeps = Self::tether_substeps(s, g, c, &te, dt);
+            te
+        });
+        (bodies, tether)
+    }
+
+    /// Substeps per world step so that a grain–rod contact at the largest speed spans
+    /// `min_steps_per_contact` substeps (the rod node's mass against the grain's).
+    fn tether_substeps(s: &Scenario, g: &Grains, c: &Constants, t: &Tether, dt: f64) -> usize {
+        let (r, m) = Self::smallest_grain(s, g);
+        let m_eff = 1.0 / (1.0 / m + 1.0 / t.rod_mass());
+        let tc = c
+            .grain_tether
+            .hertz_contact_duration(r, m_eff, Self::max_speed(s, g));
+        let h = tc / s.time_step.min_steps_per_contact;
+        ((dt / h).ceil() as usize).clamp(1, 1000)
+    }
+
+    fn smallest_grain(s: &Scenario, g: &Grains) -> (f64, f64) {
+        if g.is_empty() {
             let r = 0.5 * s.grains.diameter_m * (1.0 - s.grains.diameter_spread);
             (
                 r,
@@ -152,17 +267,25 @@ impl World {
                 .min_by(|&a, &b| g.radius[a].total_cmp(&g.radius[b]))
                 .unwrap_or(0);
             (g.radius[i], g.mass(i))
-        };
+        }
+    }
+
+    /// The largest impact speed the step must resolve (m/s).
+    fn max_speed(s: &Scenario, g: &Grains) -> f64 {
         let grain_speed = g.vel.iter().map(|v| v.length()).fold(0.0, f64::max);
         let det_speed = if s.detectors.enabled {
             DVec3::from_array(s.detectors.velocity_m_s).length()
         } else {
             0.0
         };
-        let speed = s
-            .time_step
+        s.time_step
             .max_speed_m_s
-            .unwrap_or(grain_speed.max(det_speed).max(0.05));
+            .unwrap_or(grain_speed.max(det_speed).max(0.05))
+    }
+
+    fn choose_step(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
+        let (r, m) = Self::smallest_grain(s, g);
+        let speed = Self::max_speed(s, g);
         let mut checks = vec![PairCheck {
             name: "grain–grain",
             constants: c.grain_grain,
@@ -193,8 +316,12 @@ impl World {
         let mut stats = ContactStats::default();
         self.update_neighbours();
         self.grain_contacts(&mut stats);
+        self.detector_contacts(&mut stats);
+        self.kick_detectors();
+        self.tether_stage(&mut stats);
         self.check_overlaps(&stats)?;
         self.integrate()?;
+        self.drift_detectors()?;
         self.stats = stats;
         self.steps += 1;
         self.time_s = self.steps as f64 * self.dt;
@@ -236,7 +363,94 @@ impl World {
         );
     }
 
-    /// Stage 3, integrate: symplectic Euler kick and drift of the grains.
+    /// Stage 3, detector contacts: grain–detector, detector–wall, detector–detector.
+    fn detector_contacts(&mut self, stats: &mut ContactStats) {
+        let dt = self.dt;
+        let slack = self.neighbours.skin;
+        for (d, h) in self
+            .detectors
+            .iter_mut()
+            .zip(self.detector_history.iter_mut())
+        {
+            grain_detector_contacts(
+                &mut self.grains,
+                &self.neighbours.grid,
+                slack,
+                d,
+                h,
+                &self.constants.grain_detector,
+                dt,
+                stats,
+            );
+            detector_wall_contacts(d, &self.walls.planes, h, &self.constants.detector_wall, dt);
+        }
+        if let [a, b] = &mut self.detectors[..] {
+            detector_detector_contact(
+                a,
+                b,
+                &mut self.detector_pair_xi,
+                &self.constants.detector_detector,
+                dt,
+            );
+        }
+    }
+
+    /// Stage 4, rigid bodies: the detectors' dual momentum from their dual force.
+    fn kick_detectors(&mut self) {
+        for d in &mut self.detectors {
+            d.kick(self.gravity, self.dt);
+        }
+    }
+
+    /// Stage 5, tether: implicit rods in substeps, grain–rod contacts, joint impulses.
+    fn tether_stage(&mut self, stats: &mut ContactStats) {
+        if let Some(t) = &mut self.tether {
+            let slack = self.neighbours.skin;
+            t.step(
+                self.dt,
+                self.gravity,
+                &mut self.grains,
+                &self.neighbours.grid,
+                slack,
+                &mut self.detectors,
+                &self.constants.grain_tether,
+                stats,
+            );
+        }
+    }
+
+    /// Stage 7, rigid bodies: the detectors' poses.
+    fn drift_detectors(&mut self) -> Result<(), StepError> {
+        for (k, d) in self.detectors.iter_mut().enumerate() {
+            d.drift(self.dt);
+            if !d.is_finite() {
+                let p = d.position();
+                return Err(StepError::NonFinite {
+                    time_s: self.time_s + self.dt,
+                    step: self.steps,
+                    what: format!("detector {}", if k == 0 { "a" } else { "b" }),
+                    x: p.x,
+                    y: p.y,
+                    z: p.z,
+                });
+            }
+        }
+        if let Some(t) = &self.tether {
+            if let Some(j) = t.pos.iter().position(|p| !p.is_finite()) {
+                return Err(StepError::NonFinite {
+                    time_s: self.time_s + self.dt,
+                    step: self.steps,
+                    what: format!("tether node {j}"),
+                    x: f64::NAN,
+                    y: f64::NAN,
+                    z: f64::NAN,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Stage 6, integrate: symplectic Euler kick and drift of the grains.
     fn integrate(&mut self) -> Result<(), StepError> {
         if let Some(i) =
             integrate_grains(&mut self.grains, self.gravity, self.damping_per_s, self.dt)
@@ -301,6 +515,12 @@ impl World {
     /// Kinetic energy of everything that moves (J).
     pub fn kinetic_energy(&self) -> f64 {
         self.grains.kinetic_energy()
+            + self
+                .detectors
+                .iter()
+                .map(|d| d.kinetic_energy())
+                .sum::<f64>()
+            + self.tether.as_ref().map_or(0.0, |t| t.kinetic_energy())
     }
 
     /// FNV-1a hash of the bit patterns of the full dynamic state.
@@ -318,6 +538,21 @@ impl World {
         }
         for x in &self.walls.history {
             h.vec(*x);
+        }
+        for d in &self.detectors {
+            h.vec(d.position());
+            h.vec(d.momentum);
+            h.vec(d.angular_momentum);
+            h.f64(d.pose.real.x);
+            h.f64(d.pose.real.y);
+            h.f64(d.pose.real.z);
+            h.f64(d.pose.real.w);
+        }
+        if let Some(t) = &self.tether {
+            for (p, v) in t.pos.iter().zip(&t.vel) {
+                h.vec(*p);
+                h.vec(*v);
+            }
         }
         h.finish()
     }

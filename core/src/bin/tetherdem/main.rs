@@ -4,7 +4,10 @@
 mod bed;
 mod bench;
 mod common;
+mod paper;
+mod plots;
 mod run;
+mod vtk;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -25,6 +28,8 @@ enum Command {
     Bed(bed::BedArgs),
     /// Step a bed in a box and print the throughput (particle steps per CPU second).
     Bench(bench::BenchArgs),
+    /// Run the study's operating conditions and write their comparison, tables and plots.
+    Paper(paper::PaperArgs),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +38,7 @@ fn main() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Bed(a) => bed::bed(a),
         Command::Bench(a) => bench::bench(a),
+        Command::Paper(a) => paper::paper(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

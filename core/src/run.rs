@@ -1,0 +1,145 @@
+//! One run of a scenario with detectors: steps the world and records a [`Sample`]
+//! every output interval (the rows of `oc{N}.csv`).
+
+use crate::grains::GrainRecord;
+use crate::params::{InvalidField, Scenario};
+use crate::world::{StepError, World};
+use glam::DVec3;
+
+/// The state of the detectors and the tether at one output time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time (s).
+    pub t_s: f64,
+    /// Centres of detectors a and b (m).
+    pub pos: [DVec3; 2],
+    /// Velocities of a and b (m/s).
+    pub vel: [DVec3; 2],
+    /// Attitudes of a and b as quaternions (w, x, y, z).
+    pub attitude: [[f64; 4]; 2],
+    /// Magnitude of the tether's connection force on a and b (N); 0 untethered.
+    pub force_n: [f64; 2],
+    /// Grain–rod contacts.
+    pub tether_contacts: usize,
+    /// Tether length along its nodes (m); 0 untethered.
+    pub tether_length_m: f64,
+    /// Kinetic energy of grains, detectors and tether (J).
+    pub kinetic_energy_j: f64,
+}
+
+/// Column names of [`Sample::csv_row`], with units.
+pub const CSV_HEADER: &str = "t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n,\
+a_vx_m_s,a_vy_m_s,a_vz_m_s,b_vx_m_s,b_vy_m_s,b_vz_m_s,\
+a_qw,a_qx,a_qy,a_qz,b_qw,b_qx,b_qy,b_qz,tether_contacts,tether_length_m,kinetic_energy_j";
+
+impl Sample {
+    /// The sample of world `w` now.
+    pub fn of(w: &World) -> Sample {
+        let mut s = Sample {
+            t_s: w.time_s,
+            pos: [DVec3::ZERO; 2],
+            vel: [DVec3::ZERO; 2],
+            attitude: [[1.0, 0.0, 0.0, 0.0]; 2],
+            force_n: [0.0; 2],
+            tether_contacts: 0,
+            tether_length_m: 0.0,
+            kinetic_energy_j: w.kinetic_energy(),
+        };
+        for (k, d) in w.detectors.iter().take(2).enumerate() {
+            s.pos[k] = d.position();
+            s.vel[k] = d.velocity();
+            let q = d.pose.real;
+            s.attitude[k] = [q.w, q.x, q.y, q.z];
+        }
+        if let Some(t) = &w.tether {
+            s.force_n = [
+                t.connection_force[0].length(),
+                t.connection_force[1].length(),
+            ];
+            s.tether_contacts = t.touching;
+            s.tether_length_m = t.length();
+        }
+        s
+    }
+
+    /// One CSV row in the order of [`CSV_HEADER`].
+    pub fn csv_row(&self) -> String {
+        let [a, b] = self.pos;
+        let [va, vb] = self.vel;
+        let [qa, qb] = self.attitude;
+        format!(
+            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{},{:.9},{:.6e}",
+            self.t_s, a.x, a.y, a.z, b.x, b.y, b.z, self.force_n[0], self.force_n[1],
+            va.x, va.y, va.z, vb.x, vb.y, vb.z,
+            qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3],
+            self.tether_contacts, self.tether_length_m, self.kinetic_energy_j
+        )
+    }
+}
+
+/// A scenario being run, with its recorded samples.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The world.
+    pub world: World,
+    /// One sample per output interval, the first at t = 0.
+    pub samples: Vec<Sample>,
+    /// Steps between samples.
+    pub every: u64,
+    /// Steps of the whole duration.
+    pub total_steps: u64,
+}
+
+impl Run {
+    /// Builds the world of `scenario` on the bed `grains`.
+    pub fn new(scenario: &Scenario, grains: &[GrainRecord]) -> Result<Run, InvalidField> {
+        let world = World::new(scenario, grains)?;
+        let every = ((scenario.output_interval_s / world.dt).round() as u64).max(1);
+        let total_steps = (scenario.duration_s / world.dt).round() as u64;
+        let samples = vec![Sample::of(&world)];
+        Ok(Run {
+            world,
+            samples,
+            every,
+            total_steps,
+        })
+    }
+
+    /// True once the scenario's duration is simulated.
+    pub fn finished(&self) -> bool {
+        self.world.steps >= self.total_steps
+    }
+
+    /// One step, recording a sample at each output interval. On error the samples
+    /// up to the last good output are kept.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        self.world.step()?;
+        if self.world.steps % self.every == 0 || self.world.steps == self.total_steps {
+            self.samples.push(Sample::of(&self.world));
+        }
+        Ok(())
+    }
+
+    /// Steps until the duration is simulated or `max_steps` steps were taken.
+    pub fn advance(&mut self, max_steps: u64) -> Result<(), StepError> {
+        for _ in 0..max_steps {
+            if self.finished() {
+                break;
+            }
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// The samples as CSV text with the header.
+    pub fn csv(&self) -> String {
+        let mut out = String::with_capacity(64 + self.samples.len() * 256);
+        out.push_str(CSV_HEADER);
+        out.push('\n');
+        for s in &self.samples {
+            out.push_str(&s.csv_row());
+            out.push('\n');
+        }
+        out
+    }
+}

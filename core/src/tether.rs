@@ -1,0 +1,468 @@
+//! The tether: a chain of straight rods joined by ball joints, attached by ball joints
+//! to points on the detectors, touching the soil as capsules.
+//!
+//! **Stiffness and the time step.** One rod has EA/L ≈ 5e7 N/m against node masses of
+//! a few grams, an explicit stability limit near 1e-5 s. The rods are therefore solved
+//! implicitly: each rod is a compliant length constraint (compliance L/(EA)) with the
+//! stiffness-proportional axial damping of MODEL.md, integrated by backward Euler.
+//! Linearised about the current geometry this gives, for the rod impulses P, the
+//! symmetric tridiagonal system (J M⁻¹ Jᵀ + γ′) P = −b − J v*, with
+//! γ′ = 1/(h (k h + c)) and b = k C / (k h + c), solved exactly (Thomas algorithm)
+//! every substep. It is unconditionally stable and gives the static stretch F L/(EA)
+//! exactly; a detector at an end enters with its generalised inverse mass
+//! 1/m + (r×n)·I⁻¹(r×n), so the coupling to the detectors is implicit too.
+//!
+//! **Substeps.** A grain meeting a node of a few grams makes a contact far shorter
+//! than grain–grain ones. The tether alone is therefore advanced in `substeps` steps
+//! per world step (sized so that a grain–tether contact at the largest speed spans
+//! the required number of substeps); grains and detectors move kinematically within
+//! the step and receive the time-averaged contact forces (an impulse / multiple
+//! time-step scheme), so the world keeps the grains' step.
+//!
+//! **Soil contact.** Each rod is a capsule of the tether's radius; where it meets a
+//! grain it acts as the transition layer (1/R = 0) of the Hertz–Mindlin law with the
+//! P–T pair properties, and the force splits between the rod's end nodes by where
+//! along the rod the contact lies. Tether–detector and tether–self contact are not
+//! modelled.
+
+use crate::contacts::ContactStats;
+use crate::grains::Grains;
+use crate::hertz_mindlin::{contact_force, Contact};
+use crate::material::PairConstants;
+use crate::neighbour_grid::CellGrid;
+use crate::rigid_body::RigidBody;
+use glam::DVec3;
+
+/// What holds an end of the tether.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Anchor {
+    /// A ball joint at a body-frame point (m) of body `usize`.
+    Body(usize, DVec3),
+    /// A fixed world point (m).
+    Fixed(DVec3),
+    /// Nothing: the end node is free.
+    Free,
+}
+
+/// One grain–rod contact's history.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RodContact {
+    /// Grain index.
+    pub grain: u32,
+    /// Rod index.
+    pub rod: u32,
+    /// Tangential history ξ (m).
+    pub xi: DVec3,
+}
+
+/// The chain of rods.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tether {
+    /// Node positions, N + 1 for N rods (m).
+    pub pos: Vec<DVec3>,
+    /// Node velocities (m/s).
+    pub vel: Vec<DVec3>,
+    /// Node inverse masses (1/kg); 0 for anchored ends.
+    pub inv_mass: Vec<f64>,
+    /// Constant external force on each node (N).
+    pub node_force: Vec<DVec3>,
+    /// The two ends.
+    pub anchors: [Anchor; 2],
+    /// Rest length of one rod (m).
+    pub rest_length: f64,
+    /// Axial stiffness EA/L of one rod (N/m).
+    pub stiffness: f64,
+    /// Axial damping coefficient of one rod (N·s/m).
+    pub damping: f64,
+    /// Rod radius (m).
+    pub radius: f64,
+    /// Substeps per world step.
+    pub substeps: usize,
+    /// Tension in each rod at the end of the last step (N), positive when stretched.
+    pub tension: Vec<f64>,
+    /// Force of the tether on each anchor, averaged over the last step (N).
+    pub connection_force: [DVec3; 2],
+    /// Grain–rod contacts touching at the end of the last step.
+    pub touching: usize,
+    contacts: Vec<RodContact>,
+    candidates: Vec<RodContact>,
+    node_acc: Vec<DVec3>,
+    diag: Vec<f64>,
+    off: Vec<f64>,
+    rhs: Vec<f64>,
+    dirs: Vec<DVec3>,
+    attach: [DVec3; 2],
+    attach_vel: [DVec3; 2],
+}
+
+/// Closest point of segment [a, b] to p: (parameter s in [0, 1], point).
+#[inline(always)]
+pub fn closest_on_segment(a: DVec3, b: DVec3, p: DVec3) -> (f64, DVec3) {
+    let e = b - a;
+    let l2 = e.length_squared();
+    let s = if l2 > 0.0 {
+        ((p - a).dot(e) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (s, a + s * e)
+}
+
+impl Tether {
+    /// A straight tether of `rods` rods from `start` to `end` (m), rod diameter
+    /// `diameter` (m), Young's modulus `e` (Pa), density `rho` (kg/m³), damping time
+    /// `damping_s` (s), moving at `velocity` (m/s).
+    #[allow(clippy::too_many_arguments)]
+    pub fn straight(
+        start: DVec3,
+        end: DVec3,
+        rods: usize,
+        diameter: f64,
+        e: f64,
+        rho: f64,
+        damping_s: f64,
+        velocity: DVec3,
+        anchors: [Anchor; 2],
+    ) -> Tether {
+        let rest = (end - start).length() / rods as f64;
+        let area = core::f64::consts::PI * 0.25 * diameter * diameter;
+        let m_rod = rho * area * rest;
+        let mut inv_mass = vec![1.0 / m_rod; rods + 1];
+        inv_mass[0] = if anchors[0] == Anchor::Free {
+            2.0 / m_rod
+        } else {
+            0.0
+        };
+        inv_mass[rods] = if anchors[1] == Anchor::Free {
+            2.0 / m_rod
+        } else {
+            0.0
+        };
+        let stiffness = e * area / rest;
+        Tether {
+            pos: (0..=rods)
+                .map(|k| start + (end - start) * (k as f64 / rods as f64))
+                .collect(),
+            vel: vec![velocity; rods + 1],
+            inv_mass,
+            node_force: vec![DVec3::ZERO; rods + 1],
+            anchors,
+            rest_length: rest,
+            stiffness,
+            damping: damping_s * stiffness,
+            radius: 0.5 * diameter,
+            substeps: 1,
+            tension: vec![0.0; rods],
+            connection_force: [DVec3::ZERO; 2],
+            touching: 0,
+            contacts: Vec::new(),
+            candidates: Vec::new(),
+            node_acc: vec![DVec3::ZERO; rods + 1],
+            diag: vec![0.0; rods],
+            off: vec![0.0; rods],
+            rhs: vec![0.0; rods],
+            dirs: vec![DVec3::ZERO; rods],
+            attach: [start, end],
+            attach_vel: [velocity; 2],
+        }
+    }
+
+    /// Number of rods.
+    pub fn rods(&self) -> usize {
+        self.pos.len() - 1
+    }
+
+    /// Mass of one interior node, the mass of one rod (kg).
+    pub fn rod_mass(&self) -> f64 {
+        1.0 / self.inv_mass[1.min(self.rods())].max(f64::MIN_POSITIVE)
+    }
+
+    /// Current length along the nodes (m).
+    pub fn length(&self) -> f64 {
+        self.pos.windows(2).map(|w| (w[1] - w[0]).length()).sum()
+    }
+
+    /// Kinetic energy of the free nodes (J).
+    pub fn kinetic_energy(&self) -> f64 {
+        self.vel
+            .iter()
+            .zip(&self.inv_mass)
+            .filter(|(_, &w)| w > 0.0)
+            .map(|(v, w)| 0.5 * v.length_squared() / w)
+            .sum()
+    }
+
+    /// Elastic energy of the rods, Σ ½ k (l − L)² (J).
+    pub fn elastic_energy(&self) -> f64 {
+        self.pos
+            .windows(2)
+            .map(|w| 0.5 * self.stiffness * ((w[1] - w[0]).length() - self.rest_length).powi(2))
+            .sum()
+    }
+
+    /// Position and velocity of end `e` (0 or 1) from its anchor.
+    fn anchor_state(&self, e: usize, bodies: &[RigidBody]) -> Option<(DVec3, DVec3)> {
+        match self.anchors[e] {
+            Anchor::Body(b, local) => {
+                let body = &bodies[b];
+                let p = body.pose.transform_point(local);
+                Some((p, body.point_velocity(p)))
+            }
+            Anchor::Fixed(p) => Some((p, DVec3::ZERO)),
+            Anchor::Free => None,
+        }
+    }
+
+    /// Gathers the grain–rod pairs that may touch within the step, carrying the
+    /// history of pairs already in contact. `slack` (m) widens the search.
+    fn find_candidates(&mut self, g: &Grains, grid: &CellGrid, slack: f64) {
+        self.candidates.clear();
+        if g.is_empty() {
+            self.contacts.clear();
+            return;
+        }
+        let reach = self.radius + g.max_radius() + slack;
+        for k in 0..self.rods() {
+            let (a, b) = (self.pos[k], self.pos[k + 1]);
+            let lo = a.min(b) - DVec3::splat(reach);
+            let hi = a.max(b) + DVec3::splat(reach);
+            let cands = &mut self.candidates;
+            let radius = self.radius;
+            grid.for_each_in_box(lo, hi, |i| {
+                let (_, q) = closest_on_segment(a, b, g.pos[i]);
+                let r = radius + g.radius[i] + slack;
+                if (g.pos[i] - q).length_squared() < r * r {
+                    cands.push(RodContact {
+                        grain: i as u32,
+                        rod: k as u32,
+                        xi: DVec3::ZERO,
+                    });
+                }
+            });
+        }
+        self.candidates.sort_unstable_by_key(|c| (c.grain, c.rod));
+        let mut j = 0;
+        for c in self.candidates.iter_mut() {
+            while j < self.contacts.len()
+                && (self.contacts[j].grain, self.contacts[j].rod) < (c.grain, c.rod)
+            {
+                j += 1;
+            }
+            if j < self.contacts.len()
+                && (self.contacts[j].grain, self.contacts[j].rod) == (c.grain, c.rod)
+            {
+                c.xi = self.contacts[j].xi;
+            }
+        }
+        std::mem::swap(&mut self.contacts, &mut self.candidates);
+    }
+
+    /// Advances the tether over one world step `dt` (s) in `substeps` substeps; adds
+    /// the time-averaged grain–tether forces to the grains and the joint impulses to
+    /// the anchoring bodies.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        dt: f64,
+        gravity: DVec3,
+        g: &mut Grains,
+        grid: &CellGrid,
+        slack: f64,
+        bodies: &mut [RigidBody],
+        c: &PairConstants,
+        stats: &mut ContactStats,
+    ) {
+        let n = self.rods();
+        for e in 0..2 {
+            if let Some((p, v)) = self.anchor_state(e, bodies) {
+                let node = if e == 0 { 0 } else { n };
+                self.pos[node] = p;
+                self.vel[node] = v;
+                self.attach[e] = p;
+                self.attach_vel[e] = v;
+            }
+        }
+        self.find_candidates(g, grid, slack);
+        let h = dt / self.substeps as f64;
+        let share = h / dt;
+        let mut joint = [DVec3::ZERO; 2];
+        let (k, cdamp) = (self.stiffness, self.damping);
+        let gamma = 1.0 / (h * (k * h + cdamp));
+        for s in 0..self.substeps {
+            let t_sub = s as f64 * h;
+            self.node_acc.iter_mut().for_each(|a| *a = DVec3::ZERO);
+            // Grain–rod contacts, grains moving kinematically within the step.
+            let mut touching = 0;
+            let end_w = [
+                self.anchor_inv_mass(0, bodies),
+                self.anchor_inv_mass(n, bodies),
+            ];
+            let node_w = |w: f64, j: usize| {
+                if w > 0.0 {
+                    w
+                } else if j == 0 {
+                    end_w[0]
+                } else {
+                    end_w[1]
+                }
+            };
+            for pc in self.contacts.iter_mut() {
+                let (i, r) = (pc.grain as usize, pc.rod as usize);
+                let p = g.pos[i] + t_sub * g.vel[i];
+                let (sig, q) = closest_on_segment(self.pos[r], self.pos[r + 1], p);
+                let d = p - q;
+                let ri = g.radius[i];
+                let d2 = d.length_squared();
+                let reach = ri + self.radius;
+                if d2 >= reach * reach || d2 == 0.0 {
+                    pc.xi = DVec3::ZERO;
+                    continue;
+                }
+                touching += 1;
+                let dist = d2.sqrt();
+                let nrm = d * (1.0 / dist);
+                let overlap = reach - dist;
+                let ci = ri - 0.5 * overlap;
+                let v_q = (1.0 - sig) * self.vel[r] + sig * self.vel[r + 1];
+                let (wa, wb) = (
+                    node_w(self.inv_mass[r], r),
+                    node_w(self.inv_mass[r + 1], r + 1),
+                );
+                let inv_mq = (1.0 - sig) * (1.0 - sig) * wa + sig * sig * wb;
+                let contact = Contact {
+                    overlap,
+                    normal: nrm,
+                    r_eff: ri,
+                    m_eff: 1.0 / (g.inv_mass[i] + inv_mq),
+                    v_rel: g.vel[i] - v_q - ci * g.omega[i].cross(nrm),
+                };
+                let f = contact_force(c, &contact, &mut pc.xi, h);
+                g.force[i] += share * f.force;
+                g.torque[i] -= share * ci * nrm.cross(f.tangential);
+                g.roll[i] += share * c.rolling_friction * f.normal_elastic * ci;
+                self.node_acc[r] -= (1.0 - sig) * f.force;
+                self.node_acc[r + 1] -= sig * f.force;
+                stats.record(overlap, ri, i);
+            }
+            self.touching = touching;
+            // Free nodes: v* = v + h (g + f/m). Anchored ends pass contact forces on.
+            for j in 0..=n {
+                let f = self.node_acc[j] + self.node_force[j];
+                if self.inv_mass[j] > 0.0 {
+                    self.vel[j] += h * (gravity + f * self.inv_mass[j]);
+                } else {
+                    let e = if j == 0 { 0 } else { 1 };
+                    joint[e] += f * h;
+                    if let Anchor::Body(b, _) = self.anchors[e] {
+                        bodies[b].apply_impulse(f * h, self.attach[e]);
+                        self.vel[j] = bodies[b].point_velocity(self.attach[e]);
+                    }
+                }
+            }
+            self.solve_rods(h, gamma, bodies, &mut joint);
+            // Drift: free nodes with their velocity, anchored ends with their body.
+            for j in 0..=n {
+                self.pos[j] += h * self.vel[j];
+            }
+            for e in 0..2 {
+                if self.anchors[e] != Anchor::Free {
+                    self.attach[e] = self.pos[if e == 0 { 0 } else { n }];
+                }
+            }
+        }
+        self.connection_force = [joint[0] / dt, joint[1] / dt];
+    }
+
+    /// Inverse mass of an anchored node along no particular direction (1/kg): the
+    /// body's translational inverse mass, 0 for a fixed point.
+    fn anchor_inv_mass(&self, node: usize, bodies: &[RigidBody]) -> f64 {
+        let e = if node == 0 { 0 } else { 1 };
+        match self.anchors[e] {
+            Anchor::Body(b, _) => 1.0 / bodies[b].mass,
+            _ => 0.0,
+        }
+    }
+
+    /// One implicit solve of the rod constraints over substep `h`; applies the rod
+    /// impulses to nodes and anchoring bodies, adds the joint impulses to `joint`.
+    fn solve_rods(&mut self, h: f64, gamma: f64, bodies: &mut [RigidBody], joint: &mut [DVec3; 2]) {
+        let n = self.rods();
+        let (k, c) = (self.stiffness, self.damping);
+        // Inverse mass of each node along the rods that meet there.
+        let body_w = |e: usize, dir: DVec3, bodies: &[RigidBody], attach: DVec3| -> f64 {
+            match self.anchors[e] {
+                Anchor::Body(b, _) => {
+                    let body = &bodies[b];
+                    let iw = body.inv_inertia_world();
+                    body.inv_mass_along(&iw, attach - body.position(), dir)
+                }
+                _ => 0.0,
+            }
+        };
+        for r in 0..n {
+            let e = self.pos[r + 1] - self.pos[r];
+            let len = e.length();
+            let dir = e * (1.0 / len);
+            self.dirs[r] = dir;
+            let cval = len - self.rest_length;
+            let jv = dir.dot(self.vel[r + 1] - self.vel[r]);
+            self.rhs[r] = -(k * cval / (k * h + c)) - jv;
+        }
+        for r in 0..n {
+            let dir = self.dirs[r];
+            let wa = if self.inv_mass[r] > 0.0 {
+                self.inv_mass[r]
+            } else if r == 0 {
+                body_w(0, dir, bodies, self.attach[0])
+            } else {
+                0.0
+            };
+            let wb = if self.inv_mass[r + 1] > 0.0 {
+                self.inv_mass[r + 1]
+            } else if r + 1 == n {
+                body_w(1, dir, bodies, self.attach[1])
+            } else {
+                0.0
+            };
+            self.diag[r] = wa + wb + gamma;
+            // Coupling with rod r + 1 through node r + 1.
+            self.off[r] = if r + 1 < n {
+                -self.inv_mass[r + 1] * dir.dot(self.dirs[r + 1])
+            } else {
+                0.0
+            };
+        }
+        // Thomas algorithm on the symmetric tridiagonal system.
+        for r in 1..n {
+            let m = self.off[r - 1] / self.diag[r - 1];
+            self.diag[r] -= m * self.off[r - 1];
+            self.rhs[r] -= m * self.rhs[r - 1];
+        }
+        self.rhs[n - 1] /= self.diag[n - 1];
+        for r in (0..n - 1).rev() {
+            self.rhs[r] = (self.rhs[r] - self.off[r] * self.rhs[r + 1]) / self.diag[r];
+        }
+        // Apply P_r: node r gets −P n_r, node r + 1 gets +P n_r.
+        for r in 0..n {
+            let imp = self.rhs[r] * self.dirs[r];
+            self.tension[r] = -self.rhs[r] / h;
+            for (node, j) in [(r, -imp), (r + 1, imp)] {
+                if self.inv_mass[node] > 0.0 {
+                    self.vel[node] += self.inv_mass[node] * j;
+                } else {
+                    let e = if node == 0 { 0 } else { 1 };
+                    joint[e] += j;
+                    if let Anchor::Body(b, _) = self.anchors[e] {
+                        bodies[b].apply_impulse(j, self.attach[e]);
+                    }
+                }
+            }
+        }
+        for e in 0..2 {
+            if let Anchor::Body(b, _) = self.anchors[e] {
+                let node = if e == 0 { 0 } else { n };
+                self.vel[node] = bodies[b].point_velocity(self.attach[e]);
+            }
+        }
+    }
+}
