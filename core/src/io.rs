@@ -1,6 +1,8 @@
-//! Bed files: CSV `x,y,z,radius[,vx,vy,vz,wx,wy,wz]` in SI units (native builds only).
+//! Files of native builds: bed CSVs `x,y,z,radius[,vx,vy,vz,wx,wy,wz]` in SI units,
+//! and scenario TOML on top of a preset.
 
 use crate::grains::GrainRecord;
+use crate::params::{Scale, Scenario};
 use glam::DVec3;
 use std::path::Path;
 use thiserror::Error;
@@ -107,4 +109,35 @@ pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError
             .map_err(|e| io(e.into()))?;
     }
     w.flush().map_err(io)
+}
+
+/// Parses a scenario: the optional top-level key `preset` ("reduced", the default,
+/// or "full") picks the base, and every key given replaces the preset's value.
+/// Unknown keys are errors.
+pub fn scenario_from_toml(text: &str) -> Result<Scenario, String> {
+    let mut user: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    let scale = match user.remove("preset") {
+        None => Scale::Reduced,
+        Some(toml::Value::String(s)) if s == "reduced" => Scale::Reduced,
+        Some(toml::Value::String(s)) if s == "full" => Scale::Full,
+        Some(v) => {
+            return Err(format!(
+                "invalid scenario: `preset` = {v}; allowed: \"reduced\" or \"full\""
+            ))
+        }
+    };
+    let mut base = toml::Table::try_from(Scenario::preset(scale)).map_err(|e| e.to_string())?;
+    merge(&mut base, user);
+    base.try_into().map_err(|e: toml::de::Error| e.to_string())
+}
+
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
 }

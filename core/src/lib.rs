@@ -29,6 +29,7 @@ pub mod time_step;
 pub mod walls;
 pub mod world;
 
+pub use glam;
 pub use glam::DVec3;
 pub use grains::GrainRecord;
 pub use params::{InvalidField, OperatingCondition, Scale, Scenario, OPERATING_CONDITIONS};

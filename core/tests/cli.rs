@@ -188,3 +188,109 @@ fn blow_up_stops_with_a_message_and_keeps_the_time_series() {
     );
     assert!(run_dir.join("grains_last_good.csv").exists());
 }
+
+/// The reduced comparison end to end (0.5 s instead of 20 s): every output exists,
+/// the CSVs carry their SI headers, the JSON has every metric of every comparison,
+/// and the ParaView frames are written.
+#[test]
+fn paper_writes_every_output() {
+    let d = tmp("cli_paper");
+    let out = d.join("paper");
+    let res = exe()
+        .args([
+            "paper",
+            "--scale",
+            "reduced",
+            "--duration",
+            "0.5",
+            "--vtk-every",
+            "0.25",
+            "--out",
+        ])
+        .arg(&out)
+        .arg("--cache")
+        .arg(d.join("cache"))
+        .output()
+        .expect("runs");
+    assert!(
+        res.status.success(),
+        "paper: {}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    for oc in 1..=6 {
+        let text = std::fs::read_to_string(out.join(format!("oc{oc}.csv"))).expect("oc csv");
+        assert!(
+            text.starts_with("t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n"),
+            "oc{oc}: {}",
+            &text[..80]
+        );
+        assert!(
+            text.lines().count() >= 10,
+            "oc{oc}: {} rows",
+            text.lines().count()
+        );
+    }
+    let json = std::fs::read_to_string(out.join("comparison.json")).expect("json");
+    let v: serde_json::Value = serde_json::from_str(&json).expect("valid json");
+    assert_eq!(v["scale"], "reduced");
+    assert_eq!(v["seeds"], 1);
+    let comps = v["comparisons"].as_array().expect("array");
+    assert_eq!(comps.len(), 3);
+    for (k, c) in comps.iter().enumerate() {
+        assert_eq!(c["id"], k as u64 + 1);
+        for key in ["max_dev_mm", "final_dx_pct", "z_spread_ratio"] {
+            assert!(c[key].is_object(), "{key} missing in {c}");
+        }
+        assert!(
+            c["peak_connection_force_n"].as_f64().expect("force") > 0.0,
+            "{c}"
+        );
+        assert!(c["max_dev_mm"]["z"].is_number(), "{c}");
+    }
+    assert!(std::fs::read_to_string(out.join("comparison.md"))
+        .expect("md")
+        .contains("| 1 | OC1 vs OC2 |"));
+    for id in 1..=3 {
+        for kind in ["top_view", "displacement", "difference", "connection_force"] {
+            let p = out.join("plots").join(format!("comparison{id}_{kind}.svg"));
+            let svg = std::fs::read_to_string(&p).expect("svg");
+            assert!(
+                svg.contains("<svg") && svg.contains("<polyline"),
+                "{}",
+                p.display()
+            );
+        }
+    }
+    assert!(out.join("vtk").join("oc2_tether_00001.vtk").exists());
+    assert!(out.join("vtk").join("oc1_grains_00000.vtk").exists());
+    // The second run reuses the cached bed.
+    let cached = std::fs::read_dir(d.join("cache")).expect("cache").count();
+    assert_eq!(cached, 1, "one bed for one seed");
+}
+
+/// Bad conditions: an unknown operating condition or seed count is refused with the
+/// allowed range.
+#[test]
+fn paper_refuses_bad_conditions() {
+    let d = tmp("cli_paper_bad");
+    for (args, expect) in [
+        (vec!["--oc", "7"], "1 to 6"),
+        (vec!["--oc", "2-1"], "1 to 6"),
+        (vec!["--seeds", "0"], "1 to 100"),
+        (vec!["--vtk-every=-1"], "> 0"),
+    ] {
+        let res = exe()
+            .arg("paper")
+            .args(&args)
+            .arg("--out")
+            .arg(d.join("x"))
+            .output()
+            .expect("runs");
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert!(
+            !res.status.success() && err.contains(expect),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!d.join("x").exists(), "nothing may be written");
+}

@@ -2,7 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
-use tetherdem::{Scale, Scenario};
+use tetherdem::Scenario;
 
 /// A user-facing error: one readable message.
 pub type CliResult<T> = Result<T, String>;
@@ -13,38 +13,7 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
         None => Ok(Scenario::default()),
         Some(p) => {
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            scenario_from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))
-        }
-    }
-}
-
-/// Parses a scenario: the optional top-level key `preset` ("reduced", the default,
-/// or "full") picks the base, and every key given replaces the preset's value.
-/// Unknown keys are errors.
-pub fn scenario_from_toml(text: &str) -> Result<Scenario, String> {
-    let mut user: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
-    let scale = match user.remove("preset") {
-        None => Scale::Reduced,
-        Some(toml::Value::String(s)) if s == "reduced" => Scale::Reduced,
-        Some(toml::Value::String(s)) if s == "full" => Scale::Full,
-        Some(v) => {
-            return Err(format!(
-                "invalid scenario: `preset` = {v}; allowed: \"reduced\" or \"full\""
-            ))
-        }
-    };
-    let mut base = toml::Table::try_from(Scenario::preset(scale)).map_err(|e| e.to_string())?;
-    merge(&mut base, user);
-    base.try_into().map_err(|e: toml::de::Error| e.to_string())
-}
-
-fn merge(base: &mut toml::Table, over: toml::Table) {
-    for (k, v) in over {
-        match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
-            (_, v) => {
-                base.insert(k, v);
-            }
+            tetherdem::io::scenario_from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))
         }
     }
 }

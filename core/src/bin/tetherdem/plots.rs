@@ -9,6 +9,9 @@ use tetherdem::run::Sample;
 const COLORS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
 const NAMES: [&str; 2] = ["a", "b"];
 
+/// A named component of a displacement vector.
+type Component = (&'static str, fn(glam::DVec3) -> f64);
+
 fn err(e: impl std::fmt::Display) -> String {
     format!("plot: {e}")
 }
@@ -120,7 +123,7 @@ pub fn comparison_plots(
         )
         .map_err(err)?;
         let panels = body.split_evenly((2, 2));
-        let comps: [(&str, fn(glam::DVec3) -> f64); 4] = [
+        let comps: [Component; 4] = [
             ("X", |d| d.x),
             ("Y", |d| d.y),
             ("Z", |d| d.z),
@@ -187,8 +190,7 @@ pub fn comparison_plots(
         )
         .map_err(err)?;
         let panels = body.split_evenly((3, 1));
-        let comps: [(&str, fn(glam::DVec3) -> f64); 3] =
-            [("X", |d| d.x), ("Y", |d| d.y), ("Z", |d| d.z)];
+        let comps: [Component; 3] = [("X", |d| d.x), ("Y", |d| d.y), ("Z", |d| d.z)];
         for (panel, (name, f)) in panels.iter().zip(comps) {
             let ys = range((0..n).flat_map(|i| (0..2).map(move |k| 1000.0 * f(delta(u, t, k, i)))));
             let ts = range(u.iter().map(|s| s.t_s));

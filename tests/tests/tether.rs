@@ -1,0 +1,142 @@
+//! The chain-rod tether against statics and conservation: the hanging tension
+//! profile, the stretch F·L/(EA), and two tethered detectors drifting apart.
+
+use tetherdem::tether::{Anchor, Tether};
+use tetherdem::{DVec3, World};
+use tetherdem_tests::bare_scenario;
+
+fn steel_tether(top: DVec3, bottom: DVec3, anchors: [Anchor; 2]) -> Tether {
+    Tether::straight(
+        top,
+        bottom,
+        10,
+        0.004,
+        200e9,
+        7850.0,
+        1e-4,
+        DVec3::ZERO,
+        anchors,
+    )
+}
+
+fn world_with(t: Tether, g: f64) -> World {
+    let mut s = bare_scenario();
+    s.gravity_m_s2 = [0.0, -g, 0.0];
+    s.time_step.dt_s = Some(1e-4);
+    let mut w = World::new(&s, &[]).expect("valid");
+    w.tether = Some(t);
+    w
+}
+
+/// Statics of a hanging chain: each rod carries the weight below it, so the tension
+/// at the rod midpoints follows T(s) = ρ A g (L − s) of a uniform tether, and the
+/// fixed end carries the weight of the free nodes. Checked within 1%.
+#[test]
+fn hanging_tether_has_the_static_tension_profile() {
+    let g = 9.81;
+    let l = 0.5;
+    let t = steel_tether(
+        DVec3::ZERO,
+        DVec3::new(0.0, -l, 0.0),
+        [Anchor::Fixed(DVec3::ZERO), Anchor::Free],
+    );
+    let rho_a = 7850.0 * std::f64::consts::PI * 0.002 * 0.002;
+    let mut w = world_with(t, g);
+    for _ in 0..5000 {
+        w.step().expect("stable");
+    }
+    let t = w.tether.as_ref().expect("tether");
+    let l0 = l / 10.0;
+    for (k, &tension) in t.tension.iter().enumerate() {
+        let s_mid = (k as f64 + 0.5) * l0;
+        let expect = rho_a * g * (l - s_mid);
+        assert!(
+            (tension / expect - 1.0).abs() < 0.01,
+            "rod {k}: tension {tension} N vs {expect} N"
+        );
+    }
+    let top = t.connection_force[0].length();
+    let expect = rho_a * g * (l - 0.5 * l0);
+    println!(
+        "tensions {:?} N; top force {top:.5} N vs {expect:.5} N",
+        t.tension
+    );
+    assert!(
+        (top / expect - 1.0).abs() < 0.01,
+        "top force {top} vs {expect}"
+    );
+}
+
+/// Hooke's law of the rods: a tether pulled by F at its free end stretches F·L/(EA)
+/// within 1%.
+#[test]
+fn pulled_tether_stretches_f_l_over_ea() {
+    let l = 0.5;
+    let f = 1000.0;
+    let mut t = steel_tether(
+        DVec3::ZERO,
+        DVec3::new(0.0, 0.0, l),
+        [Anchor::Fixed(DVec3::ZERO), Anchor::Free],
+    );
+    t.node_force[10] = DVec3::new(0.0, 0.0, f);
+    let mut w = world_with(t, 0.0);
+    for _ in 0..3000 {
+        w.step().expect("stable");
+    }
+    let t = w.tether.as_ref().expect("tether");
+    let ea = 200e9 * std::f64::consts::PI * 0.002 * 0.002;
+    let expect = f * l / ea;
+    let stretch = t.length() - l;
+    println!("stretch {stretch:.6e} m vs F L/(EA) = {expect:.6e} m");
+    assert!(
+        (stretch / expect - 1.0).abs() < 0.01,
+        "stretch {stretch} vs {expect}"
+    );
+}
+
+/// Two tethered detectors drifting apart in free space: the tether stops them, its
+/// length stays within 0.1% of 0.5 m, total momentum is kept to round-off, and the
+/// system gains no energy (the implicit rods only dissipate).
+#[test]
+fn drifting_detectors_keep_the_tether_length_and_gain_no_energy() {
+    let mut s = bare_scenario();
+    s.detectors.enabled = true;
+    s.tether.enabled = true;
+    s.detectors.velocity_m_s = [0.0; 3];
+    s.time_step.dt_s = Some(2e-4);
+    s.time_step.max_speed_m_s = Some(0.1);
+    let mut w = World::new(&s, &[]).expect("valid");
+    w.detectors[0].momentum = DVec3::new(0.0, 0.01, -0.5);
+    w.detectors[1].momentum = DVec3::new(0.0, 0.0, 0.5);
+    let e0 = w.kinetic_energy();
+    let momentum = |w: &World| {
+        let t = w.tether.as_ref().expect("tether");
+        let nodes: DVec3 = t
+            .vel
+            .iter()
+            .zip(&t.inv_mass)
+            .filter(|(_, &m)| m > 0.0)
+            .map(|(v, m)| *v / *m)
+            .sum();
+        w.detectors[0].momentum + w.detectors[1].momentum + nodes
+    };
+    let p0 = momentum(&w);
+    let (mut worst_len, mut worst_e) = (0.0f64, f64::NEG_INFINITY);
+    for _ in 0..20_000 {
+        w.step().expect("stable");
+        let t = w.tether.as_ref().expect("tether");
+        worst_len = worst_len.max((t.length() - 0.5).abs());
+        worst_e = worst_e.max(w.kinetic_energy() + t.elastic_energy() - e0);
+    }
+    let dp = (momentum(&w) - p0).length();
+    let za = w.detectors[0].position().z;
+    println!("max |length − L| = {worst_len:.3e} m, max energy gain {worst_e:.3e} J of {e0:.3e} J, momentum drift {dp:.2e}, z_a {za}");
+    assert!(worst_len < 5e-4, "tether length off by {worst_len} m");
+    assert!(worst_e <= 1e-9 * e0, "energy gained: {worst_e} J");
+    assert!(dp < 1e-12, "momentum drift {dp}");
+    let gap = w.detectors[1].position().z - w.detectors[0].position().z;
+    assert!(
+        gap <= 0.7 + 5e-4,
+        "the detectors must not drift apart: centre gap {gap} m"
+    );
+}
