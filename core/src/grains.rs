@@ -40,6 +40,41 @@ pub struct GrainRecord {
     pub omega: DVec3,
 }
 
+impl GrainRecord {
+    /// Records from a flat array of 10 values per grain,
+    /// `x,y,z,radius,vx,vy,vz,wx,wy,wz` (SI). Errors name the grain and the value.
+    pub fn from_flat(values: &[f64]) -> Result<Vec<GrainRecord>, String> {
+        if values.is_empty() || values.len() % 10 != 0 {
+            return Err(format!(
+                "a bed needs 10 values per grain (x,y,z,radius,vx,vy,vz,wx,wy,wz), got {}",
+                values.len()
+            ));
+        }
+        values
+            .chunks_exact(10)
+            .enumerate()
+            .map(|(i, v)| {
+                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(format!(
+                        "grain {i}: value {} is not finite: {}",
+                        k + 1,
+                        v[k]
+                    ));
+                }
+                if v[3] <= 0.0 {
+                    return Err(format!("grain {i}: radius must be > 0 m, found {}", v[3]));
+                }
+                Ok(GrainRecord {
+                    pos: DVec3::new(v[0], v[1], v[2]),
+                    radius: v[3],
+                    vel: DVec3::new(v[4], v[5], v[6]),
+                    omega: DVec3::new(v[7], v[8], v[9]),
+                })
+            })
+            .collect()
+    }
+}
+
 impl Grains {
     /// Grains of material `m` from records.
     pub fn from_records(records: &[GrainRecord], m: &Material) -> Self {

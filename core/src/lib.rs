@@ -11,6 +11,7 @@ pub mod bed;
 pub mod contacts;
 pub mod detector_contacts;
 pub mod dual_quat;
+pub mod golden;
 pub mod grains;
 pub mod hash;
 pub mod hertz_mindlin;

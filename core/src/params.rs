@@ -395,6 +395,22 @@ impl Scenario {
         s
     }
 
+    /// The shared benchmark: grains of MODEL.md in a box of `side` × `side` (m) with
+    /// walls at x = 0, x = side, z = 0, z = side and the floor, gravity `gravity`
+    /// (m/s²) along −Y, step `dt` (s); no detectors.
+    pub fn bench_box(side: f64, gravity: f64, dt: f64) -> Scenario {
+        let mut s = Scenario::preset(Scale::Full);
+        s.name = "bench".into();
+        s.detectors.enabled = false;
+        s.tether.enabled = false;
+        s.groove.length_x_m = side;
+        s.groove.width_z_m = side;
+        s.gravity_m_s2 = [0.0, -gravity, 0.0];
+        s.time_step.dt_s = Some(dt);
+        s.bed.file = Some("bench bed".into());
+        s
+    }
+
     /// The preset `scale` set up for operating condition `oc`.
     pub fn for_condition(scale: Scale, oc: &OperatingCondition) -> Scenario {
         let mut s = Scenario::preset(scale);

@@ -28,3 +28,20 @@ fn same_scenario_gives_identical_state_hash() {
     println!("state hashes {a:#018x} {b:#018x}");
     assert_eq!(a, b, "hashes differ: {a:#018x} vs {b:#018x}");
 }
+
+/// Golden hash: the reduced OC 2 after a fixed number of steps has the state hash
+/// recorded in `tetherdem::golden::REDUCED_OC2_HASH`, which the wasm test of the web
+/// crate asserts too (native and browser runs are bit-identical).
+#[test]
+fn reduced_oc2_matches_the_golden_hash() {
+    let h = format!("{:016x}", tetherdem::golden::reduced_oc2_hash());
+    println!(
+        "reduced OC 2 state hash after {} steps: {h}",
+        tetherdem::golden::GOLDEN_STEPS
+    );
+    assert_eq!(
+        h,
+        tetherdem::golden::REDUCED_OC2_HASH,
+        "state hash changed; if the physics change is intended, set REDUCED_OC2_HASH in core/src/golden.rs to {h}"
+    );
+}

@@ -29,15 +29,7 @@ pub struct BenchArgs {
 /// Runs the benchmark and prints `natoms=N steps=S cpu_s=T particle_steps_per_cpu_s=R`.
 pub fn bench(a: BenchArgs) -> CliResult<()> {
     let grains = read_bed(&a.bed).map_err(|e| e.to_string())?;
-    let mut s = Scenario::preset(tetherdem::Scale::Full);
-    s.name = "bench".into();
-    s.detectors.enabled = false;
-    s.tether.enabled = false;
-    s.groove.length_x_m = a.side;
-    s.groove.width_z_m = a.side;
-    s.gravity_m_s2 = [0.0, -a.gravity, 0.0];
-    s.time_step.dt_s = Some(a.dt);
-    s.bed.file = Some(a.bed.display().to_string());
+    let s = Scenario::bench_box(a.side, a.gravity, a.dt);
     let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
     let t0 = cpu_seconds();
     for _ in 0..a.steps {

@@ -1,0 +1,30 @@
+//! The determinism check shared by the native and the wasm tests: the state hash of
+//! the reduced OC 2 after a fixed number of steps, from a bed prepared with seed 1.
+
+use crate::bed::prepare_bed;
+use crate::params::{OperatingCondition, Scale, Scenario};
+use crate::run::Run;
+
+/// Steps of the golden run after the bed is prepared.
+pub const GOLDEN_STEPS: u64 = 300;
+
+/// Hash of the full state after `GOLDEN_STEPS` steps of the reduced OC 2, the bed
+/// prepared from seed 1 with its preparation shortened to keep the check quick.
+pub fn reduced_oc2_hash() -> u64 {
+    let oc = OperatingCondition::get(2).expect("OC 2 exists");
+    let mut s = Scenario::for_condition(Scale::Reduced, &oc);
+    s.bed.deposit_time_s = 0.5;
+    s.bed.ramp_time_s = 0.3;
+    s.bed.max_settle_time_s = 0.2;
+    let bed = prepare_bed(&s, &mut |_| {}).expect("the reduced bed prepares");
+    let mut run = Run::new(&s, &bed.grains).expect("the reduced scenario is valid");
+    run.advance(GOLDEN_STEPS)
+        .expect("the reduced OC 2 is stable");
+    run.world.state_hash()
+}
+
+/// The expected [`reduced_oc2_hash`], asserted natively and under wasm. A change to
+/// the physics that is intended changes it: run
+/// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
+/// change is wanted, and paste the printed hash here.
+pub const REDUCED_OC2_HASH: &str = "a723132c79516e9c";

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Browser end-to-end test of the web demo: installs Chromium and playwright-core when missing,
+# builds the wasm page, serves www/ on a free loopback port and runs tests/browser/test.mjs.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+# Debian's Chromium (Playwright's own browser download cannot work on this network).
+if [ ! -x /usr/bin/chromium ]; then
+  apt-get update
+  apt-get install -y chromium chromium-driver
+fi
+
+# playwright-core only (it ships no browser); never `npx playwright install`.
+if [ ! -d tests/browser/node_modules/playwright-core ]; then
+  npm install --prefix tests/browser --no-audit --no-fund
+fi
+
+# Builds the wasm into www/pkg and the bed asset www/bed.csv.
+bash web/build.sh
+
+# A free loopback port: bind port 0 and let the kernel choose.
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')
+url="http://127.0.0.1:${port}/"
+
+server_log=$(mktemp)
+server_pid=""
+cleanup() {
+  if [ -n "$server_pid" ]; then
+    kill "$server_pid" 2>/dev/null || true
+    wait "$server_pid" 2>/dev/null || true
+  fi
+  rm -f "$server_log"
+}
+trap cleanup EXIT
+
+python3 -m http.server "$port" --bind 127.0.0.1 --directory www >"$server_log" 2>&1 &
+server_pid=$!
+
+# Wait (at most ~10 s) until the server answers.
+up=0
+for _ in $(seq 1 50); do
+  if curl -fsS -o /dev/null --max-time 1 "$url"; then
+    up=1
+    break
+  fi
+  if ! kill -0 "$server_pid" 2>/dev/null; then
+    break
+  fi
+  sleep 0.2
+done
+if [ "$up" -ne 1 ]; then
+  echo "http server on ${url} did not answer; its log:" >&2
+  cat "$server_log" >&2
+  echo "browser: 0 passed, 1 failed"
+  exit 1
+fi
+
+status=0
+node tests/browser/test.mjs "$url" || status=$?
+exit "$status"

@@ -1,0 +1,354 @@
+// Browser end-to-end test of the tetherdem web demo: drives the served www/ page in Debian's
+// Chromium through playwright-core. Usage: node tests/browser/test.mjs http://127.0.0.1:PORT/
+// Prints `ok - name` / `not ok - name: reason` per check, then `browser: N passed, M failed`.
+import { chromium } from 'playwright-core';
+import { mkdir, readFile, stat } from 'node:fs/promises';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const BASE = process.argv[2] || 'http://127.0.0.1:8000/';
+const OUT_DIR = join(dirname(fileURLToPath(import.meta.url)), 'out');
+const CSV_HEADER = 't_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n';
+const WHOLE_RUN_LIMIT_MS = 175_000; // the whole script must end within ~3 minutes
+
+let passed = 0;
+let failed = 0;
+let browser = null;
+const consoleErrors = []; // console messages of type "error", from every page
+const pageErrors = []; // uncaught exceptions ("pageerror"), from every page
+const badRequests = []; // failed requests and HTTP errors, printed only to help debugging
+
+const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
+
+/** Rejects with a clear message when `promise` takes longer than `ms`. */
+function withTimeout(promise, ms, what) {
+  let timer;
+  const timeout = new Promise((_, reject) => {
+    timer = setTimeout(() => reject(new Error(`${what}: timed out after ${ms} ms`)), ms);
+  });
+  return Promise.race([promise, timeout]).finally(() => clearTimeout(timer));
+}
+
+/** Runs one named check, bounded by `ms`, and counts it as passed or failed. */
+async function check(name, ms, fn) {
+  try {
+    await withTimeout(Promise.resolve().then(fn), ms, name);
+    passed += 1;
+    console.log(`ok - ${name}`);
+  } catch (err) {
+    failed += 1;
+    const reason = String((err && err.message) || err).split('\n')[0];
+    console.log(`not ok - ${name}: ${reason}`);
+  }
+}
+
+function assert(condition, message) {
+  if (!condition) throw new Error(message);
+}
+
+/** Collects errors of `page` (labelled for the report) into the shared lists. */
+function watch(page, label) {
+  page.on('console', (msg) => {
+    if (msg.type() !== 'error') return;
+    const where = msg.location() && msg.location().url;
+    // Chromium asks for /favicon.ico on its own; a page without one is not an error of the page.
+    if (where && /\/favicon\.ico(\?|$)/.test(where)) return;
+    consoleErrors.push(`[${label}] ${msg.text()}${where ? ` (${where})` : ''}`);
+  });
+  page.on('pageerror', (err) => pageErrors.push(`[${label}] ${err.message}`));
+  page.on('requestfailed', (req) =>
+    badRequests.push(`[${label}] ${req.url()}: ${req.failure() ? req.failure().errorText : 'failed'}`));
+  page.on('response', (res) => {
+    if (res.status() >= 400) badRequests.push(`[${label}] ${res.url()}: HTTP ${res.status()}`);
+  });
+  page.setDefaultTimeout(10_000);
+  page.setDefaultNavigationTimeout(20_000);
+}
+
+/** window.tetherdem.state() of `page` (awaited in case it returns a Promise). */
+function state(page) {
+  return page.evaluate(async () => await window.tetherdem.state());
+}
+
+/** Polls state() until `pred(state)` holds; returns that state, or throws after `ms`. */
+async function waitForState(page, pred, ms, what) {
+  const deadline = Date.now() + ms;
+  let last;
+  for (;;) {
+    last = await state(page);
+    if (pred(last)) return last;
+    if (Date.now() > deadline) {
+      throw new Error(`${what} not reached within ${ms} ms; last state ${JSON.stringify(last)}`);
+    }
+    await sleep(50);
+  }
+}
+
+/** Waits until window.tetherdem exists and its `ready` Promise resolves (at most `ms`). */
+async function waitReady(page, ms = 15_000) {
+  const start = Date.now();
+  await page.waitForFunction(() => window.tetherdem && window.tetherdem.ready, null, { timeout: ms });
+  const left = Math.max(1, ms - (Date.now() - start));
+  await withTimeout(page.evaluate(async () => { await window.tetherdem.ready; return true; }), left,
+    'window.tetherdem.ready');
+}
+
+/** URL of the page with the given query string ("" for none). */
+function pageUrl(query) {
+  const u = new URL(BASE);
+  u.search = query;
+  return u.toString();
+}
+
+/** Pixel statistics of a canvas; for a WebGL canvas, read through a 2d copy. */
+function canvasStats(page, selector) {
+  return page.evaluate((sel) => {
+    const c = document.querySelector(sel);
+    if (!c) return { error: `no element ${sel}` };
+    if (!(c instanceof HTMLCanvasElement)) return { error: `${sel} is not a canvas` };
+    if (!c.width || !c.height) return { error: `${sel} has size ${c.width}x${c.height}` };
+    let ctx = c.getContext('2d');
+    let via = '2d';
+    if (!ctx) { // the canvas holds another kind of context: copy its picture into a 2d canvas
+      const copy = document.createElement('canvas');
+      copy.width = c.width;
+      copy.height = c.height;
+      ctx = copy.getContext('2d');
+      ctx.drawImage(c, 0, 0);
+      via = 'drawImage copy';
+    }
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const [r0, g0, b0, a0] = [d[0], d[1], d[2], d[3]];
+    const colours = new Set();
+    let differing = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] !== r0 || d[i + 1] !== g0 || d[i + 2] !== b0 || d[i + 3] !== a0) differing += 1;
+      if (colours.size <= 1000) colours.add(((d[i] << 24) | (d[i + 1] << 16) | (d[i + 2] << 8) | d[i + 3]) >>> 0);
+    }
+    return { width: c.width, height: c.height, differingFraction: differing / (d.length / 4),
+      colours: colours.size, via };
+  }, selector);
+}
+
+/** Sets the range input `selector` to `value` with the keyboard (Home, then ArrowRight steps). */
+async function setRangeByKeyboard(page, selector, value) {
+  const slider = page.locator(selector);
+  const { min, step } = await slider.evaluate((el) => ({ min: Number(el.min || 0), step: Number(el.step || 1) }));
+  await slider.focus();
+  await page.keyboard.press('Home');
+  const presses = Math.round((value - min) / step);
+  for (let i = 0; i < presses; i += 1) await page.keyboard.press('ArrowRight');
+  if (Number(await slider.inputValue()) !== value) {
+    // Keyboard did not land on the value (different step?): set it directly, with input + change.
+    await slider.fill(String(value));
+  }
+}
+
+async function main() {
+  const watchdog = setTimeout(async () => {
+    failed += 1;
+    console.log(`not ok - whole run: exceeded ${WHOLE_RUN_LIMIT_MS} ms`);
+    report();
+    if (browser) await withTimeout(browser.close(), 5_000, 'close').catch(() => {});
+    process.exit(1);
+  }, WHOLE_RUN_LIMIT_MS);
+
+  try {
+    browser = await withTimeout(chromium.launch({
+      executablePath: '/usr/bin/chromium',
+      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+        '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+      timeout: 30_000,
+    }), 35_000, 'chromium.launch');
+  } catch (err) {
+    failed += 1;
+    console.log(`not ok - launch chromium: ${String(err.message || err).split('\n')[0]}`);
+    clearTimeout(watchdog);
+    report();
+    return;
+  }
+
+  try {
+    const context = await browser.newContext({ viewport: { width: 1400, height: 900 }, acceptDownloads: true });
+    const page = await context.newPage();
+    watch(page, 'main');
+
+    // a. The page loads, without console errors or uncaught exceptions so far.
+    await check('page loads without errors', 25_000, async () => {
+      const res = await page.goto(pageUrl(''), { waitUntil: 'load' });
+      assert(res && res.ok(), `HTTP ${res ? res.status() : 'no response'}`);
+      assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join(' | ')}`);
+      assert(pageErrors.length === 0, `page errors: ${pageErrors.join(' | ')}`);
+    });
+
+    // b. window.tetherdem.ready resolves.
+    await check('window.tetherdem.ready resolves within 15 s', 16_000, () => waitReady(page, 15_000));
+
+    // c. Both views draw something (polled: the first frames may come a little after ready).
+    for (const selector of ['#top-view', '#oblique-view']) {
+      await check(`canvas ${selector} is not blank`, 12_000, async () => {
+        const deadline = Date.now() + 8_000;
+        for (;;) {
+          const s = await canvasStats(page, selector);
+          if (s.error) throw new Error(s.error);
+          const good = s.differingFraction >= 0.02 && s.colours > 20;
+          if (good) return;
+          if (Date.now() > deadline) {
+            throw new Error(`${s.width}x${s.height} (${s.via}): ${(100 * s.differingFraction).toFixed(2)}% ` +
+              `pixels differ from the top-left one (need >= 2%), ${s.colours} colours (need > 20)`);
+          }
+          await sleep(250);
+        }
+      });
+    }
+
+    // d. Moving the Vx slider restarts the run with the new Vx and records it in the URL.
+    await check('Vx slider restarts the run with Vx = 150 mm/s', 15_000, async () => {
+      const before = await state(page);
+      await setRangeByKeyboard(page, '#vx', 150);
+      const after = await waitForState(page, (s) => s.vx_mm_s === 150 && s.run_id > before.run_id, 3_000,
+        'vx_mm_s === 150 with a new run_id');
+      assert(after.time_s < 2, `time_s ${after.time_s} after the restart (want < 2)`);
+      const deadline = Date.now() + 2_000;
+      let search = '';
+      for (;;) {
+        search = await page.evaluate(() => window.location.search);
+        if (new URLSearchParams(search).get('vx') === '150') break;
+        if (Date.now() > deadline) throw new Error(`URL query is "${search}" (want vx=150)`);
+        await sleep(100);
+      }
+    });
+
+    // e. The tethered checkbox removes and brings back the tether, each time as a new run.
+    await check('tethered toggle removes and restores the tether', 15_000, async () => {
+      const s0 = await state(page);
+      await page.locator('#tethered').click();
+      const s1 = await waitForState(page, (s) => s.tethered === false && s.run_id > s0.run_id, 3_000,
+        'tethered false with a new run_id');
+      assert(s1.tether_nodes === 0, `tether_nodes ${s1.tether_nodes} when untethered (want 0)`);
+      await page.locator('#tethered').click();
+      const s2 = await waitForState(page, (s) => s.tethered === true && s.run_id > s1.run_id, 3_000,
+        'tethered true with a new run_id');
+      assert(s2.tether_nodes > 0, `tether_nodes ${s2.tether_nodes} when tethered (want > 0)`);
+    });
+
+    // f. Reset starts the run over from t = 0.
+    await check('reset restarts from t = 0', 18_000, async () => {
+      await sleep(1_500);
+      const s0 = await waitForState(page, (s) => s.time_s > 0.2, 10_000, 'time_s > 0.2');
+      await page.locator('#reset').click();
+      const s1 = await waitForState(page, (s) => s.run_id > s0.run_id, 3_000, 'a new run_id after reset');
+      assert(s1.time_s < 0.3, `time_s ${s1.time_s} just after reset (want < 0.3)`);
+    });
+
+    // g. Play/pause stops and resumes the simulation clock.
+    await check('play/pause stops and resumes the simulation', 12_000, async () => {
+      await page.locator('#play').click();
+      const paused = await waitForState(page, (s) => s.running === false, 3_000, 'running false');
+      await sleep(500);
+      const later = await state(page);
+      assert(later.time_s === paused.time_s, `time_s moved from ${paused.time_s} to ${later.time_s} while paused`);
+      await page.locator('#play').click();
+      await waitForState(page, (s) => s.running === true, 3_000, 'running true');
+      await waitForState(page, (s) => s.time_s > later.time_s, 5_000, 'time_s advancing after resume');
+    });
+
+    // h. Settings from the URL, with an out-of-range Vx clamped and reported to the user.
+    await check('URL settings vx=999&vy=-50&tether=0 (clamped, with a message)', 25_000, async () => {
+      const p2 = await context.newPage();
+      watch(p2, 'url-settings');
+      try {
+        await p2.goto(pageUrl('?vx=999&vy=-50&tether=0'), { waitUntil: 'load' });
+        await waitReady(p2, 15_000);
+        const s = await state(p2);
+        assert(s.vx_mm_s === 400, `vx_mm_s ${s.vx_mm_s} (want 400, clamped)`);
+        assert(s.vy_mm_s === -50, `vy_mm_s ${s.vy_mm_s} (want -50)`);
+        assert(s.tethered === false, `tethered ${s.tethered} (want false)`);
+        const message = p2.locator('#message');
+        await message.waitFor({ state: 'visible', timeout: 3_000 });
+        const text = (await message.innerText()).trim();
+        assert(text.length > 0, '#message is visible but empty');
+      } finally {
+        await p2.close().catch(() => {});
+      }
+    });
+
+    // i. The download button saves the force/position history as CSV.
+    await check('download gives the CSV with the expected header', 15_000, async () => {
+      const [download] = await Promise.all([
+        page.waitForEvent('download', { timeout: 10_000 }),
+        page.locator('#download').click(),
+      ]);
+      const file = await download.path();
+      assert(file, `download failed: ${await download.failure()}`);
+      const text = (await readFile(file, 'utf8')).replace(/^\uFEFF/, '');
+      const first = text.split(/\r?\n/, 1)[0];
+      assert(first.startsWith(CSV_HEADER), `first line "${first.slice(0, 200)}" (want it to start with ${CSV_HEADER})`);
+    });
+
+    // j. A full-page screenshot for people to look at.
+    await check('full-page screenshot saved to tests/browser/out/demo.png', 20_000, async () => {
+      await mkdir(OUT_DIR, { recursive: true });
+      const path = join(OUT_DIR, 'demo.png');
+      await page.screenshot({ path, fullPage: true, timeout: 15_000 });
+      assert((await stat(path)).size > 0, 'empty screenshot file');
+    });
+
+    // k. Benchmark of the default page: simulated seconds per wall second, and frames per second.
+    //    Counted inside the page over 10 s of wall time; fails only when no numbers come out.
+    await check('performance measurement (10 s)', 35_000, async () => {
+      await page.goto(pageUrl(''), { waitUntil: 'load' });
+      await waitReady(page, 15_000);
+      const m = await page.evaluate(async () => {
+        const start = performance.now();
+        const t0 = (await window.tetherdem.state()).time_s;
+        let frames = 0;
+        await new Promise((resolve) => {
+          const tick = () => {
+            frames += 1;
+            if (performance.now() - start < 10_000) requestAnimationFrame(tick);
+            else resolve();
+          };
+          requestAnimationFrame(tick);
+        });
+        const s1 = await window.tetherdem.state();
+        const wall = (performance.now() - start) / 1000;
+        return { dt: s1.time_s - t0, wall, frames, pageRtf: s1.realtime_factor, pageFps: s1.fps };
+      });
+      const rtf = m.dt / m.wall; // the wall time is 10 s (measured, so a few ms over)
+      const fps = m.frames / m.wall;
+      console.log(`demo_realtime_factor=${rtf.toFixed(3)} fps=${fps.toFixed(1)}`);
+      console.log(`# page-reported realtime_factor=${m.pageRtf} fps=${m.pageFps} (over ${m.wall.toFixed(2)} s)`);
+      assert(Number.isFinite(rtf) && Number.isFinite(fps), `not numbers: ${JSON.stringify(m)}`);
+    });
+
+    // a (end). No console errors and no uncaught exceptions over the whole run.
+    await check('no console errors or page errors during the run', 1_000, () => {
+      assert(consoleErrors.length === 0, `${consoleErrors.length} console error(s)`);
+      assert(pageErrors.length === 0, `${pageErrors.length} page error(s)`);
+    });
+  } catch (err) {
+    failed += 1;
+    console.log(`not ok - test harness: ${String((err && err.message) || err).split('\n')[0]}`);
+  } finally {
+    clearTimeout(watchdog);
+    await withTimeout(browser.close(), 10_000, 'browser.close').catch(() => {});
+  }
+  report();
+}
+
+/** Prints debugging help when something failed, then the closing line. */
+let reported = false;
+function report() {
+  if (reported) return;
+  reported = true;
+  if (failed > 0) {
+    for (const e of consoleErrors) console.log(`# console error: ${e}`);
+    for (const e of pageErrors) console.log(`# page error: ${e}`);
+    for (const e of badRequests) console.log(`# request: ${e}`);
+  }
+  console.log(`browser: ${passed} passed, ${failed} failed`);
+}
+
+await main();
+process.exit(failed > 0 ? 1 : 0);

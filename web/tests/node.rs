@@ -1,0 +1,94 @@
+//! The binding layer under Node (wasm-bindgen-test): construct, set parameters, step,
+//! read state, refuse bad settings, and the golden hash that the native test asserts.
+
+use tetherdem::golden::REDUCED_OC2_HASH;
+use tetherdem_web::{golden_hash, Demo, DemoParams, FRAME_STRIDE};
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+/// A small loose bed under the detectors' start: 10 values per grain.
+fn bed() -> Vec<f64> {
+    let mut v = Vec::new();
+    for i in 0..20 {
+        for k in 0..16 {
+            let (x, z) = (0.1 + 0.06 * i as f64, 0.1 + 0.06 * k as f64);
+            v.extend_from_slice(&[x, 0.025, z, 0.025, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        }
+    }
+    v
+}
+
+fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
+    serde_wasm_bindgen::to_value(&DemoParams {
+        vx_mm_s: vx,
+        vy_mm_s: vy,
+        tethered,
+    })
+    .expect("serialises")
+}
+
+/// Construct, step, read the grain buffer, the detectors, the tether and the samples.
+#[wasm_bindgen_test]
+fn construct_step_and_read_state() {
+    let mut d = Demo::new(&bed(), JsValue::UNDEFINED).expect("constructs");
+    assert_eq!(d.grain_count(), 320);
+    let steps = d.advance(0.2, 10_000).expect("steps");
+    assert!(
+        steps > 0 && d.time_s() >= 0.2,
+        "{steps} steps, t = {}",
+        d.time_s()
+    );
+    let len = d.update_frame();
+    assert_eq!(len, 320 * FRAME_STRIDE);
+    assert!(!d.frame_ptr().is_null());
+    let det = d.detectors();
+    assert_eq!(det.len(), 16);
+    assert!(det[0] > 0.3, "detector a moved forward: x = {}", det[0]);
+    assert_eq!(d.tether().len(), 11 * 3);
+    assert!(d.sample_count() >= 4);
+    assert_eq!(d.samples_since(0).len(), d.sample_count() * 9);
+    assert!(d
+        .csv()
+        .starts_with("t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n"));
+}
+
+/// Setting parameters restarts from the same bed; untethered runs have no tether;
+/// invalid settings are refused with a readable message and the run goes on.
+#[wasm_bindgen_test]
+fn set_params_restarts_and_refuses_bad_values() {
+    let mut d = Demo::new(&bed(), params(300.0, -100.0, true)).expect("constructs");
+    d.advance(0.1, 10_000).expect("steps");
+    d.set_params(params(150.0, -50.0, false)).expect("valid");
+    assert_eq!(d.time_s(), 0.0);
+    assert!(d.tether().is_empty());
+    let p: DemoParams =
+        serde_wasm_bindgen::from_value(d.params().expect("params")).expect("deserialises");
+    assert_eq!(
+        p,
+        DemoParams {
+            vx_mm_s: 150.0,
+            vy_mm_s: -50.0,
+            tethered: false
+        }
+    );
+    let err = d
+        .set_params(params(999.0, -100.0, true))
+        .expect_err("out of range");
+    let msg = err.as_string().unwrap_or_default();
+    assert!(msg.contains("vx_mm_s") && msg.contains("0 to 400"), "{msg}");
+    assert!(Demo::new(&[1.0, 2.0], JsValue::UNDEFINED).is_err());
+    let h1 = d.state_hash();
+    d.reset().expect("resets");
+    assert_eq!(
+        d.state_hash(),
+        h1,
+        "a reset returns to the same initial state"
+    );
+}
+
+/// Bit-identical to native: the golden hash of the reduced OC 2 equals the one the
+/// native test asserts.
+#[wasm_bindgen_test]
+fn golden_hash_matches_native() {
+    assert_eq!(golden_hash(), REDUCED_OC2_HASH);
+}
