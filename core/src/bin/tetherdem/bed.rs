@@ -10,21 +10,21 @@ use tetherdem::DVec3;
 /// Arguments of `tetherdem bed`.
 #[derive(Args)]
 pub struct BedArgs {
-    /// Scenario TOML whose grains and bed settings to use (default: the full-scale
-    /// grains of MODEL.md).
+    /// Scenario TOML whose groove, grains and bed settings to use (default: the
+    /// full-scale grains of MODEL.md).
     scenario: Option<PathBuf>,
-    /// Side of the square groove (m).
+    /// Side of a square groove (m), overriding the scenario's.
     #[arg(long)]
-    side: f64,
-    /// Bed depth (m).
+    side: Option<f64>,
+    /// Bed depth (m), overriding the scenario's.
     #[arg(long)]
-    depth: f64,
-    /// Seed of the deposition.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Target gravity magnitude along −Y (m/s²).
-    #[arg(long, default_value_t = 0.01)]
-    gravity: f64,
+    depth: Option<f64>,
+    /// Seed of the deposition, overriding the scenario's.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Target gravity magnitude along −Y (m/s²), overriding the scenario's.
+    #[arg(long)]
+    gravity: Option<f64>,
     /// Output CSV (x,y,z,radius,vx,vy,vz,wx,wy,wz; SI).
     #[arg(long)]
     out: PathBuf,
@@ -36,13 +36,21 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
         Some(p) => load_scenario(Some(p))?,
         None => tetherdem::Scenario::preset(tetherdem::Scale::Full),
     };
-    s.groove.length_x_m = a.side;
-    s.groove.width_z_m = a.side;
+    if let Some(side) = a.side {
+        s.groove.length_x_m = side;
+        s.groove.width_z_m = side;
+    }
+    if let Some(d) = a.depth {
+        s.bed.depth_m = d;
+    }
+    if let Some(k) = a.seed {
+        s.bed.seed = k;
+    }
+    if let Some(g) = a.gravity {
+        s.gravity_m_s2 = [0.0, -g, 0.0];
+    }
     s.groove.walls = true;
-    s.bed.depth_m = a.depth;
-    s.bed.seed = a.seed;
     s.bed.file = None;
-    s.gravity_m_s2 = [0.0, -a.gravity, 0.0];
     s.detectors.enabled = false;
     s.tether.enabled = false;
     s.validate().map_err(|e| e.to_string())?;
@@ -57,7 +65,7 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
     let phi = packing_fraction(
         &bed.grains,
         DVec3::new(d, 0.0, d),
-        DVec3::new(a.side - d, top, a.side - d),
+        DVec3::new(s.groove.length_x_m - d, top, s.groove.width_z_m - d),
     );
     println!(
         "{}: {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated (deposition {:.2} s) in {:.1} s",

@@ -1,0 +1,32 @@
+//! The example scenarios in `core/scenarios/` parse, validate, and the commented
+//! `reduced.toml` and `paper.toml` are exactly the presets they document.
+
+use tetherdem::io::scenario_from_toml;
+use tetherdem::{Scale, Scenario};
+
+fn load(name: &str) -> Scenario {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name);
+    let text = std::fs::read_to_string(&p).expect("scenario file");
+    let s = scenario_from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    s.validate().unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    s
+}
+
+/// Every key of `reduced.toml` states the reduced preset's value, and `paper.toml`
+/// is the full preset.
+#[test]
+fn example_scenarios_are_the_presets() {
+    assert_eq!(load("reduced.toml"), Scenario::preset(Scale::Reduced));
+    assert_eq!(load("paper.toml"), Scenario::preset(Scale::Full));
+    let small = load("small.toml");
+    assert!(!small.detectors.enabled && small.duration_s == 1.0);
+}
+
+/// Unknown keys and a bad preset are refused with their names.
+#[test]
+fn unknown_keys_are_refused() {
+    let err = scenario_from_toml("[groove]\nlenght_x_m = 2.0\n").expect_err("typo");
+    assert!(err.contains("lenght_x_m"), "{err}");
+    let err = scenario_from_toml("preset = \"huge\"\n").expect_err("bad preset");
+    assert!(err.contains("preset") && err.contains("reduced"), "{err}");
+}

@@ -1,0 +1,493 @@
+// tetherdem browser demo: loads the wasm core and the pre-settled bed, runs the
+// simulation in real time, and draws the views, the live plots and the readouts.
+import init, { Demo } from './pkg/tetherdem_web.js';
+
+const $ = (id) => document.getElementById(id);
+const STRIDE = 5; // floats per grain in the frame buffer: x, y, z, radius, speed
+const LIMITS = { vx: [0, 400], vy: [-300, 0] };
+const DEFAULTS = { vx: 300, vy: -100, tether: true, speed: 1 };
+const SPEEDS = [0.25, 0.5, 1, 2, 4];
+const COLOR_A = '#4ea1ff';
+const COLOR_B = '#ff6b6b';
+
+let wasm;            // the wasm module's exports (memory)
+let demo;            // the core run, wrapped
+let runId = 0;       // increments on every restart
+let running = true;
+let settings = { ...DEFAULTS };
+let samples = [];    // [t, ax, ay, az, bx, by, bz, fa, fb] per 0.05 s
+let groove = [1.4, 1.1, 0.15];
+let failed = null;   // the message of a run that blew up
+let msPerStep = 1;   // measured cost of one step
+const perf = { frames: 0, simStart: 0, wallStart: performance.now(), rtf: NaN, fps: NaN };
+
+function showMessage(text) {
+  const m = $('message');
+  m.textContent = text;
+  m.hidden = !text;
+}
+
+/** Reads the settings from the URL; invalid values are clamped or refused, with a message. */
+function settingsFromUrl() {
+  const q = new URLSearchParams(location.search);
+  const s = { ...DEFAULTS };
+  const notes = [];
+  const num = (key, [lo, hi], unit) => {
+    if (!q.has(key)) return;
+    const v = Number(q.get(key));
+    if (!Number.isFinite(v)) {
+      notes.push(`${key}=${q.get(key)} is not a number; using ${s[key]} ${unit}.`);
+    } else if (v < lo || v > hi) {
+      const c = Math.min(hi, Math.max(lo, v));
+      notes.push(`${key}=${v} ${unit} is outside ${lo} to ${hi} ${unit}; clamped to ${c} ${unit}.`);
+      s[key] = c;
+    } else {
+      s[key] = v;
+    }
+  };
+  num('vx', LIMITS.vx, 'mm/s');
+  num('vy', LIMITS.vy, 'mm/s');
+  if (q.has('tether')) {
+    const t = q.get('tether');
+    if (t === '1' || t === 'true') s.tether = true;
+    else if (t === '0' || t === 'false') s.tether = false;
+    else notes.push(`tether=${t} is not 0 or 1; keeping the tether on.`);
+  }
+  if (q.has('speed')) {
+    const v = Number(q.get('speed'));
+    if (SPEEDS.includes(v)) s.speed = v;
+    else notes.push(`speed=${q.get('speed')} is not one of ${SPEEDS.join(', ')}; using 1×.`);
+  }
+  return { s, notes };
+}
+
+function writeUrl() {
+  const q = new URLSearchParams({ vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, speed: settings.speed });
+  history.replaceState(null, '', `${location.pathname}?${q}`);
+}
+
+function syncControls() {
+  $('vx').value = settings.vx;
+  $('vy').value = settings.vy;
+  $('tethered').checked = settings.tether;
+  $('speed').value = String(settings.speed);
+  $('vx-out').textContent = `${settings.vx} mm/s`;
+  $('vy-out').textContent = `${String(settings.vy).replace('-', '−')} mm/s`;
+}
+
+/** Restarts the run with the current settings from the same bed. */
+function restart() {
+  try {
+    demo.set_params({ vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether });
+  } catch (e) {
+    showMessage(String(e));
+    return;
+  }
+  runId += 1;
+  samples = [];
+  failed = null;
+  perf.simStart = demo.time_s();
+  perf.wallStart = performance.now();
+  perf.frames = 0;
+  writeUrl();
+}
+
+async function loadBed() {
+  const res = await fetch('bed.csv');
+  if (!res.ok) throw new Error(`bed.csv: HTTP ${res.status}`);
+  const lines = (await res.text()).trim().split('\n').slice(1);
+  const out = new Float64Array(lines.length * 10);
+  lines.forEach((line, i) => {
+    const v = line.split(',').map(Number);
+    for (let k = 0; k < 10; k++) out[i * 10 + k] = k < v.length ? v[k] : 0;
+  });
+  return out;
+}
+
+// ---------------------------------------------------------------- colours
+
+/** A perceptual blue → teal → yellow ramp for t in [0, 1]. */
+function ramp(t) {
+  const c = [[40, 30, 110], [30, 110, 160], [40, 170, 140], [160, 210, 80], [250, 230, 80]];
+  const x = Math.min(0.9999, Math.max(0, t)) * (c.length - 1);
+  const i = Math.floor(x), f = x - i;
+  const m = (a, b) => Math.round(a + (b - a) * f);
+  return [m(c[i][0], c[i + 1][0]), m(c[i][1], c[i + 1][1]), m(c[i][2], c[i + 1][2])];
+}
+
+function grainColour(y, speed, light = 1) {
+  const t = settings.shade === 'speed' ? Math.sqrt(speed / 0.1) : y / (groove[2] * 1.15);
+  const [r, g, b] = ramp(t);
+  return `rgb(${Math.round(r * light)},${Math.round(g * light)},${Math.round(b * light)})`;
+}
+
+// ---------------------------------------------------------------- views
+
+function frameView() {
+  const len = demo.update_frame();
+  return new Float32Array(wasm.memory.buffer, demo.frame_ptr(), len); // rebuilt every frame
+}
+
+function drawTop(frame, det, tether) {
+  const cv = $('top-view'), g = cv.getContext('2d');
+  const [lx, wz] = groove;
+  const pad = 30;
+  const s = Math.min((cv.width - 2 * pad) / lx, (cv.height - 2 * pad) / wz);
+  const ox = (cv.width - s * lx) / 2, oz = (cv.height - s * wz) / 2;
+  const P = (x, z) => [ox + x * s, oz + z * s];
+  g.fillStyle = '#0b0f14';
+  g.fillRect(0, 0, cv.width, cv.height);
+  g.fillStyle = '#151c24';
+  g.fillRect(ox, oz, lx * s, wz * s);
+  // Grains, lowest first so the surface shows.
+  const n = frame.length / STRIDE;
+  const order = [...Array(n).keys()].sort((a, b) => frame[a * STRIDE + 1] - frame[b * STRIDE + 1]);
+  for (const i of order) {
+    const o = i * STRIDE;
+    const [x, z] = P(frame[o], frame[o + 2]);
+    g.fillStyle = grainColour(frame[o + 1], frame[o + 4]);
+    g.beginPath();
+    g.arc(x, z, Math.max(1, frame[o + 3] * s * 0.95), 0, 2 * Math.PI);
+    g.fill();
+  }
+  // Tracks with a mark every 5 s.
+  for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
+    g.strokeStyle = col;
+    g.lineWidth = 2;
+    g.beginPath();
+    samples.forEach((sm, j) => {
+      const [x, z] = P(sm[1 + 3 * k], sm[3 + 3 * k]);
+      if (j === 0) g.moveTo(x, z); else g.lineTo(x, z);
+    });
+    g.stroke();
+    g.fillStyle = col;
+    g.font = '11px system-ui';
+    for (const sm of samples) {
+      const r = sm[0] / 5;
+      if (Math.abs(r - Math.round(r)) * 5 < 0.024) {
+        const [x, z] = P(sm[1 + 3 * k], sm[3 + 3 * k]);
+        g.beginPath();
+        g.arc(x, z, 4, 0, 2 * Math.PI);
+        g.fill();
+        if (sm[0] > 0) g.fillText(`${Math.round(sm[0])} s`, x + 6, z - 6);
+      }
+    }
+  }
+  // Tether and detectors.
+  if (tether.length) {
+    g.strokeStyle = '#f5f5f5';
+    g.lineWidth = 2;
+    g.beginPath();
+    for (let j = 0; j < tether.length; j += 3) {
+      const [x, z] = P(tether[j], tether[j + 2]);
+      if (j === 0) g.moveTo(x, z); else g.lineTo(x, z);
+    }
+    g.stroke();
+  }
+  for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
+    const [x, z] = P(det[3 * k], det[3 * k + 2]);
+    g.fillStyle = col + 'cc';
+    g.strokeStyle = '#fff';
+    g.lineWidth = 1.5;
+    g.beginPath();
+    g.arc(x, z, det[14 + k] * s, 0, 2 * Math.PI);
+    g.fill();
+    g.stroke();
+    g.fillStyle = '#fff';
+    g.font = 'bold 13px system-ui';
+    g.fillText(k ? 'b' : 'a', x - 4, z + 4);
+  }
+  // Axes.
+  g.fillStyle = '#9aa7b4';
+  g.font = '12px system-ui';
+  g.fillText(`x → (0 to ${lx} m)`, ox, cv.height - 8);
+  g.save();
+  g.translate(12, oz + 4);
+  g.rotate(Math.PI / 2);
+  g.fillText(`z → (0 to ${wz} m)`, 0, 0);
+  g.restore();
+}
+
+function drawOblique(frame, det, tether) {
+  const cv = $('oblique-view'), g = cv.getContext('2d');
+  const [lx, wz] = groove;
+  // Camera: azimuth about Y, then elevation; orthographic.
+  const az = -0.65, el = 0.5;
+  const ca = Math.cos(az), sa = Math.sin(az), ce = Math.cos(el), se = Math.sin(el);
+  const cx = lx / 2, cz = wz / 2;
+  const proj = (x, y, z) => {
+    const X = x - cx, Z = z - cz;
+    const u = ca * X - sa * Z;
+    const w = sa * X + ca * Z;
+    return [u, y * ce - w * se, w * ce + y * se]; // screen x, screen y (up), nearness to the viewer
+  };
+  const span = Math.hypot(lx, wz);
+  const s = Math.min(cv.width / (span * 1.05), cv.height / (span * 0.75));
+  const ox = cv.width / 2, oy = cv.height * 0.62;
+  const S = ([u, v]) => [ox + u * s, oy - v * s];
+  g.fillStyle = '#0b0f14';
+  g.fillRect(0, 0, cv.width, cv.height);
+  // Groove floor and walls outline.
+  const corners = [[0, 0], [lx, 0], [lx, wz], [0, wz]];
+  g.fillStyle = '#151c24';
+  g.beginPath();
+  corners.forEach(([x, z], i) => { const [a, b] = S(proj(x, 0, z)); if (i) g.lineTo(a, b); else g.moveTo(a, b); });
+  g.closePath();
+  g.fill();
+  g.strokeStyle = '#35506b';
+  g.lineWidth = 1;
+  for (const [x, z] of corners) {
+    const [a, b] = S(proj(x, 0, z)), [c, d] = S(proj(x, groove[2] * 1.6, z));
+    g.beginPath(); g.moveTo(a, b); g.lineTo(c, d); g.stroke();
+  }
+  // Everything sorted by nearness, far first (painter's algorithm).
+  const items = [];
+  const n = frame.length / STRIDE;
+  for (let i = 0; i < n; i++) {
+    const o = i * STRIDE;
+    const p = proj(frame[o], frame[o + 1], frame[o + 2]);
+    items.push([p[2], 0, i, p]);
+  }
+  for (let k = 0; k < 2; k++) {
+    const p = proj(det[3 * k], det[3 * k + 1], det[3 * k + 2]);
+    items.push([p[2], 1, k, p]);
+  }
+  items.sort((a, b) => a[0] - b[0]);
+  const tetherPts = [];
+  for (let j = 0; j < tether.length; j += 3) tetherPts.push(S(proj(tether[j], tether[j + 1], tether[j + 2])));
+  let tetherDrawn = false;
+  const drawTether = () => {
+    if (tetherDrawn || !tetherPts.length) return;
+    tetherDrawn = true;
+    g.strokeStyle = '#f5f5f5';
+    g.lineWidth = 2.5;
+    g.beginPath();
+    tetherPts.forEach(([a, b], j) => (j ? g.lineTo(a, b) : g.moveTo(a, b)));
+    g.stroke();
+  };
+  const tetherDepth = tether.length ? proj(tether[15], tether[16], tether[17])[2] : 0;
+  for (const [depth, kind, i, p] of items) {
+    if (!tetherDrawn && depth > tetherDepth) drawTether();
+    const [a, b] = S(p);
+    if (kind === 0) {
+      const o = i * STRIDE;
+      const r = Math.max(1, frame[o + 3] * s);
+      g.fillStyle = grainColour(frame[o + 1], frame[o + 4], 0.72);
+      g.beginPath();
+      g.arc(a, b, r, 0, 2 * Math.PI);
+      g.fill();
+      g.fillStyle = grainColour(frame[o + 1], frame[o + 4], 1.08);
+      g.beginPath();
+      g.arc(a - r * 0.28, b - r * 0.28, r * 0.55, 0, 2 * Math.PI);
+      g.fill();
+    } else {
+      const r = det[14 + i] * s;
+      const grad = g.createRadialGradient(a - r * 0.35, b - r * 0.35, r * 0.1, a, b, r);
+      grad.addColorStop(0, '#ffffff');
+      grad.addColorStop(0.35, i ? COLOR_B : COLOR_A);
+      grad.addColorStop(1, '#10161d');
+      g.fillStyle = grad;
+      g.beginPath();
+      g.arc(a, b, r, 0, 2 * Math.PI);
+      g.fill();
+      g.fillStyle = '#fff';
+      g.font = 'bold 13px system-ui';
+      g.fillText(i ? 'b' : 'a', a - 4, b + 4);
+    }
+  }
+  drawTether();
+  g.fillStyle = '#9aa7b4';
+  g.font = '12px system-ui';
+  g.fillText('x forward →', 10, cv.height - 10);
+}
+
+// ---------------------------------------------------------------- plots
+
+function niceRange(lo, hi) {
+  if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
+  const pad = (hi - lo) * 0.08;
+  return [lo - pad, hi + pad];
+}
+
+function drawSeries(g, box, t, series, yLabel) {
+  const [x0, y0, w, h] = box;
+  const tMax = Math.max(5, t.length ? t[t.length - 1] : 5);
+  let lo = Infinity, hi = -Infinity;
+  for (const s of series) for (const v of s.values) { if (v < lo) lo = v; if (v > hi) hi = v; }
+  if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
+  [lo, hi] = niceRange(lo, hi);
+  const X = (v) => x0 + (v / tMax) * w, Y = (v) => y0 + h - ((v - lo) / (hi - lo)) * h;
+  g.strokeStyle = '#35506b';
+  g.lineWidth = 1;
+  g.strokeRect(x0, y0, w, h);
+  g.fillStyle = '#9aa7b4';
+  g.font = '11px system-ui';
+  g.fillText(yLabel, x0 + 4, y0 + 12);
+  g.fillText(hi.toPrecision(3), x0 - 44, y0 + 10);
+  g.fillText(lo.toPrecision(3), x0 - 44, y0 + h);
+  if (lo < 0 && hi > 0) {
+    g.strokeStyle = '#26384a';
+    g.beginPath(); g.moveTo(x0, Y(0)); g.lineTo(x0 + w, Y(0)); g.stroke();
+  }
+  for (const s of series) {
+    g.strokeStyle = s.colour;
+    g.lineWidth = 1.6;
+    g.beginPath();
+    s.values.forEach((v, i) => (i ? g.lineTo(X(t[i]), Y(v)) : g.moveTo(X(t[i]), Y(v))));
+    g.stroke();
+  }
+  return tMax;
+}
+
+function drawPlots() {
+  const t = samples.map((s) => s[0]);
+  const d = $('plot-disp'), gd = d.getContext('2d');
+  gd.fillStyle = '#0b0f14';
+  gd.fillRect(0, 0, d.width, d.height);
+  const first = samples[0];
+  const panelH = (d.height - 50) / 3;
+  let tMax = 5;
+  ['x', 'y', 'z'].forEach((axis, k) => {
+    const disp = (det) => samples.map((s) => s[1 + 3 * det + k] - first[1 + 3 * det + k]);
+    tMax = drawSeries(gd, [52, 8 + k * (panelH + 6), d.width - 64, panelH], t,
+      [{ values: first ? disp(0) : [], colour: COLOR_A }, { values: first ? disp(1) : [], colour: COLOR_B }],
+      `D${axis} (m)`);
+  });
+  gd.fillStyle = '#9aa7b4';
+  gd.fillText(`t (s), 0 to ${tMax.toFixed(1)}`, 52, d.height - 8);
+  const f = $('plot-force'), gf = f.getContext('2d');
+  gf.fillStyle = '#0b0f14';
+  gf.fillRect(0, 0, f.width, f.height);
+  tMax = drawSeries(gf, [52, 8, f.width - 64, f.height - 44], t,
+    [{ values: samples.map((s) => s[7]), colour: COLOR_A }, { values: samples.map((s) => s[8]), colour: COLOR_B }],
+    settings.tether ? 'connection force (N)' : 'connection force (N): no tether');
+  gf.fillStyle = '#9aa7b4';
+  gf.fillText(`t (s), 0 to ${tMax.toFixed(1)}`, 52, f.height - 8);
+}
+
+// ---------------------------------------------------------------- loop
+
+let lastWall = performance.now();
+
+function tick(now) {
+  const wallDt = Math.min(0.1, (now - lastWall) / 1000);
+  lastWall = now;
+  if (running && !failed) {
+    // Advance by speed × wall time, within a 24 ms compute budget per frame.
+    const want = settings.speed * wallDt;
+    const budgetSteps = Math.max(1, Math.floor(24 / msPerStep));
+    const t0 = performance.now();
+    try {
+      const steps = demo.advance(want, budgetSteps);
+      if (steps > 0) msPerStep = 0.8 * msPerStep + 0.2 * ((performance.now() - t0) / steps);
+    } catch (e) {
+      failed = String(e);
+      showMessage(`The run stopped: ${failed}. Its data up to then can still be downloaded; change a setting or press Reset.`);
+    }
+  }
+  const count = demo.sample_count();
+  if (count > samples.length) {
+    const flat = demo.samples_since(samples.length);
+    for (let i = 0; i < flat.length; i += 9) samples.push(Array.from(flat.subarray(i, i + 9)));
+  }
+  const frame = frameView();
+  const det = demo.detectors();
+  const tether = demo.tether();
+  drawTop(frame, det, tether);
+  drawOblique(frame, det, tether);
+  drawPlots();
+  // Readouts, measured over the last second.
+  perf.frames += 1;
+  const elapsed = (now - perf.wallStart) / 1000;
+  if (elapsed >= 1) {
+    perf.rtf = running ? (demo.time_s() - perf.simStart) / elapsed : 0;
+    perf.fps = perf.frames / elapsed;
+    perf.frames = 0;
+    perf.simStart = demo.time_s();
+    perf.wallStart = now;
+    $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
+    $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
+  }
+  $('time').textContent = `${demo.time_s().toFixed(2)} s`;
+  const last = samples[samples.length - 1];
+  $('force').textContent = settings.tether && last ? `${last[7].toFixed(3)} / ${last[8].toFixed(3)} N` : 'no tether';
+  requestAnimationFrame(tick);
+}
+
+function bindControls() {
+  const onSlider = (key, id) => {
+    $(id).addEventListener('input', () => {
+      settings[key] = Number($(id).value);
+      syncControls();
+      restart();
+    });
+  };
+  onSlider('vx', 'vx');
+  onSlider('vy', 'vy');
+  $('tethered').addEventListener('change', () => { settings.tether = $('tethered').checked; restart(); });
+  $('speed').addEventListener('change', () => { settings.speed = Number($('speed').value); writeUrl(); });
+  $('shade').addEventListener('change', () => {
+    settings.shade = $('shade').value;
+    $('legend-shade').textContent = `grains coloured by ${settings.shade}`;
+  });
+  $('play').addEventListener('click', () => {
+    running = !running;
+    $('play').textContent = running ? 'Pause' : 'Play';
+    $('play').setAttribute('aria-pressed', String(running));
+    perf.simStart = demo.time_s();
+    perf.wallStart = performance.now();
+    perf.frames = 0;
+  });
+  $('reset').addEventListener('click', () => {
+    demo.reset();
+    runId += 1;
+    samples = [];
+    failed = null;
+    showMessage('');
+  });
+  $('download').addEventListener('click', () => {
+    const blob = new Blob([demo.csv()], { type: 'text/csv' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = `tetherdem_vx${settings.vx}_vy${settings.vy}_${settings.tether ? 'tethered' : 'untethered'}.csv`;
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  });
+}
+
+async function main() {
+  const { s, notes } = settingsFromUrl();
+  settings = { ...s, shade: 'height' };
+  syncControls();
+  if (notes.length) showMessage(notes.join(' '));
+  wasm = await init();
+  const bed = await loadBed();
+  demo = new Demo(bed, { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether });
+  groove = Array.from(demo.groove());
+  $('grains').textContent = `${demo.grain_count()} (reduced preset)`;
+  writeUrl();
+  bindControls();
+  runId = 1;
+  requestAnimationFrame((now) => { lastWall = now; perf.wallStart = now; tick(now); });
+}
+
+const ready = main();
+window.tetherdem = {
+  ready: ready.then(() => true),
+  state: () => ({
+    vx_mm_s: settings.vx,
+    vy_mm_s: settings.vy,
+    tethered: settings.tether,
+    time_s: demo ? demo.time_s() : 0,
+    running,
+    grains: demo ? demo.grain_count() : 0,
+    tether_nodes: demo ? demo.tether().length / 3 : 0,
+    realtime_factor: perf.rtf,
+    fps: perf.fps,
+    run_id: runId,
+    failed,
+  }),
+};
+ready.catch((e) => showMessage(`The demo could not start: ${e}`));
