@@ -1,21 +1,36 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace: native tests of the core and the workspace-level
-# tests, and the core library built for wasm32. Installs what it needs when missing.
+# tests, the core library built for wasm32, the web crate's wasm-bindgen tests under
+# Node, and the browser end-to-end test in headless Chromium. Installs what it needs
+# when missing (wasm target, wasm-bindgen-cli at the Cargo.lock version, Chromium,
+# npm packages).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
 fi
-
-log=$(mktemp)
-trap 'rm -f "$log"' EXIT
+version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+if ! wasm-bindgen --version 2>/dev/null | grep -q " $version\$"; then
+  echo "installing wasm-bindgen-cli $version"
+  cargo install wasm-bindgen-cli --version "$version" --locked \
+    || cargo install wasm-bindgen-cli --version "$version"
+fi
 
 echo "== native tests"
 cargo test --workspace --exclude tetherdem-web --lib --bins --tests 2>&1 | tee -a "$log"
 
 echo "== core library for wasm32"
 cargo build -p tetherdem --lib --target wasm32-unknown-unknown --release
+
+echo "== web crate under Node (wasm-bindgen-test)"
+cargo test --target wasm32-unknown-unknown -p tetherdem-web --tests 2>&1 | tee -a "$log"
+
+echo "== browser end to end (headless Chromium)"
+bash tests/browser/run.sh 2>&1 | tee -a "$log"
 
 passed=$(grep -Eo '[0-9]+ passed' "$log" | awk '{s+=$1} END {print s+0}')
 failed=$(grep -Eo '[0-9]+ failed' "$log" | awk '{s+=$1} END {print s+0}')

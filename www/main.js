@@ -1,6 +1,6 @@
-// tetherdem browser demo: loads the wasm core and the pre-settled bed, runs the
-// simulation in real time, and draws the views, the live plots and the readouts.
-import init, { Demo } from './pkg/tetherdem_web.js';
+// tetherdem browser demo, page thread: loads the pre-settled bed, starts the
+// simulation thread (sim-worker.js, the wasm core), and draws the views, the live
+// plots and the readouts from the frames it sends.
 
 const $ = (id) => document.getElementById(id);
 const STRIDE = 5; // floats per grain in the frame buffer: x, y, z, radius, speed
@@ -10,15 +10,15 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4];
 const COLOR_A = '#4ea1ff';
 const COLOR_B = '#ff6b6b';
 
-let wasm;            // the wasm module's exports (memory)
-let demo;            // the core run, wrapped
-let runId = 0;       // increments on every restart
+let worker;          // the simulation thread
+let asked = 0;       // the run last asked for (increments on every restart)
 let running = true;
 let settings = { ...DEFAULTS };
 let samples = [];    // [t, ax, ay, az, bx, by, bz, fa, fb] per 0.05 s
 let groove = [1.4, 1.1, 0.15];
-let failed = null;   // the message of a run that blew up
-let msPerStep = 1;   // measured cost of one step
+let grainCount = 0;
+let latest = null;   // the last frame of the current run
+let csvWaiter = null;
 const perf = { frames: 0, simStart: 0, wallStart: performance.now(), rtf: NaN, fps: NaN };
 
 function showMessage(text) {
@@ -77,18 +77,8 @@ function syncControls() {
 
 /** Restarts the run with the current settings from the same bed. */
 function restart() {
-  try {
-    demo.set_params({ vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether });
-  } catch (e) {
-    showMessage(String(e));
-    return;
-  }
-  runId += 1;
-  samples = [];
-  failed = null;
-  perf.simStart = demo.time_s();
-  perf.wallStart = performance.now();
-  perf.frames = 0;
+  asked += 1;
+  worker.postMessage({ type: 'params', id: asked, params: { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether } });
   writeUrl();
 }
 
@@ -122,11 +112,6 @@ function grainColour(y, speed, light = 1) {
 }
 
 // ---------------------------------------------------------------- views
-
-function frameView() {
-  const len = demo.update_frame();
-  return new Float32Array(wasm.memory.buffer, demo.frame_ptr(), len); // rebuilt every frame
-}
 
 function drawTop(frame, det, tether) {
   const cv = $('top-view'), g = cv.getContext('2d');
@@ -367,50 +352,43 @@ function drawPlots() {
 
 // ---------------------------------------------------------------- loop
 
-let lastWall = performance.now();
+/** A frame from the simulation thread: keep it if it belongs to the current run. */
+function onFrame(m) {
+  if (m.runId !== asked) return;
+  if (!latest || latest.runId !== m.runId) {
+    samples = [];
+    perf.simStart = m.time;
+    perf.wallStart = performance.now();
+    perf.frames = 0;
+  }
+  for (let i = 0; i < m.samples.length; i += 9) samples.push(Array.from(m.samples.subarray(i, i + 9)));
+  if (m.failed && !(latest && latest.failed)) {
+    showMessage(`The run stopped: ${m.failed}. Its data up to then can still be downloaded; change a setting or press Reset.`);
+  }
+  latest = m;
+}
 
 function tick(now) {
-  const wallDt = Math.min(0.1, (now - lastWall) / 1000);
-  lastWall = now;
-  if (running && !failed) {
-    // Advance by speed × wall time, within a 24 ms compute budget per frame.
-    const want = settings.speed * wallDt;
-    const budgetSteps = Math.max(1, Math.floor(24 / msPerStep));
-    const t0 = performance.now();
-    try {
-      const steps = demo.advance(want, budgetSteps);
-      if (steps > 0) msPerStep = 0.8 * msPerStep + 0.2 * ((performance.now() - t0) / steps);
-    } catch (e) {
-      failed = String(e);
-      showMessage(`The run stopped: ${failed}. Its data up to then can still be downloaded; change a setting or press Reset.`);
+  worker.postMessage({ type: 'frame' });
+  if (latest) {
+    drawTop(latest.frame, latest.detectors, latest.tether);
+    drawOblique(latest.frame, latest.detectors, latest.tether);
+    drawPlots();
+    perf.frames += 1;
+    const elapsed = (now - perf.wallStart) / 1000;
+    if (elapsed >= 1) {
+      perf.rtf = running ? (latest.time - perf.simStart) / elapsed : 0;
+      perf.fps = perf.frames / elapsed;
+      perf.frames = 0;
+      perf.simStart = latest.time;
+      perf.wallStart = now;
+      $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
+      $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
     }
+    $('time').textContent = `${latest.time.toFixed(2)} s`;
+    const lastSample = samples[samples.length - 1];
+    $('force').textContent = settings.tether && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
   }
-  const count = demo.sample_count();
-  if (count > samples.length) {
-    const flat = demo.samples_since(samples.length);
-    for (let i = 0; i < flat.length; i += 9) samples.push(Array.from(flat.subarray(i, i + 9)));
-  }
-  const frame = frameView();
-  const det = demo.detectors();
-  const tether = demo.tether();
-  drawTop(frame, det, tether);
-  drawOblique(frame, det, tether);
-  drawPlots();
-  // Readouts, measured over the last second.
-  perf.frames += 1;
-  const elapsed = (now - perf.wallStart) / 1000;
-  if (elapsed >= 1) {
-    perf.rtf = running ? (demo.time_s() - perf.simStart) / elapsed : 0;
-    perf.fps = perf.frames / elapsed;
-    perf.frames = 0;
-    perf.simStart = demo.time_s();
-    perf.wallStart = now;
-    $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
-    $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
-  }
-  $('time').textContent = `${demo.time_s().toFixed(2)} s`;
-  const last = samples[samples.length - 1];
-  $('force').textContent = settings.tether && last ? `${last[7].toFixed(3)} / ${last[8].toFixed(3)} N` : 'no tether';
   requestAnimationFrame(tick);
 }
 
@@ -425,28 +403,32 @@ function bindControls() {
   onSlider('vx', 'vx');
   onSlider('vy', 'vy');
   $('tethered').addEventListener('change', () => { settings.tether = $('tethered').checked; restart(); });
-  $('speed').addEventListener('change', () => { settings.speed = Number($('speed').value); writeUrl(); });
+  $('speed').addEventListener('change', () => {
+    settings.speed = Number($('speed').value);
+    worker.postMessage({ type: 'speed', value: settings.speed });
+    writeUrl();
+  });
   $('shade').addEventListener('change', () => {
     settings.shade = $('shade').value;
     $('legend-shade').textContent = `grains coloured by ${settings.shade}`;
   });
   $('play').addEventListener('click', () => {
     running = !running;
+    worker.postMessage({ type: 'running', value: running });
     $('play').textContent = running ? 'Pause' : 'Play';
     $('play').setAttribute('aria-pressed', String(running));
-    perf.simStart = demo.time_s();
+    perf.simStart = latest ? latest.time : 0;
     perf.wallStart = performance.now();
     perf.frames = 0;
   });
   $('reset').addEventListener('click', () => {
-    demo.reset();
-    runId += 1;
-    samples = [];
-    failed = null;
+    asked += 1;
+    worker.postMessage({ type: 'reset', id: asked });
     showMessage('');
   });
-  $('download').addEventListener('click', () => {
-    const blob = new Blob([demo.csv()], { type: 'text/csv' });
+  $('download').addEventListener('click', async () => {
+    const text = await new Promise((resolve) => { csvWaiter = resolve; worker.postMessage({ type: 'csv' }); });
+    const blob = new Blob([text], { type: 'text/csv' });
     const a = document.createElement('a');
     a.href = URL.createObjectURL(blob);
     a.download = `tetherdem_vx${settings.vx}_vy${settings.vy}_${settings.tether ? 'tethered' : 'untethered'}.csv`;
@@ -462,15 +444,35 @@ async function main() {
   settings = { ...s, shade: 'height' };
   syncControls();
   if (notes.length) showMessage(notes.join(' '));
-  wasm = await init();
   const bed = await loadBed();
-  demo = new Demo(bed, { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether });
-  groove = Array.from(demo.groove());
-  $('grains').textContent = `${demo.grain_count()} (reduced preset)`;
+  worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
+  const started = new Promise((resolve, reject) => {
+    worker.onmessage = (ev) => {
+      const m = ev.data;
+      if (m.type === 'frame') onFrame(m);
+      else if (m.type === 'csv' && csvWaiter) { csvWaiter(m.text); csvWaiter = null; }
+      else if (m.type === 'error') { showMessage(m.message); reject(new Error(m.message)); }
+      else if (m.type === 'ready') {
+        groove = m.groove;
+        grainCount = m.grains;
+        $('grains').textContent = `${m.grains} (reduced preset)`;
+        resolve();
+      }
+    };
+    worker.onerror = (e) => reject(new Error(e.message));
+  });
+  asked = 1;
+  worker.postMessage({ type: 'init', id: asked, bed, params: { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether } }, [bed.buffer]);
+  worker.postMessage({ type: 'speed', value: settings.speed });
+  await started;
   writeUrl();
   bindControls();
-  runId = 1;
-  requestAnimationFrame((now) => { lastWall = now; perf.wallStart = now; tick(now); });
+  // Ready once the first frame of the run is in.
+  await new Promise((resolve) => {
+    const wait = () => (latest ? resolve() : (worker.postMessage({ type: 'frame' }), setTimeout(wait, 20)));
+    wait();
+  });
+  requestAnimationFrame((now) => { perf.wallStart = now; tick(now); });
 }
 
 const ready = main();
@@ -480,14 +482,14 @@ window.tetherdem = {
     vx_mm_s: settings.vx,
     vy_mm_s: settings.vy,
     tethered: settings.tether,
-    time_s: demo ? demo.time_s() : 0,
+    time_s: latest ? latest.time : 0,
     running,
-    grains: demo ? demo.grain_count() : 0,
-    tether_nodes: demo ? demo.tether().length / 3 : 0,
+    grains: grainCount,
+    tether_nodes: latest ? latest.tether.length / 3 : 0,
     realtime_factor: perf.rtf,
     fps: perf.fps,
-    run_id: runId,
-    failed,
+    run_id: latest ? latest.runId : 0,
+    failed: latest ? latest.failed : null,
   }),
 };
 ready.catch((e) => showMessage(`The demo could not start: ${e}`));

@@ -39,7 +39,7 @@ server_pid=$!
 # Wait (at most ~10 s) until the server answers.
 up=0
 for _ in $(seq 1 50); do
-  if curl -fsS -o /dev/null --max-time 1 "$url"; then
+  if curl -fsS -o /dev/null --max-time 1 "$url" 2>/dev/null; then
     up=1
     break
   fi

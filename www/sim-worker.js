@@ -1,0 +1,100 @@
+// tetherdem browser demo, simulation thread: owns the wasm core run, keeps it in
+// step with the wall clock × the chosen speed, and answers the page's requests
+// for frames, restarts and the CSV.
+import init, { Demo } from './pkg/tetherdem_web.js';
+
+let wasm, demo;
+let runId = 0;          // the run the page asked for last
+let running = true;
+let speed = 1;
+let failed = null;      // message of a run that blew up
+let target = 0;         // simulated time the run should have reached (s)
+let last = 0;           // wall clock of the last loop (ms)
+let sent = 0;           // samples already sent for this run
+let msPerStep = 0.5;    // measured cost of one step (ms)
+let frameWanted = false;
+
+function restart(id) {
+  runId = id;
+  failed = null;
+  target = 0;
+  sent = 0;
+}
+
+function sendFrame() {
+  frameWanted = false;
+  const len = demo.update_frame();
+  // The view over wasm memory is rebuilt every frame and copied out at once.
+  const frame = new Float32Array(wasm.memory.buffer, demo.frame_ptr(), len).slice();
+  const samples = demo.samples_since(sent);
+  sent = demo.sample_count();
+  postMessage({
+    type: 'frame', runId, time: demo.time_s(), frame, samples,
+    detectors: demo.detectors(), tether: demo.tether(), failed, running,
+  }, [frame.buffer, samples.buffer]);
+}
+
+function loop() {
+  const now = performance.now();
+  const wallDt = Math.min(0.25, (now - last) / 1000);
+  last = now;
+  if (demo && running && !failed) {
+    target += speed * wallDt;
+    // Never fall more than half a simulated second behind: a slow machine runs slower.
+    target = Math.min(target, demo.time_s() + 0.5);
+    const lag = target - demo.time_s();
+    if (lag > 0) {
+      const t0 = performance.now();
+      try {
+        const steps = demo.advance(lag, Math.max(1, Math.floor(8 / msPerStep)));
+        if (steps > 0) msPerStep = 0.8 * msPerStep + 0.2 * ((performance.now() - t0) / steps);
+      } catch (e) {
+        failed = String(e);
+      }
+    }
+  } else if (demo) {
+    target = demo.time_s();
+  }
+  if (demo && frameWanted) sendFrame();
+  setTimeout(loop, 0);
+}
+
+onmessage = async (ev) => {
+  const m = ev.data;
+  try {
+    switch (m.type) {
+      case 'init':
+        wasm = await init();
+        demo = new Demo(m.bed, m.params);
+        restart(m.id);
+        postMessage({ type: 'ready', grains: demo.grain_count(), groove: Array.from(demo.groove()), dt: demo.dt_s() });
+        last = performance.now();
+        loop();
+        break;
+      case 'params':
+        demo.set_params(m.params);
+        restart(m.id);
+        break;
+      case 'reset':
+        demo.reset();
+        restart(m.id);
+        break;
+      case 'running':
+        running = m.value;
+        break;
+      case 'speed':
+        speed = m.value;
+        break;
+      case 'frame':
+        frameWanted = true;
+        break;
+      case 'csv':
+        postMessage({ type: 'csv', text: demo.csv() });
+        break;
+      default:
+        break;
+    }
+  } catch (e) {
+    postMessage({ type: 'error', message: String(e) });
+  }
+};
