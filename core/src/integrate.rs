@@ -13,7 +13,9 @@ use glam::DVec3;
 /// Kick and drift of every grain in one pass; clears the force, torque and rolling
 /// buffers for the next step. `damping_per_s` (1/s) is an artificial viscous damping
 /// used only in bed preparation (0 in runs), applied implicitly: v ← v / (1 + c Δt).
-/// Returns the first grain whose new state is not finite, if any.
+/// Returns the first grain whose new position is not finite, if any (a non-finite
+/// velocity makes the position non-finite in the same step, a non-finite spin in the
+/// next).
 pub fn integrate_grains(
     g: &mut Grains,
     gravity: DVec3,
@@ -39,7 +41,7 @@ pub fn integrate_grains(
         g.force[i] = DVec3::ZERO;
         g.torque[i] = DVec3::ZERO;
         g.roll[i] = 0.0;
-        if bad.is_none() && !(p.is_finite() && v.is_finite() && w.is_finite()) {
+        if bad.is_none() && !p.is_finite() {
             bad = Some(i);
         }
     }

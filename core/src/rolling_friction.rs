@@ -24,6 +24,8 @@ pub fn rolling_decrement(budget_nm: f64, dt: f64, along: f64, inv_inertia_along:
 }
 
 /// Applies a rolling budget to a sphere (scalar inverse inertia): returns the new ω.
+/// In angular-velocity units the decrement is min(Δt T I⁻¹, ω_pre·ω̂), so no division
+/// by the inertia is needed.
 #[inline(always)]
 pub fn apply_to_sphere(
     omega_start: DVec3,
@@ -37,8 +39,8 @@ pub fn apply_to_sphere(
         return omega_pre;
     }
     let dir = omega_start * (1.0 / w2.sqrt());
-    let dl = rolling_decrement(budget_nm, dt, omega_pre.dot(dir), inv_inertia);
-    omega_pre - dl * inv_inertia * dir
+    let dw = (budget_nm * dt * inv_inertia).min(omega_pre.dot(dir).max(0.0));
+    omega_pre - dw * dir
 }
 
 #[cfg(test)]

@@ -5,10 +5,13 @@ use tetherdem::io::scenario_from_toml;
 use tetherdem::{Scale, Scenario};
 
 fn load(name: &str) -> Scenario {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name);
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name);
     let text = std::fs::read_to_string(&p).expect("scenario file");
     let s = scenario_from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    s.validate().unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    s.validate()
+        .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     s
 }
 

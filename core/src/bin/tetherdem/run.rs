@@ -6,6 +6,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use tetherdem::bed::prepare_bed;
 use tetherdem::io::{read_bed, write_bed};
+use tetherdem::run::{Sample, CSV_HEADER};
 use tetherdem::World;
 
 /// Arguments of `tetherdem run`.
@@ -93,12 +94,25 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     let pb = time_bar(s.duration_s, "run");
     let mut last_good = w.grains.records();
     let mut last_good_t = 0.0;
+    // With detectors, their track in the columns of `tetherdem paper`'s oc files.
+    let det_path = a.out.join("detectors.csv");
+    let mut det_rows =
+        (!w.detectors.is_empty()).then(|| format!("{CSV_HEADER}\n{}\n", Sample::of(&w).csv_row()));
+    let write_det = |rows: &Option<String>| -> CliResult<()> {
+        match rows {
+            Some(text) => {
+                std::fs::write(&det_path, text).map_err(|e| format!("{}: {e}", det_path.display()))
+            }
+            None => Ok(()),
+        }
+    };
     for k in 1..=steps {
         if let Err(e) = w.step() {
             pb.abandon();
             ts.flush().map_err(io)?;
             let p = a.out.join("grains_last_good.csv");
             write_bed(&p, &last_good).map_err(|e| e.to_string())?;
+            write_det(&det_rows)?;
             return Err(format!(
                 "{e}\n  time series up to t = {last_good_t:.4} s kept in {}; grains at that time in {}",
                 ts_path.display(),
@@ -109,6 +123,10 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             row(&w, &mut ts).map_err(io)?;
             last_good = w.grains.records();
             last_good_t = w.time_s;
+            if let Some(rows) = &mut det_rows {
+                rows.push_str(&Sample::of(&w).csv_row());
+                rows.push('\n');
+            }
             set_time(&pb, w.time_s);
         }
     }
@@ -116,6 +134,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     ts.flush().map_err(io)?;
     let gf = a.out.join("grains_final.csv");
     write_bed(&gf, &w.grains.records()).map_err(|e| e.to_string())?;
+    write_det(&det_rows)?;
     println!(
         "ran {} grains for {:.3} s in {steps} steps of {:.3e} s\n  {}\n  {}",
         w.grains.len(),
@@ -124,5 +143,8 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         gf.display(),
         ts_path.display()
     );
+    if det_rows.is_some() {
+        println!("  {}", det_path.display());
+    }
     Ok(())
 }
