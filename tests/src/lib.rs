@@ -1,7 +1,7 @@
 //! Shared helpers of the workspace-level tests: scenarios stripped to what a test
 //! needs, and small deterministic random numbers.
 
-use tetherdem::{DVec3, GrainRecord, Scale, Scenario};
+use tetherdem::{DVec3, GrainRecord, Scale, Scenario, World};
 
 /// The full-scale grain scenario with no detectors, no tether, no walls and no
 /// gravity; tests switch on what they need.
@@ -65,4 +65,19 @@ pub fn lattice(n: usize, spacing: f64, r: f64, v: f64, w: f64, rng: &mut Lcg) ->
         }
     }
     out
+}
+
+/// Total linear momentum of grains, detectors and free tether nodes (kg·m/s).
+pub fn total_momentum(w: &World) -> DVec3 {
+    let g = &w.grains;
+    let grains: DVec3 = (0..g.len()).map(|i| g.vel[i] / g.inv_mass[i]).sum();
+    let nodes: DVec3 = w.tether.as_ref().map_or(DVec3::ZERO, |t| {
+        t.vel
+            .iter()
+            .zip(&t.inv_mass)
+            .filter(|(_, &m)| m > 0.0)
+            .map(|(v, m)| *v / *m)
+            .sum()
+    });
+    grains + nodes + w.detectors.iter().map(|d| d.momentum).sum::<DVec3>()
 }

@@ -3,7 +3,7 @@
 //! joints) keeps total linear momentum.
 
 use tetherdem::{DVec3, GrainRecord, World};
-use tetherdem_tests::{bare_scenario, Lcg};
+use tetherdem_tests::{bare_scenario, total_momentum, Lcg};
 
 /// Momentum: tethered detectors striking a loose cloud of grains, gravity and walls
 /// off, keep the total linear momentum of grains, detectors and tether nodes.
@@ -35,20 +35,7 @@ fn detectors_striking_loose_grains_conserve_momentum() {
         }
     }
     let mut w = World::new(&s, &grains).expect("valid");
-    let momentum = |w: &World| {
-        let g = &w.grains;
-        let grains: DVec3 = (0..g.len()).map(|i| g.vel[i] / g.inv_mass[i]).sum();
-        let t = w.tether.as_ref().expect("tether");
-        let nodes: DVec3 = t
-            .vel
-            .iter()
-            .zip(&t.inv_mass)
-            .filter(|(_, &m)| m > 0.0)
-            .map(|(v, m)| *v / *m)
-            .sum();
-        grains + nodes + w.detectors.iter().map(|d| d.momentum).sum::<DVec3>()
-    };
-    let p0 = momentum(&w);
+    let p0 = total_momentum(&w);
     let (mut det_contacts, mut rod_contacts) = (0, 0);
     for _ in 0..(0.6 / w.dt) as u64 {
         w.step().expect("stable");
@@ -59,7 +46,7 @@ fn detectors_striking_loose_grains_conserve_momentum() {
             .sum::<usize>();
         rod_contacts += w.tether.as_ref().map_or(0, |t| t.touching);
     }
-    let dp = (momentum(&w) - p0).length() / p0.length();
+    let dp = (total_momentum(&w) - p0).length() / p0.length();
     println!("relative momentum drift {dp:.3e}; detector contact-steps {det_contacts}, rod contact-steps {rod_contacts}");
     assert!(
         det_contacts > 100,

@@ -3,7 +3,7 @@
 
 use tetherdem::tether::{Anchor, Tether};
 use tetherdem::{DVec3, World};
-use tetherdem_tests::bare_scenario;
+use tetherdem_tests::{bare_scenario, total_momentum};
 
 fn steel_tether(top: DVec3, bottom: DVec3, anchors: [Anchor; 2]) -> Tether {
     Tether::straight(
@@ -109,18 +109,7 @@ fn drifting_detectors_keep_the_tether_length_and_gain_no_energy() {
     w.detectors[0].momentum = DVec3::new(0.0, 0.01, -0.5);
     w.detectors[1].momentum = DVec3::new(0.0, 0.0, 0.5);
     let e0 = w.kinetic_energy();
-    let momentum = |w: &World| {
-        let t = w.tether.as_ref().expect("tether");
-        let nodes: DVec3 = t
-            .vel
-            .iter()
-            .zip(&t.inv_mass)
-            .filter(|(_, &m)| m > 0.0)
-            .map(|(v, m)| *v / *m)
-            .sum();
-        w.detectors[0].momentum + w.detectors[1].momentum + nodes
-    };
-    let p0 = momentum(&w);
+    let p0 = total_momentum(&w);
     let (mut worst_len, mut worst_e) = (0.0f64, f64::NEG_INFINITY);
     for _ in 0..20_000 {
         w.step().expect("stable");
@@ -128,7 +117,7 @@ fn drifting_detectors_keep_the_tether_length_and_gain_no_energy() {
         worst_len = worst_len.max((t.length() - 0.5).abs());
         worst_e = worst_e.max(w.kinetic_energy() + t.elastic_energy() - e0);
     }
-    let dp = (momentum(&w) - p0).length();
+    let dp = (total_momentum(&w) - p0).length();
     let za = w.detectors[0].position().z;
     println!("max |length − L| = {worst_len:.3e} m, max energy gain {worst_e:.3e} J of {e0:.3e} J, momentum drift {dp:.2e}, z_a {za}");
     assert!(worst_len < 5e-4, "tether length off by {worst_len} m");
