@@ -168,13 +168,13 @@ pub fn comparison_plots(
 
     // Top view X–Z, a mark every 5 s.
     let mut lines = Vec::new();
-    for k in 0..2 {
+    for (k, name) in NAMES.iter().enumerate() {
         for (s, dashed, what) in runs {
             let mut l = Line::new(
                 s.iter().map(|p| (p.pos[k].x, p.pos[k].z)).collect(),
                 k,
                 dashed,
-                format!("{} {what}", NAMES[k]),
+                format!("{name} {what}"),
             );
             l.marks = s
                 .iter()
