@@ -105,10 +105,50 @@ function ramp(t) {
   return [m(c[i][0], c[i + 1][0]), m(c[i][1], c[i + 1][1]), m(c[i][2], c[i + 1][2])];
 }
 
-function grainColour(y, speed, light = 1) {
-  const t = settings.shade === 'speed' ? Math.sqrt(speed / 0.1) : y / (groove[2] * 1.15);
-  const [r, g, b] = ramp(t);
-  return `rgb(${Math.round(r * light)},${Math.round(g * light)},${Math.round(b * light)})`;
+/** Shading value in [0, 1] of a grain: its height in the bed, or its speed. */
+function shadeValue(y, speed) {
+  return settings.shade === 'speed' ? Math.sqrt(speed / 0.1) : y / (groove[2] * 1.15);
+}
+
+function rgb([r, g, b], light = 1) {
+  return `rgb(${Math.round(Math.min(255, r * light))},${Math.round(Math.min(255, g * light))},${Math.round(Math.min(255, b * light))})`;
+}
+
+// Grains are drawn from pre-rendered sprites, one per colour bucket, pixel radius and
+// style: far cheaper than a path per grain on a software canvas.
+const BUCKETS = 32;
+const sprites = new Map();
+function sprite(t, radiusPx, shaded) {
+  const bucket = Math.max(0, Math.min(BUCKETS - 1, Math.floor(t * BUCKETS)));
+  const r = Math.max(1, Math.round(radiusPx * 2) / 2);
+  const key = `${bucket}:${r}:${shaded}`;
+  let c = sprites.get(key);
+  if (!c) {
+    c = document.createElement('canvas');
+    c.width = c.height = Math.ceil(2 * r) + 2;
+    const g = c.getContext('2d');
+    const col = ramp((bucket + 0.5) / BUCKETS);
+    const m = c.width / 2;
+    if (shaded) {
+      const grad = g.createRadialGradient(m - r * 0.35, m - r * 0.35, r * 0.1, m, m, r);
+      grad.addColorStop(0, rgb(col, 1.35));
+      grad.addColorStop(0.6, rgb(col, 0.9));
+      grad.addColorStop(1, rgb(col, 0.45));
+      g.fillStyle = grad;
+    } else {
+      g.fillStyle = rgb(col);
+    }
+    g.beginPath();
+    g.arc(m, m, r, 0, 2 * Math.PI);
+    g.fill();
+    sprites.set(key, c);
+  }
+  return c;
+}
+
+function drawGrain(g, x, y, t, radiusPx, shaded) {
+  const sp = sprite(t, radiusPx, shaded);
+  g.drawImage(sp, Math.round(x - sp.width / 2), Math.round(y - sp.height / 2));
 }
 
 // ---------------------------------------------------------------- views
@@ -130,10 +170,7 @@ function drawTop(frame, det, tether) {
   for (const i of order) {
     const o = i * STRIDE;
     const [x, z] = P(frame[o], frame[o + 2]);
-    g.fillStyle = grainColour(frame[o + 1], frame[o + 4]);
-    g.beginPath();
-    g.arc(x, z, Math.max(1, frame[o + 3] * s * 0.95), 0, 2 * Math.PI);
-    g.fill();
+    drawGrain(g, x, z, shadeValue(frame[o + 1], frame[o + 4]), frame[o + 3] * s * 0.95, false);
   }
   // Tracks with a mark every 5 s.
   for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
@@ -256,15 +293,7 @@ function drawOblique(frame, det, tether) {
     const [a, b] = S(p);
     if (kind === 0) {
       const o = i * STRIDE;
-      const r = Math.max(1, frame[o + 3] * s);
-      g.fillStyle = grainColour(frame[o + 1], frame[o + 4], 0.72);
-      g.beginPath();
-      g.arc(a, b, r, 0, 2 * Math.PI);
-      g.fill();
-      g.fillStyle = grainColour(frame[o + 1], frame[o + 4], 1.08);
-      g.beginPath();
-      g.arc(a - r * 0.28, b - r * 0.28, r * 0.55, 0, 2 * Math.PI);
-      g.fill();
+      drawGrain(g, a, b, shadeValue(frame[o + 1], frame[o + 4]), frame[o + 3] * s, true);
     } else {
       const r = det[14 + i] * s;
       const grad = g.createRadialGradient(a - r * 0.35, b - r * 0.35, r * 0.1, a, b, r);
@@ -294,13 +323,14 @@ function niceRange(lo, hi) {
   return [lo - pad, hi + pad];
 }
 
-function drawSeries(g, box, t, series, yLabel) {
+function drawSeries(g, box, t, series, yLabel, fromZero = false) {
   const [x0, y0, w, h] = box;
   const tMax = Math.max(5, t.length ? t[t.length - 1] : 5);
   let lo = Infinity, hi = -Infinity;
   for (const s of series) for (const v of s.values) { if (v < lo) lo = v; if (v > hi) hi = v; }
   if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
   [lo, hi] = niceRange(lo, hi);
+  if (fromZero) lo = 0;
   const X = (v) => x0 + (v / tMax) * w, Y = (v) => y0 + h - ((v - lo) / (hi - lo)) * h;
   g.strokeStyle = '#35506b';
   g.lineWidth = 1;
@@ -345,7 +375,7 @@ function drawPlots() {
   gf.fillRect(0, 0, f.width, f.height);
   tMax = drawSeries(gf, [52, 8, f.width - 64, f.height - 44], t,
     [{ values: samples.map((s) => s[7]), colour: COLOR_A }, { values: samples.map((s) => s[8]), colour: COLOR_B }],
-    settings.tether ? 'connection force (N)' : 'connection force (N): no tether');
+    settings.tether ? 'connection force (N)' : 'connection force (N): no tether', true);
   gf.fillStyle = '#9aa7b4';
   gf.fillText(`t (s), 0 to ${tMax.toFixed(1)}`, 52, f.height - 8);
 }
@@ -455,7 +485,7 @@ async function main() {
       else if (m.type === 'ready') {
         groove = m.groove;
         grainCount = m.grains;
-        $('grains').textContent = `${m.grains} (reduced preset)`;
+        $('grains').textContent = `${m.grains}`;
         resolve();
       }
     };
