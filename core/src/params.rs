@@ -407,7 +407,6 @@ impl Scenario {
         s.groove.width_z_m = side;
         s.gravity_m_s2 = [0.0, -gravity, 0.0];
         s.time_step.dt_s = Some(dt);
-        s.bed.file = Some("bench bed".into());
         s
     }
 
