@@ -296,30 +296,18 @@ async function main() {
 
     // k. Benchmark of the default page: simulated seconds per wall second, and frames per second.
     //    Counted inside the page over 10 s of wall time; fails only when no numbers come out.
+    //    At 1× the page holds the run to the wall clock, so 1.0 means it keeps up; the
+    //    second measurement at 4× shows the headroom (how fast the core can go here).
     await check('performance measurement (10 s)', 35_000, async () => {
-      await page.goto(pageUrl(''), { waitUntil: 'load' });
-      await waitReady(page, 15_000);
-      const m = await page.evaluate(async () => {
-        const start = performance.now();
-        const t0 = (await window.tetherdem.state()).time_s;
-        let frames = 0;
-        await new Promise((resolve) => {
-          const tick = () => {
-            frames += 1;
-            if (performance.now() - start < 10_000) requestAnimationFrame(tick);
-            else resolve();
-          };
-          requestAnimationFrame(tick);
-        });
-        const s1 = await window.tetherdem.state();
-        const wall = (performance.now() - start) / 1000;
-        return { dt: s1.time_s - t0, wall, frames, pageRtf: s1.realtime_factor, pageFps: s1.fps };
-      });
-      const rtf = m.dt / m.wall; // the wall time is 10 s (measured, so a few ms over)
-      const fps = m.frames / m.wall;
-      console.log(`demo_realtime_factor=${rtf.toFixed(3)} fps=${fps.toFixed(1)}`);
+      const m = await measure(page, '');
+      console.log(`demo_realtime_factor=${m.rtf.toFixed(3)} fps=${m.fps.toFixed(1)}`);
       console.log(`# page-reported realtime_factor=${m.pageRtf} fps=${m.pageFps} (over ${m.wall.toFixed(2)} s)`);
-      assert(Number.isFinite(rtf) && Number.isFinite(fps), `not numbers: ${JSON.stringify(m)}`);
+      assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
+    });
+    await check('headroom measurement at 4× (10 s)', 35_000, async () => {
+      const m = await measure(page, 'speed=4');
+      console.log(`# headroom at speed=4: realtime_factor=${m.rtf.toFixed(3)} fps=${m.fps.toFixed(1)}`);
+      assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
     });
 
     // a (end). No console errors and no uncaught exceptions over the whole run.
@@ -335,6 +323,29 @@ async function main() {
     await withTimeout(browser.close(), 10_000, 'browser.close').catch(() => {});
   }
   report();
+}
+
+/** Loads the page with `query`, then counts simulated time and frames over 10 s of wall time. */
+async function measure(page, query) {
+  await page.goto(pageUrl(query), { waitUntil: 'load' });
+  await waitReady(page, 15_000);
+  const m = await page.evaluate(async () => {
+    const start = performance.now();
+    const t0 = (await window.tetherdem.state()).time_s;
+    let frames = 0;
+    await new Promise((resolve) => {
+      const tick = () => {
+        frames += 1;
+        if (performance.now() - start < 10_000) requestAnimationFrame(tick);
+        else resolve();
+      };
+      requestAnimationFrame(tick);
+    });
+    const s1 = await window.tetherdem.state();
+    const wall = (performance.now() - start) / 1000;
+    return { dt: s1.time_s - t0, wall, frames, pageRtf: s1.realtime_factor, pageFps: s1.fps };
+  });
+  return { ...m, rtf: m.dt / m.wall, fps: m.frames / m.wall };
 }
 
 /** Prints debugging help when something failed, then the closing line. */
