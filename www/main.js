@@ -317,10 +317,18 @@ function drawOblique(frame, det, tether) {
 
 // ---------------------------------------------------------------- plots
 
+/** The range [lo, hi] widened to whole multiples of a 1-2-5 step, and that step. */
 function niceRange(lo, hi) {
   if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
-  const pad = (hi - lo) * 0.08;
-  return [lo - pad, hi + pad];
+  const raw = (hi - lo) / 4;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => s >= raw);
+  return [Math.floor(lo / step) * step, Math.ceil(hi / step) * step, step];
+}
+
+/** A tick value with just the decimals its step needs. */
+function tickLabel(v, step) {
+  return v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9)));
 }
 
 function drawSeries(g, box, t, series, yLabel, fromZero = false) {
@@ -329,8 +337,9 @@ function drawSeries(g, box, t, series, yLabel, fromZero = false) {
   let lo = Infinity, hi = -Infinity;
   for (const s of series) for (const v of s.values) { if (v < lo) lo = v; if (v > hi) hi = v; }
   if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
-  [lo, hi] = niceRange(lo, hi);
   if (fromZero) lo = 0;
+  let step;
+  [lo, hi, step] = niceRange(lo, hi);
   const X = (v) => x0 + (v / tMax) * w, Y = (v) => y0 + h - ((v - lo) / (hi - lo)) * h;
   g.strokeStyle = '#35506b';
   g.lineWidth = 1;
@@ -338,11 +347,17 @@ function drawSeries(g, box, t, series, yLabel, fromZero = false) {
   g.fillStyle = '#9aa7b4';
   g.font = '11px system-ui';
   g.fillText(yLabel, x0 + 4, y0 + 12);
-  g.fillText(hi.toPrecision(3), x0 - 44, y0 + 10);
-  g.fillText(lo.toPrecision(3), x0 - 44, y0 + h);
+  g.textAlign = 'right';
+  g.fillText(tickLabel(hi, step), x0 - 4, y0 + 10);
+  g.fillText(tickLabel(lo, step), x0 - 4, y0 + h);
+  g.textAlign = 'left';
   if (lo < 0 && hi > 0) {
     g.strokeStyle = '#26384a';
     g.beginPath(); g.moveTo(x0, Y(0)); g.lineTo(x0 + w, Y(0)); g.stroke();
+    g.fillStyle = '#6b7886';
+    g.textAlign = 'right';
+    g.fillText('0', x0 - 4, Y(0) + 4);
+    g.textAlign = 'left';
   }
   for (const s of series) {
     g.strokeStyle = s.colour;
@@ -363,10 +378,10 @@ function drawPlots() {
   const panelH = (d.height - 50) / 3;
   let tMax = 5;
   ['x', 'y', 'z'].forEach((axis, k) => {
-    const disp = (det) => samples.map((s) => s[1 + 3 * det + k] - first[1 + 3 * det + k]);
+    const disp = (det) => samples.map((s) => 1000 * (s[1 + 3 * det + k] - first[1 + 3 * det + k]));
     tMax = drawSeries(gd, [52, 8 + k * (panelH + 6), d.width - 64, panelH], t,
       [{ values: first ? disp(0) : [], colour: COLOR_A }, { values: first ? disp(1) : [], colour: COLOR_B }],
-      `D${axis} (m)`);
+      `D${axis} (mm)`);
   });
   gd.fillStyle = '#9aa7b4';
   gd.fillText(`t (s), 0 to ${tMax.toFixed(1)}`, 52, d.height - 8);
@@ -519,6 +534,8 @@ window.tetherdem = {
     realtime_factor: perf.rtf,
     fps: perf.fps,
     run_id: latest ? latest.runId : 0,
+    // The parameters the core run in the worker actually has (not the page's controls).
+    core: latest ? latest.params : null,
     failed: latest ? latest.failed : null,
   }),
 };

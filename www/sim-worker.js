@@ -30,7 +30,7 @@ function sendFrame() {
   sent = demo.sample_count();
   postMessage({
     type: 'frame', runId, time: demo.time_s(), frame, samples,
-    detectors: demo.detectors(), tether: demo.tether(), failed, running,
+    detectors: demo.detectors(), tether: demo.tether(), params: demo.params(), failed, running,
   }, [frame.buffer, samples.buffer]);
 }
 

@@ -27,4 +27,4 @@ pub fn reduced_oc2_hash() -> u64 {
 /// the physics that is intended changes it: run
 /// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
 /// change is wanted, and paste the printed hash here.
-pub const REDUCED_OC2_HASH: &str = "c27f71954d39912d";
+pub const REDUCED_OC2_HASH: &str = "f7b93a7cfac17c89";

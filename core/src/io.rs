@@ -41,6 +41,23 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
         .has_headers(true)
         .flexible(true)
         .from_reader(file);
+    // A file without the header would silently lose its first grain: require it.
+    let header = rdr.headers().map_err(|e| BedFileError::Format {
+        path: p.clone(),
+        line: 1,
+        message: e.to_string(),
+    })?;
+    let names: Vec<&str> = header.iter().map(str::trim).collect();
+    if names.len() < 4 || names[..4] != ["x", "y", "z", "radius"] {
+        return Err(BedFileError::Format {
+            path: p,
+            line: 1,
+            message: format!(
+                "expected the header x,y,z,radius[,vx,vy,vz,wx,wy,wz], found {:?}",
+                names.join(",")
+            ),
+        });
+    }
     let mut out = Vec::new();
     for (k, rec) in rdr.records().enumerate() {
         let line = k as u64 + 2;

@@ -34,7 +34,7 @@ pub struct Metrics {
     pub final_dx_pct: Ab,
     /// |Dₜ,Z(T) − Dₜ,Z(0)| / |Dᵤ,Z(T) − Dᵤ,Z(0)|, per detector.
     pub z_spread_ratio: Ab,
-    /// Largest connection-force magnitude at either attachment (N).
+    /// Largest connection-force magnitude at either attachment over every step (N).
     pub peak_connection_force_n: f64,
 }
 
@@ -64,10 +64,7 @@ impl Metrics {
                 m.max_dev_mm.y = m.max_dev_mm.y.max(d.y.abs());
                 m.max_dev_mm.z = m.max_dev_mm.z.max(d.z.abs());
             }
-            m.peak_connection_force_n = m
-                .peak_connection_force_n
-                .max(tethered[i].force_n[0])
-                .max(tethered[i].force_n[1]);
+            m.peak_connection_force_n = m.peak_connection_force_n.max(tethered[i].peak_force_n);
         }
         let last = n - 1;
         let ratio = |num: f64, den: f64| {
@@ -155,6 +152,8 @@ mod tests {
             vel: [DVec3::ZERO; 2],
             attitude: [[1.0, 0.0, 0.0, 0.0]; 2],
             force_n: [f, 0.5 * f],
+            // A jerk between output times, larger than the force at the sample.
+            peak_force_n: 2.0 * f,
             tether_contacts: 0,
             tether_length_m: 0.0,
             kinetic_energy_j: 0.0,
@@ -195,7 +194,8 @@ mod tests {
             (m.z_spread_ratio.a - 0.5).abs() < 1e-12 && (m.z_spread_ratio.b - 0.5).abs() < 1e-12,
             "{m:?}"
         );
-        assert_eq!(m.peak_connection_force_n, 3.0);
+        // The peak is the per-step maximum carried by the samples, not the sampled force.
+        assert_eq!(m.peak_connection_force_n, 6.0, "{m:?}");
         let (mean, sd) = Metrics::mean_sd(&[m, m]);
         assert_eq!(mean, m);
         assert_eq!(sd, Metrics::default());

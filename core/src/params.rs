@@ -103,7 +103,7 @@ pub struct BedParams {
     /// A bed CSV (`x,y,z,radius[,vx,vy,vz,wx,wy,wz]`, SI) to load instead of
     /// preparing one (default: absent).
     pub file: Option<String>,
-    /// Bed depth (m) (default: `1.0`).
+    /// Bed depth (m) (default: `0.3`; reduced preset `0.15`).
     pub depth_m: f64,
     /// Seed of the deposition (default: `1`).
     pub seed: u64,
@@ -162,7 +162,7 @@ pub struct DetectorParams {
     pub velocity_m_s: [f64; 3],
     /// Gap between each sphere and the top grain at the start (m) (default: `0.005`).
     pub start_gap_m: f64,
-    /// Distance of the detector centres from the rear wall x = 0 (m) (default: `1.0`).
+    /// Distance of the detector centres from the rear wall x = 0 (m) (default: `0.3`).
     pub start_from_rear_wall_m: f64,
     /// Constant control force on each detector, world frame (N) (default: `[0, 0, 0]`).
     pub control_force_n: [f64; 3],
@@ -176,7 +176,7 @@ pub struct TetherParams {
     pub enabled: bool,
     /// Number of rods (default: `10`; allowed 1–200).
     pub segments: usize,
-    /// Total length (m) (default: `1.0`).
+    /// Total length (m) (default: `0.5`).
     pub length_m: f64,
     /// Rod diameter (m) (default: `0.004`, assumed).
     pub diameter_m: f64,
@@ -359,15 +359,14 @@ impl Scenario {
     ///
     /// `Full` is MODEL.md as written. `Reduced` keeps every material, pair property,
     /// the detectors, the tether, gravity and the 20 s duration, and changes only the
-    /// bed so that it has about 2,000 grains and runs in real time in a browser:
+    /// bed so that it has about 1,700 grains and runs in real time in a browser:
     /// - grain diameter 50 mm instead of 20 mm (2.5×), so the Rayleigh step, and the
     ///   time step with it, is 2.5× longer;
-    /// - groove 1.6 m (X) × 1.2 m (Z) instead of 2 m × 2 m: the detectors sit
-    ///   0.25 m from the side walls and have 1.2 m of bed ahead of them;
-    /// - bed depth 0.1 m instead of 0.3 m (two grain layers): the detectors and the
-    ///   sagging tether only touch the top layer within 20 s;
+    /// - groove 1.4 m (X) × 1.1 m (Z) instead of 2 m × 2 m: the detectors sit 0.1 m
+    ///   from the side walls and have 1 m of bed ahead of them;
+    /// - bed depth 0.15 m (three grain layers) instead of 0.3 m;
     /// - time step 0.25 of the Rayleigh step instead of 0.2 (still ≥ 10 steps per
-    ///   binary contact at 0.3 m/s).
+    ///   binary contact at the scenario's largest speed).
     ///
     /// The tether (4 mm) still meets grains much larger than itself, as in the full
     /// bed, so its drag is still a capsule ploughing through a layer of spheres.

@@ -19,6 +19,9 @@ pub struct Sample {
     pub attitude: [[f64; 4]; 2],
     /// Magnitude of the tether's connection force on a and b (N); 0 untethered.
     pub force_n: [f64; 2],
+    /// Largest connection-force magnitude at either end over every step since the
+    /// previous sample (N), so that a jerk between output times is not missed.
+    pub peak_force_n: f64,
     /// Grain–rod contacts.
     pub tether_contacts: usize,
     /// Tether length along its nodes (m); 0 untethered.
@@ -30,7 +33,8 @@ pub struct Sample {
 /// Column names of [`Sample::csv_row`], with units.
 pub const CSV_HEADER: &str = "t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n,\
 a_vx_m_s,a_vy_m_s,a_vz_m_s,b_vx_m_s,b_vy_m_s,b_vz_m_s,\
-a_qw,a_qx,a_qy,a_qz,b_qw,b_qx,b_qy,b_qz,tether_contacts,tether_length_m,kinetic_energy_j";
+a_qw,a_qx,a_qy,a_qz,b_qw,b_qx,b_qy,b_qz,tether_contacts,tether_length_m,kinetic_energy_j,\
+peak_force_n";
 
 impl Sample {
     /// The sample of world `w` now.
@@ -41,6 +45,7 @@ impl Sample {
             vel: [DVec3::ZERO; 2],
             attitude: [[1.0, 0.0, 0.0, 0.0]; 2],
             force_n: [0.0; 2],
+            peak_force_n: 0.0,
             tether_contacts: 0,
             tether_length_m: 0.0,
             kinetic_energy_j: w.kinetic_energy(),
@@ -56,6 +61,7 @@ impl Sample {
                 t.connection_force[0].length(),
                 t.connection_force[1].length(),
             ];
+            s.peak_force_n = s.force_n[0].max(s.force_n[1]);
             s.tether_contacts = t.touching;
             s.tether_length_m = t.length();
         }
@@ -68,11 +74,12 @@ impl Sample {
         let [va, vb] = self.vel;
         let [qa, qb] = self.attitude;
         format!(
-            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{},{:.9},{:.6e}",
+            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{},{:.9},{:.6e},{:.6e}",
             self.t_s, a.x, a.y, a.z, b.x, b.y, b.z, self.force_n[0], self.force_n[1],
             va.x, va.y, va.z, vb.x, vb.y, vb.z,
             qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3],
-            self.tether_contacts, self.tether_length_m, self.kinetic_energy_j
+            self.tether_contacts, self.tether_length_m, self.kinetic_energy_j,
+            self.peak_force_n
         )
     }
 }
@@ -88,6 +95,8 @@ pub struct Run {
     pub every: u64,
     /// Steps of the whole duration.
     pub total_steps: u64,
+    /// Largest connection force (N) over the steps since the last sample.
+    peak_since_sample: f64,
 }
 
 impl Run {
@@ -102,6 +111,7 @@ impl Run {
             samples,
             every,
             total_steps,
+            peak_since_sample: 0.0,
         })
     }
 
@@ -114,8 +124,18 @@ impl Run {
     /// up to the last good output are kept.
     pub fn step(&mut self) -> Result<(), StepError> {
         self.world.step()?;
+        if let Some(t) = &self.world.tether {
+            let [fa, fb] = t.connection_force;
+            self.peak_since_sample = self
+                .peak_since_sample
+                .max(fa.length_squared())
+                .max(fb.length_squared());
+        }
         if self.world.steps % self.every == 0 || self.world.steps == self.total_steps {
-            self.samples.push(Sample::of(&self.world));
+            let mut sample = Sample::of(&self.world);
+            sample.peak_force_n = self.peak_since_sample.sqrt();
+            self.peak_since_sample = 0.0;
+            self.samples.push(sample);
         }
         Ok(())
     }

@@ -109,6 +109,11 @@ pub fn closest_on_segment(a: DVec3, b: DVec3, p: DVec3) -> (f64, DVec3) {
 }
 
 impl Tether {
+    /// The grain–rod contacts with their tangential histories.
+    pub fn contacts(&self) -> &[RodContact] {
+        &self.contacts
+    }
+
     /// A straight tether of `rods` rods from `start` to `end` (m), rod diameter
     /// `diameter` (m), Young's modulus `e` (Pa), density `rho` (kg/m³), damping time
     /// `damping_s` (s), moving at `velocity` (m/s).

@@ -300,6 +300,26 @@ impl World {
                 m_eff: m,
             });
         }
+        if s.detectors.enabled {
+            // Detector–detector (aluminium on aluminium) is not checked: it is far
+            // stiffer, the tether keeps the spheres apart, and a grain-scale step
+            // resolves it only coarsely (its impulse is still momentum-conserving).
+            let (rd, md) = (s.detectors.radius_m, s.detectors.mass_kg);
+            checks.push(PairCheck {
+                name: "grain–detector",
+                constants: c.grain_detector,
+                r_eff: r * rd / (r + rd),
+                m_eff: m * md / (m + md),
+            });
+            if s.groove.walls {
+                checks.push(PairCheck {
+                    name: "detector–wall",
+                    constants: c.detector_wall,
+                    r_eff: rd,
+                    m_eff: md,
+                });
+            }
+        }
         time_step::choose(
             s.time_step.dt_s,
             s.time_step.rayleigh_fraction,
@@ -523,7 +543,8 @@ impl World {
             + self.tether.as_ref().map_or(0.0, |t| t.kinetic_energy())
     }
 
-    /// FNV-1a hash of the bit patterns of the full dynamic state.
+    /// FNV-1a hash of the bit patterns of the full dynamic state: grains, every
+    /// contact history, detectors and tether.
     pub fn state_hash(&self) -> u64 {
         let mut h = StateHasher::new();
         h.f64(self.time_s);
@@ -548,10 +569,25 @@ impl World {
             h.f64(d.pose.real.z);
             h.f64(d.pose.real.w);
         }
+        for dh in &self.detector_history {
+            for (j, xi) in &dh.grains {
+                h.f64(*j as f64);
+                h.vec(*xi);
+            }
+            for xi in &dh.walls {
+                h.vec(*xi);
+            }
+        }
+        h.vec(self.detector_pair_xi);
         if let Some(t) = &self.tether {
             for (p, v) in t.pos.iter().zip(&t.vel) {
                 h.vec(*p);
                 h.vec(*v);
+            }
+            for c in t.contacts() {
+                h.f64(c.grain as f64);
+                h.f64(c.rod as f64);
+                h.vec(c.xi);
             }
         }
         h.finish()

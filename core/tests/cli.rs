@@ -1,11 +1,33 @@
 //! The command line end to end: `bed`, `run` (with its outputs and its refusal of bad
 //! input), `bench`, and a run that blows up keeping its time series.
 
+use std::ffi::OsStr;
 use std::path::PathBuf;
 use std::process::Command;
 
-fn exe() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_tetherdem"))
+/// What one `tetherdem` invocation did.
+struct Outcome {
+    ok: bool,
+    stdout: String,
+    stderr: String,
+}
+
+/// Runs `tetherdem` with `args` (strings and paths alike) and collects its outcome.
+fn tetherdem(args: &[&OsStr]) -> Outcome {
+    let out = Command::new(env!("CARGO_BIN_EXE_tetherdem"))
+        .args(args)
+        .output()
+        .expect("runs");
+    Outcome {
+        ok: out.status.success(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// A command-line word as an `OsStr`, to sit beside paths in an argument list.
+fn w(s: &str) -> &OsStr {
+    OsStr::new(s)
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -38,18 +60,18 @@ enabled = false
 fn bed_run_and_bench_write_their_outputs() {
     let d = tmp("cli_ok");
     let bed = d.join("bed.csv");
-    let out = exe()
-        .args([
-            "bed", "--side", "0.2", "--depth", "0.05", "--seed", "3", "--out",
-        ])
-        .arg(&bed)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "bed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = tetherdem(&[
+        w("bed"),
+        w("--side"),
+        w("0.2"),
+        w("--depth"),
+        w("0.05"),
+        w("--seed"),
+        w("3"),
+        w("--out"),
+        bed.as_os_str(),
+    ]);
+    assert!(out.ok, "bed: {}", out.stderr);
     let text = std::fs::read_to_string(&bed).expect("bed file");
     assert!(
         text.starts_with("x,y,z,radius,vx,vy,vz,wx,wy,wz"),
@@ -59,20 +81,15 @@ fn bed_run_and_bench_write_their_outputs() {
     let scen = d.join("tiny.toml");
     std::fs::write(&scen, TINY).expect("write");
     let run_dir = d.join("run");
-    let out = exe()
-        .arg("run")
-        .arg(&scen)
-        .arg("--grains")
-        .arg(&bed)
-        .arg("--out")
-        .arg(&run_dir)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "run: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = tetherdem(&[
+        w("run"),
+        scen.as_os_str(),
+        w("--grains"),
+        bed.as_os_str(),
+        w("--out"),
+        run_dir.as_os_str(),
+    ]);
+    assert!(out.ok, "run: {}", out.stderr);
     let ts = std::fs::read_to_string(run_dir.join("timeseries.csv")).expect("timeseries");
     assert!(ts.starts_with("t_s,kinetic_energy_j,contacts"), "{ts}");
     assert!(ts.lines().count() >= 3, "{ts}");
@@ -82,27 +99,22 @@ fn bed_run_and_bench_write_their_outputs() {
         text.lines().count(),
         "grain count changed"
     );
-    let out = exe()
-        .args([
-            "bench",
-            "--side",
-            "0.2",
-            "--steps",
-            "20",
-            "--gravity",
-            "9.81",
-            "--dt",
-            "5e-5",
-            "--bed",
-        ])
-        .arg(&bed)
-        .output()
-        .expect("runs");
-    let line = String::from_utf8_lossy(&out.stdout);
+    let out = tetherdem(&[
+        w("bench"),
+        w("--side"),
+        w("0.2"),
+        w("--steps"),
+        w("20"),
+        w("--gravity"),
+        w("9.81"),
+        w("--dt"),
+        w("5e-5"),
+        w("--bed"),
+        bed.as_os_str(),
+    ]);
+    let line = &out.stdout;
     assert!(
-        out.status.success()
-            && line.starts_with("natoms=")
-            && line.contains("particle_steps_per_cpu_s="),
+        out.ok && line.starts_with("natoms=") && line.contains("particle_steps_per_cpu_s="),
         "{line}"
     );
 }
@@ -115,39 +127,48 @@ fn invalid_scenario_is_refused_before_writing() {
     let scen = d.join("bad.toml");
     std::fs::write(&scen, "[grains]\ndiameter_m = -0.02\n").expect("write");
     let out_dir = d.join("never");
-    let out = exe()
-        .arg("run")
-        .arg(&scen)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .expect("runs");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
+    let run = [w("run"), scen.as_os_str(), w("--out"), out_dir.as_os_str()];
+    let out = tetherdem(&run);
+    let err = &out.stderr;
+    assert!(!out.ok);
     assert!(
         err.contains("grains.diameter_m") && err.contains("-0.02") && err.contains("allowed"),
         "{err}"
     );
     assert!(!out_dir.exists(), "nothing may be written");
     std::fs::write(&scen, "[grains]\ndiametre_m = 0.02\n").expect("write");
-    let out = exe()
-        .arg("run")
-        .arg(&scen)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .expect("runs");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("diametre_m"), "{err}");
-    let out = exe()
-        .args(["run", "--grains", "/nonexistent/bed.csv", "--out"])
-        .arg(&out_dir)
-        .output()
-        .expect("runs");
-    let err = String::from_utf8_lossy(&out.stderr);
+    let out = tetherdem(&run);
     assert!(
-        !out.status.success() && err.contains("/nonexistent/bed.csv"),
-        "{err}"
+        !out.ok && out.stderr.contains("diametre_m"),
+        "{}",
+        out.stderr
+    );
+    let out = tetherdem(&[
+        w("run"),
+        w("--grains"),
+        w("/nonexistent/bed.csv"),
+        w("--out"),
+        out_dir.as_os_str(),
+    ]);
+    assert!(
+        !out.ok && out.stderr.contains("/nonexistent/bed.csv"),
+        "{}",
+        out.stderr
+    );
+    // A bed without its header row is refused rather than read one grain short.
+    let headerless = d.join("headerless.csv");
+    std::fs::write(&headerless, "0.1,0.1,0.1,0.01\n0.2,0.1,0.1,0.01\n").expect("write");
+    let out = tetherdem(&[
+        w("run"),
+        w("--grains"),
+        headerless.as_os_str(),
+        w("--out"),
+        out_dir.as_os_str(),
+    ]);
+    assert!(
+        !out.ok && out.stderr.contains("line 1") && out.stderr.contains("x,y,z,radius"),
+        "{}",
+        out.stderr
     );
     assert!(!out_dir.exists(), "nothing may be written");
 }
@@ -162,20 +183,19 @@ fn blow_up_stops_with_a_message_and_keeps_the_time_series() {
     let scen = d.join("s.toml");
     std::fs::write(&scen, "preset = \"full\"\nduration_s = 0.05\noutput_interval_s = 0.001\n[time_step]\nmax_speed_m_s = 0.1\n[groove]\nwalls = false\n[detectors]\nenabled = false\n[tether]\nenabled = false\n").expect("write");
     let run_dir = d.join("run");
-    let out = exe()
-        .arg("run")
-        .arg(&scen)
-        .arg("--grains")
-        .arg(&bed)
-        .arg("--gravity")
-        .arg("0")
-        .arg("--out")
-        .arg(&run_dir)
-        .output()
-        .expect("runs");
-    let err = String::from_utf8_lossy(&out.stderr);
+    let out = tetherdem(&[
+        w("run"),
+        scen.as_os_str(),
+        w("--grains"),
+        bed.as_os_str(),
+        w("--gravity"),
+        w("0"),
+        w("--out"),
+        run_dir.as_os_str(),
+    ]);
+    let err = &out.stderr;
     println!("{err}");
-    assert!(!out.status.success(), "must fail");
+    assert!(!out.ok, "must fail");
     assert!(
         err.contains("unstable at t =") && err.contains("overlap"),
         "{err}"
@@ -196,27 +216,21 @@ fn blow_up_stops_with_a_message_and_keeps_the_time_series() {
 fn paper_writes_every_output() {
     let d = tmp("cli_paper");
     let out = d.join("paper");
-    let res = exe()
-        .args([
-            "paper",
-            "--scale",
-            "reduced",
-            "--duration",
-            "0.5",
-            "--vtk-every",
-            "0.25",
-            "--out",
-        ])
-        .arg(&out)
-        .arg("--cache")
-        .arg(d.join("cache"))
-        .output()
-        .expect("runs");
-    assert!(
-        res.status.success(),
-        "paper: {}",
-        String::from_utf8_lossy(&res.stderr)
-    );
+    let cache = d.join("cache");
+    let res = tetherdem(&[
+        w("paper"),
+        w("--scale"),
+        w("reduced"),
+        w("--duration"),
+        w("0.5"),
+        w("--vtk-every"),
+        w("0.25"),
+        w("--out"),
+        out.as_os_str(),
+        w("--cache"),
+        cache.as_os_str(),
+    ]);
+    assert!(res.ok, "paper: {}", res.stderr);
     for oc in 1..=6 {
         let text = std::fs::read_to_string(out.join(format!("oc{oc}.csv"))).expect("oc csv");
         assert!(
@@ -264,7 +278,7 @@ fn paper_writes_every_output() {
     assert!(out.join("vtk").join("oc2_tether_00001.vtk").exists());
     assert!(out.join("vtk").join("oc1_grains_00000.vtk").exists());
     // The second run reuses the cached bed.
-    let cached = std::fs::read_dir(d.join("cache")).expect("cache").count();
+    let cached = std::fs::read_dir(&cache).expect("cache").count();
     assert_eq!(cached, 1, "one bed for one seed");
 }
 
@@ -279,17 +293,15 @@ fn paper_refuses_bad_conditions() {
         (vec!["--seeds", "0"], "1 to 100"),
         (vec!["--vtk-every=-1"], "> 0"),
     ] {
-        let res = exe()
-            .arg("paper")
-            .args(&args)
-            .arg("--out")
-            .arg(d.join("x"))
-            .output()
-            .expect("runs");
-        let err = String::from_utf8_lossy(&res.stderr);
+        let x = d.join("x");
+        let mut argv = vec![w("paper")];
+        argv.extend(args.iter().map(|a| w(a)));
+        argv.extend([w("--out"), x.as_os_str()]);
+        let res = tetherdem(&argv);
         assert!(
-            !res.status.success() && err.contains(expect),
-            "{args:?}: {err}"
+            !res.ok && res.stderr.contains(expect),
+            "{args:?}: {}",
+            res.stderr
         );
     }
     assert!(!d.join("x").exists(), "nothing may be written");

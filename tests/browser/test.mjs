@@ -206,8 +206,9 @@ async function main() {
     await check('Vx slider restarts the run with Vx = 150 mm/s', 15_000, async () => {
       const before = await state(page);
       await setRangeByKeyboard(page, '#vx', 150);
-      const after = await waitForState(page, (s) => s.vx_mm_s === 150 && s.run_id > before.run_id, 3_000,
-        'vx_mm_s === 150 with a new run_id');
+      const after = await waitForState(page,
+        (s) => s.vx_mm_s === 150 && s.run_id > before.run_id && s.core && s.core.vx_mm_s === 150, 3_000,
+        'the core run in the worker has vx_mm_s === 150, with a new run_id');
       assert(after.time_s < 2, `time_s ${after.time_s} after the restart (want < 2)`);
       const deadline = Date.now() + 2_000;
       let search = '';
@@ -223,12 +224,14 @@ async function main() {
     await check('tethered toggle removes and restores the tether', 15_000, async () => {
       const s0 = await state(page);
       await page.locator('#tethered').click();
-      const s1 = await waitForState(page, (s) => s.tethered === false && s.run_id > s0.run_id, 3_000,
-        'tethered false with a new run_id');
+      const s1 = await waitForState(page,
+        (s) => s.tethered === false && s.run_id > s0.run_id && s.core && s.core.tethered === false, 3_000,
+        'the core run is untethered, with a new run_id');
       assert(s1.tether_nodes === 0, `tether_nodes ${s1.tether_nodes} when untethered (want 0)`);
       await page.locator('#tethered').click();
-      const s2 = await waitForState(page, (s) => s.tethered === true && s.run_id > s1.run_id, 3_000,
-        'tethered true with a new run_id');
+      const s2 = await waitForState(page,
+        (s) => s.tethered === true && s.run_id > s1.run_id && s.core && s.core.tethered === true, 3_000,
+        'the core run is tethered again, with a new run_id');
       assert(s2.tether_nodes > 0, `tether_nodes ${s2.tether_nodes} when tethered (want > 0)`);
     });
 

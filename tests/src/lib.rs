@@ -15,6 +15,18 @@ pub fn bare_scenario() -> Scenario {
     s
 }
 
+/// The full-scale grains in a small square groove of side `side` (m), filled to
+/// `depth` (m), with no detectors and no tether.
+pub fn small_bed_scenario(side: f64, depth: f64) -> Scenario {
+    let mut s = Scenario::preset(Scale::Full);
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    s.groove.length_x_m = side;
+    s.groove.width_z_m = side;
+    s.bed.depth_m = depth;
+    s
+}
+
 /// A grain at rest at `pos` with radius `r`.
 pub fn grain(pos: DVec3, r: f64) -> GrainRecord {
     GrainRecord {

@@ -2,18 +2,8 @@
 //! of repose of a poured pile.
 
 use tetherdem::bed::{packing_fraction, prepare_bed, surface_height};
-use tetherdem::{DVec3, GrainRecord, Scale, Scenario, World};
-use tetherdem_tests::{bare_scenario, Lcg};
-
-fn small_bed_scenario() -> Scenario {
-    let mut s = Scenario::preset(Scale::Full);
-    s.detectors.enabled = false;
-    s.tether.enabled = false;
-    s.groove.length_x_m = 0.3;
-    s.groove.width_z_m = 0.3;
-    s.bed.depth_m = 0.12;
-    s
-}
+use tetherdem::{DVec3, GrainRecord, World};
+use tetherdem_tests::{bare_scenario, small_bed_scenario, Lcg};
 
 /// Random loose packing: a bed deposited and settled to 0.01 m/s² has a bulk
 /// packing fraction between 0.55 and 0.64, is at rest (mean speed < 0.1 mm/s), and
@@ -22,7 +12,7 @@ fn small_bed_scenario() -> Scenario {
 /// not spring apart).
 #[test]
 fn prepared_bed_packs_and_stays_at_rest() {
-    let s = small_bed_scenario();
+    let s = small_bed_scenario(0.3, 0.12);
     let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
     let d = 2.0 * s.grains.diameter_m;
     let top = surface_height(&bed.grains);

@@ -1,15 +1,11 @@
 //! Determinism: the same scenario run twice gives a bit-identical state.
 
 use tetherdem::bed::prepare_bed;
-use tetherdem::{Scale, Scenario, World};
+use tetherdem::World;
+use tetherdem_tests::small_bed_scenario;
 
 fn run_once() -> u64 {
-    let mut s = Scenario::preset(Scale::Full);
-    s.detectors.enabled = false;
-    s.tether.enabled = false;
-    s.groove.length_x_m = 0.2;
-    s.groove.width_z_m = 0.2;
-    s.bed.depth_m = 0.06;
+    let mut s = small_bed_scenario(0.2, 0.06);
     s.bed.deposit_time_s = 0.3;
     s.bed.ramp_time_s = 0.2;
     s.bed.max_settle_time_s = 0.5;

@@ -44,12 +44,15 @@ fn construct_step_and_read_state() {
     let det = d.detectors();
     assert_eq!(det.len(), 16);
     assert!(det[0] > 0.3, "detector a moved forward: x = {}", det[0]);
-    assert_eq!(d.tether().len(), 11 * 3);
-    assert!(d.sample_count() >= 4);
+    assert_eq!(d.tether().len(), 11 * 3, "tether buffer");
+    assert!(d.sample_count() >= 4, "{} samples", d.sample_count());
     assert_eq!(d.samples_since(0).len(), d.sample_count() * 9);
-    assert!(d
-        .csv()
-        .starts_with("t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n"));
+    let csv = d.csv();
+    assert!(
+        csv.starts_with("t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n"),
+        "{}",
+        &csv[..csv.len().min(120)]
+    );
 }
 
 /// Setting parameters restarts from the same bed; untethered runs have no tether;
@@ -59,8 +62,8 @@ fn set_params_restarts_and_refuses_bad_values() {
     let mut d = Demo::new(&bed(), params(300.0, -100.0, true)).expect("constructs");
     d.advance(0.1, 10_000).expect("steps");
     d.set_params(params(150.0, -50.0, false)).expect("valid");
-    assert_eq!(d.time_s(), 0.0);
-    assert!(d.tether().is_empty());
+    assert_eq!(d.time_s(), 0.0, "t = {} after set_params", d.time_s());
+    assert!(d.tether().is_empty(), "tether of an untethered run");
     let p: DemoParams =
         serde_wasm_bindgen::from_value(d.params().expect("params")).expect("deserialises");
     assert_eq!(
@@ -77,12 +80,18 @@ fn set_params_restarts_and_refuses_bad_values() {
     let msg = err.as_string().unwrap_or_default();
     assert!(msg.contains("vx_mm_s") && msg.contains("0 to 400"), "{msg}");
     assert!(Demo::new(&[1.0, 2.0], JsValue::UNDEFINED).is_err());
-    let h1 = d.state_hash();
+    // The refused setting left the run as it was (t = 0 after the restart above).
+    let h0 = d.state_hash();
+    d.advance(0.1, 10_000).expect("steps");
+    let moved = d.state_hash();
+    assert_ne!(moved, h0, "stepping changes the state");
     d.reset().expect("resets");
+    assert_eq!(d.time_s(), 0.0, "t = {} after reset", d.time_s());
     assert_eq!(
         d.state_hash(),
-        h1,
-        "a reset returns to the same initial state"
+        h0,
+        "a reset returns to the same initial state: {} vs {h0}",
+        d.state_hash()
     );
 }
 

@@ -2,6 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
+use tetherdem::bed::PreparedBed;
 use tetherdem::Scenario;
 
 /// A user-facing error: one readable message.
@@ -16,6 +17,18 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
             tetherdem::io::scenario_from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))
         }
     }
+}
+
+/// Warns on stderr when a prepared bed did not come to rest within
+/// `bed.max_settle_time_s`; returns whether it settled.
+pub fn check_settled(bed: &PreparedBed, s: &Scenario, label: &str) -> bool {
+    if !bed.settled {
+        eprintln!(
+            "warning: {label}: the bed did not settle within bed.max_settle_time_s = {} s (mean grain speed {:.2e} m/s, bed.rest_speed_m_s = {:.2e} m/s); using it as it is",
+            s.bed.max_settle_time_s, bed.mean_speed_m_s, s.bed.rest_speed_m_s
+        );
+    }
+    bed.settled
 }
 
 /// A progress bar over simulated time `total_s`, with the ETA.

@@ -1,7 +1,7 @@
 //! `tetherdem paper`: the study's operating conditions, run in parallel, compared,
 //! tabulated and plotted.
 
-use crate::common::{set_time, CliResult};
+use crate::common::{check_settled, set_time, CliResult};
 use crate::{plots, vtk};
 use clap::{Args, ValueEnum};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -207,7 +207,10 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         );
         let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
         pb.finish_and_clear();
-        write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
+        // Only a bed at rest goes into the cache; an unsettled one is used once.
+        if check_settled(&b, &s, &format!("bed seed {}", seeds[i])) {
+            write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
+        }
         Ok(b.grains)
     });
     let beds: Vec<Vec<GrainRecord>> = beds.into_iter().collect::<Result<_, _>>()?;
@@ -312,7 +315,14 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         let find = |oc: u8, seed: u64| outcomes.iter().find(|o| o.oc == oc && o.seed == seed);
         let per_seed: Vec<Metrics> = seeds
             .iter()
-            .filter_map(|&sd| Metrics::compare(&find(u_oc, sd)?.samples, &find(t_oc, sd)?.samples))
+            .filter_map(|&sd| {
+                // A run that stopped early is reported as failed, not compared.
+                let (u, t) = (find(u_oc, sd)?, find(t_oc, sd)?);
+                if u.error.is_some() || t.error.is_some() {
+                    return None;
+                }
+                Metrics::compare(&u.samples, &t.samples)
+            })
             .collect();
         if per_seed.is_empty() {
             continue;
@@ -322,8 +332,8 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         let mut entry = json!({
             "id": id,
             "ocs": [u_oc, t_oc],
-            "vx_mm_s": (cond.vx_m_s * 1000.0).round(),
-            "vy_mm_s": (cond.vy_m_s * 1000.0).round(),
+            "vx_mm_s": (cond.vx_m_s * 1000.0).round() as i64,
+            "vy_mm_s": (cond.vy_m_s * 1000.0).round() as i64,
         });
         let m = serde_json::to_value(mean).map_err(|e| e.to_string())?;
         let s = serde_json::to_value(sd).map_err(|e| e.to_string())?;

@@ -1,6 +1,6 @@
 //! `tetherdem run`: one scenario, its final grains and its time series.
 
-use crate::common::{load_scenario, set_time, time_bar, CliResult};
+use crate::common::{check_settled, load_scenario, set_time, time_bar, CliResult};
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
@@ -62,6 +62,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             );
             let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
             pb.finish_and_clear();
+            check_settled(&b, &s, "run");
             b.grains
         }
     };
