@@ -34,7 +34,8 @@ function settingsFromUrl() {
   const notes = [];
   const num = (key, [lo, hi], unit) => {
     if (!q.has(key)) return;
-    const v = Number(q.get(key));
+    const text = q.get(key).trim();
+    const v = text === '' ? NaN : Number(text); // Number('') would be 0
     if (!Number.isFinite(v)) {
       notes.push(`${key}=${q.get(key)} is not a number; using ${s[key]} ${unit}.`);
     } else if (v < lo || v > hi) {

@@ -178,7 +178,11 @@ mod tests {
             "{}",
             d.transform_point(p)
         );
-        assert!(close(d.transform_vector(p), m * p, 1e-14));
+        assert!(
+            close(d.transform_vector(p), m * p, 1e-14),
+            "{}",
+            d.transform_vector(p)
+        );
         assert!(close(d.translation(), t, 1e-14), "{}", d.translation());
     }
 
@@ -239,7 +243,11 @@ mod tests {
         let h = 0.7;
         let d = DualQuat::exp(0.5 * h * w, DVec3::ZERO);
         let q = DQuat::from_axis_angle(w.normalize(), w.length() * h);
-        assert!((d.real.dot(q)).abs() > 1.0 - 1e-14);
+        assert!(
+            (d.real.dot(q)).abs() > 1.0 - 1e-14,
+            "|q·q_ref| = {}",
+            d.real.dot(q).abs()
+        );
         let v = DVec3::new(1.0, 2.0, 3.0);
         let t = DualQuat::exp(DVec3::ZERO, 0.5 * h * v);
         assert!(close(t.translation(), h * v, 1e-14), "{}", t.translation());

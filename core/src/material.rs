@@ -203,7 +203,8 @@ mod tests {
     /// β is negative below e = 1 and vanishes at e = 1.
     #[test]
     fn beta_sign() {
-        assert!(PairProps::GRAIN_GRAIN.beta() < 0.0);
+        let b = PairProps::GRAIN_GRAIN.beta();
+        assert!(b < 0.0, "β = {b}");
         let elastic = PairProps {
             restitution: 1.0,
             ..PairProps::GRAIN_GRAIN

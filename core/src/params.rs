@@ -67,7 +67,7 @@ pub struct TimeStepParams {
     /// (default: `10`).
     pub min_steps_per_contact: f64,
     /// A run stops as unstable when an overlap exceeds this fraction of the smaller
-    /// radius (default: `0.1`).
+    /// radius (default: `0.05`; the landings of both presets peak near 0.024).
     pub max_overlap_ratio: f64,
 }
 
@@ -194,7 +194,7 @@ impl Default for TimeStepParams {
             rayleigh_fraction: 0.2,
             max_speed_m_s: None,
             min_steps_per_contact: 10.0,
-            max_overlap_ratio: 0.1,
+            max_overlap_ratio: 0.05,
         }
     }
 }
@@ -691,7 +691,7 @@ impl Scenario {
                 v.fail(
                     "groove.width_z_m",
                     gr.width_z_m,
-                    &format!("≥ {span} m: both detectors and the straight tether must fit"),
+                    &format!("≥ {span:.3} m: both detectors and the straight tether must fit"),
                 );
             }
         }

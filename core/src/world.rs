@@ -442,9 +442,10 @@ impl World {
     /// Stage 7, rigid bodies: the detectors' poses.
     fn drift_detectors(&mut self) -> Result<(), StepError> {
         for (k, d) in self.detectors.iter_mut().enumerate() {
+            let before = d.position();
             d.drift(self.dt);
             if !d.is_finite() {
-                let p = d.position();
+                let p = before;
                 return Err(StepError::NonFinite {
                     time_s: self.time_s + self.dt,
                     step: self.steps,
@@ -457,13 +458,22 @@ impl World {
         }
         if let Some(t) = &self.tether {
             if let Some(j) = t.pos.iter().position(|p| !p.is_finite()) {
+                // Where: the nearest node that is still finite, else between the detectors.
+                let near = (0..t.pos.len())
+                    .filter(|&k| t.pos[k].is_finite())
+                    .min_by_key(|&k| k.abs_diff(j))
+                    .map(|k| t.pos[k])
+                    .unwrap_or_else(|| {
+                        let c = self.detectors.iter().map(|d| d.position());
+                        c.fold(DVec3::ZERO, |a, b| a + b) / self.detectors.len().max(1) as f64
+                    });
                 return Err(StepError::NonFinite {
                     time_s: self.time_s + self.dt,
                     step: self.steps,
                     what: format!("tether node {j}"),
-                    x: f64::NAN,
-                    y: f64::NAN,
-                    z: f64::NAN,
+                    x: near.x,
+                    y: near.y,
+                    z: near.z,
                 });
             }
         }

@@ -277,9 +277,41 @@ fn paper_writes_every_output() {
     }
     assert!(out.join("vtk").join("oc2_tether_00001.vtk").exists());
     assert!(out.join("vtk").join("oc1_grains_00000.vtk").exists());
-    // The second run reuses the cached bed.
-    let cached = std::fs::read_dir(&cache).expect("cache").count();
-    assert_eq!(cached, 1, "one bed for one seed");
+    let cached: Vec<PathBuf> = std::fs::read_dir(&cache)
+        .expect("cache")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(cached.len(), 1, "one bed for one seed: {cached:?}");
+    // A second run of two conditions loads the cached bed (the file is not rewritten)
+    // and, being deterministic, reproduces the first run's rows exactly.
+    let modified = |p: &PathBuf| {
+        std::fs::metadata(p)
+            .and_then(|m| m.modified())
+            .expect("mtime")
+    };
+    let before = modified(&cached[0]);
+    let again = d.join("again");
+    let res = tetherdem(&[
+        w("paper"),
+        w("--oc"),
+        w("1,2"),
+        w("--duration"),
+        w("0.5"),
+        w("--out"),
+        again.as_os_str(),
+        w("--cache"),
+        cache.as_os_str(),
+    ]);
+    assert!(res.ok, "paper again: {}", res.stderr);
+    assert_eq!(modified(&cached[0]), before, "the cached bed was rewritten");
+    for oc in [1, 2] {
+        let name = format!("oc{oc}.csv");
+        let (a, b) = (
+            std::fs::read_to_string(out.join(&name)).expect("first"),
+            std::fs::read_to_string(again.join(&name)).expect("second"),
+        );
+        assert!(a == b, "{name} differs between the two runs");
+    }
 }
 
 /// Bad conditions: an unknown operating condition or seed count is refused with the

@@ -22,7 +22,12 @@ fn example_scenarios_are_the_presets() {
     assert_eq!(load("reduced.toml"), Scenario::preset(Scale::Reduced));
     assert_eq!(load("paper.toml"), Scenario::preset(Scale::Full));
     let small = load("small.toml");
-    assert!(!small.detectors.enabled && small.duration_s == 1.0);
+    assert!(
+        !small.detectors.enabled && small.duration_s == 1.0,
+        "detectors {}, duration {} s",
+        small.detectors.enabled,
+        small.duration_s
+    );
 }
 
 /// Unknown keys and a bad preset are refused with their names.

@@ -3,64 +3,72 @@
 
 use tetherdem::{Scale, Scenario, World};
 
-/// A table of invalid fields, each with the field its error must name.
+/// A table of invalid fields, each with the field and the value its error must name.
 #[test]
 fn invalid_fields_are_named() {
     type Edit = fn(&mut Scenario);
-    let cases: Vec<(&str, Edit)> = vec![
-        ("duration_s", |s| s.duration_s = -1.0),
-        ("duration_s", |s| s.duration_s = f64::NAN),
-        ("output_interval_s", |s| s.output_interval_s = 0.0),
-        ("gravity_m_s2[1]", |s| s.gravity_m_s2[1] = f64::INFINITY),
-        ("time_step.dt_s", |s| s.time_step.dt_s = Some(-1e-4)),
-        ("time_step.rayleigh_fraction", |s| {
+    let cases: Vec<(&str, &str, Edit)> = vec![
+        ("duration_s", "-1", |s| s.duration_s = -1.0),
+        ("duration_s", "NaN", |s| s.duration_s = f64::NAN),
+        ("output_interval_s", "0", |s| s.output_interval_s = 0.0),
+        ("gravity_m_s2[1]", "inf", |s| {
+            s.gravity_m_s2[1] = f64::INFINITY
+        }),
+        ("time_step.dt_s", "-0.0001", |s| {
+            s.time_step.dt_s = Some(-1e-4)
+        }),
+        ("time_step.rayleigh_fraction", "2", |s| {
             s.time_step.rayleigh_fraction = 2.0
         }),
-        ("groove.length_x_m", |s| s.groove.length_x_m = 0.0),
-        ("groove.width_z_m", |s| s.groove.width_z_m = 0.5),
-        ("grains.diameter_m", |s| s.grains.diameter_m = -0.02),
-        ("grains.diameter_spread", |s| s.grains.diameter_spread = 0.9),
-        ("grains.material.density_kg_m3", |s| {
+        ("groove.length_x_m", "0", |s| s.groove.length_x_m = 0.0),
+        ("groove.width_z_m", "0.5", |s| s.groove.width_z_m = 0.5),
+        ("grains.diameter_m", "-0.02", |s| {
+            s.grains.diameter_m = -0.02
+        }),
+        ("grains.diameter_spread", "0.9", |s| {
+            s.grains.diameter_spread = 0.9
+        }),
+        ("grains.material.density_kg_m3", "0", |s| {
             s.grains.material.density_kg_m3 = 0.0
         }),
-        ("grains.material.poisson_ratio", |s| {
+        ("grains.material.poisson_ratio", "0.5", |s| {
             s.grains.material.poisson_ratio = 0.5
         }),
-        ("grains.material.youngs_modulus_pa", |s| {
+        ("grains.material.youngs_modulus_pa", "-1", |s| {
             s.grains.material.youngs_modulus_pa = -1.0
         }),
-        ("bed.depth_m", |s| s.bed.depth_m = 0.001),
-        ("bed.rest_speed_m_s", |s| s.bed.rest_speed_m_s = 0.0),
-        ("pairs.grain_grain.restitution", |s| {
+        ("bed.depth_m", "0.001", |s| s.bed.depth_m = 0.001),
+        ("bed.rest_speed_m_s", "0", |s| s.bed.rest_speed_m_s = 0.0),
+        ("pairs.grain_grain.restitution", "0", |s| {
             s.pairs.grain_grain.restitution = 0.0
         }),
-        ("pairs.grain_wall.friction", |s| {
+        ("pairs.grain_wall.friction", "-0.1", |s| {
             s.pairs.grain_wall.friction = -0.1
         }),
-        ("pairs.grain_tether.rolling_friction", |s| {
+        ("pairs.grain_tether.rolling_friction", "NaN", |s| {
             s.pairs.grain_tether.rolling_friction = f64::NAN
         }),
-        ("detectors.radius_m", |s| s.detectors.radius_m = 0.0),
-        ("detectors.mass_kg", |s| s.detectors.mass_kg = -10.0),
-        ("detectors.inertia_kg_m2", |s| {
+        ("detectors.radius_m", "0", |s| s.detectors.radius_m = 0.0),
+        ("detectors.mass_kg", "-10", |s| s.detectors.mass_kg = -10.0),
+        ("detectors.inertia_kg_m2", "0.01", |s| {
             s.detectors.inertia_kg_m2[0][1] = 0.01
         }),
-        ("detectors.inertia_kg_m2", |s| {
+        ("detectors.inertia_kg_m2", "0.05", |s| {
             s.detectors.inertia_kg_m2 = [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.05]]
         }),
-        ("detectors.velocity_m_s[0]", |s| {
+        ("detectors.velocity_m_s[0]", "50", |s| {
             s.detectors.velocity_m_s[0] = 50.0
         }),
-        ("detectors.start_from_rear_wall_m", |s| {
+        ("detectors.start_from_rear_wall_m", "0.05", |s| {
             s.detectors.start_from_rear_wall_m = 0.05
         }),
-        ("tether.segments", |s| s.tether.segments = 0),
-        ("tether.length_m", |s| s.tether.length_m = -0.5),
-        ("tether.diameter_m", |s| s.tether.diameter_m = 0.0),
-        ("tether.damping_s", |s| s.tether.damping_s = -1.0),
-        ("tether.enabled", |s| s.detectors.enabled = false),
+        ("tether.segments", "0", |s| s.tether.segments = 0),
+        ("tether.length_m", "-0.5", |s| s.tether.length_m = -0.5),
+        ("tether.diameter_m", "0", |s| s.tether.diameter_m = 0.0),
+        ("tether.damping_s", "-1", |s| s.tether.damping_s = -1.0),
+        ("tether.enabled", "true", |s| s.detectors.enabled = false),
     ];
-    for (field, edit) in cases {
+    for (field, value, edit) in cases {
         let mut s = Scenario::preset(Scale::Reduced);
         edit(&mut s);
         let err = s.validate().expect_err(field);
@@ -68,8 +76,10 @@ fn invalid_fields_are_named() {
         println!("{msg}");
         assert_eq!(err.field, field, "wrong field for {field}: {msg}");
         assert!(
-            msg.contains("allowed") && msg.contains(&format!("`{field}`")),
-            "message: {msg}"
+            msg.contains("allowed")
+                && msg.contains(&format!("`{field}`"))
+                && err.value.contains(value),
+            "message: {msg} (want the value {value})"
         );
     }
 }
@@ -97,5 +107,6 @@ fn unstable_time_steps_are_refused() {
     );
     s.time_step.dt_s = None;
     s.time_step.max_speed_m_s = Some(0.3);
-    assert!(World::new(&s, &[]).is_ok());
+    let ok = World::new(&s, &[]);
+    assert!(ok.is_ok(), "{:?}", ok.err());
 }

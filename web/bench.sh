@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Throughput benchmark on the shared bench bed, side by side and alternating in one
+# session: the reference DEM code (LAMMPS, GRANULAR package, serial), the native
+# `tetherdem bench`, and the same core as wasm under Node (release, wasm-opt). Prints
+# every run, then the medians and the ratios tetherdem/LAMMPS and wasm/native.
+# Usage: bash web/bench.sh [ROUNDS (default 3)] [--no-lammps]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+rounds=${1:-3}
+lammps=1
+for a in "$@"; do [ "$a" = "--no-lammps" ] && lammps=0; done
+
+bed=../shared/bench/bed_7600.csv
+args=(0.42 2000 9.81 5e-5)
+
+bash web/tools.sh
+cargo build --release -q -p tetherdem
+cargo build -q -p tetherdem-web --lib --target wasm32-unknown-unknown --release
+pkg=target/wasm-node
+wasm-bindgen --target nodejs --no-typescript --out-dir "$pkg" \
+  target/wasm32-unknown-unknown/release/tetherdem_web.wasm
+if [ ! -x web/node_modules/.bin/wasm-opt ]; then
+  npm install --prefix web --no-audit --no-fund --silent
+fi
+web/node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
+  --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
+  "$pkg/tetherdem_web_bg.wasm" -o "$pkg/tetherdem_web_bg.wasm"
+
+log=$(mktemp)
+mem=$(mktemp)
+trap 'rm -f "$log" "$mem"' EXIT
+rate() { grep -o 'particle_steps_per_cpu_s=[0-9.e+]*' | cut -d= -f2; }
+for r in $(seq "$rounds"); do
+  if [ "$lammps" = 1 ]; then
+    x=$(bash ../shared/bench/lammps_bench.sh "$bed" "${args[@]}" 2>/dev/null | rate)
+    echo "round $r lammps $x" | tee -a "$log"
+  fi
+  x=$(target/release/tetherdem bench --bed "$bed" --side "${args[0]}" --steps "${args[1]}" \
+    --gravity "${args[2]}" --dt "${args[3]}" 2>"$mem" | rate)
+  echo "round $r native $x" | tee -a "$log"
+  x=$(node web/bench.mjs "$pkg" "$bed" "${args[@]}" | rate)
+  echo "round $r wasm $x" | tee -a "$log"
+done
+# Memory of the last native run: state bytes per grain and peak RSS.
+tail -n 1 "$mem"
+
+python3 - "$log" <<'EOF'
+import statistics, sys
+runs = {}
+for line in open(sys.argv[1]):
+    _, _, kind, value = line.split()
+    runs.setdefault(kind, []).append(float(value))
+med = {k: statistics.median(v) for k, v in runs.items()}
+for k, v in med.items():
+    print(f"median {k}: {v:.3e} particle steps per CPU second over {len(runs[k])} runs")
+if "lammps" in med:
+    print(f"tetherdem / LAMMPS = {med['native'] / med['lammps']:.2f}")
+print(f"wasm / native = {med['wasm'] / med['native']:.2f}")
+EOF
