@@ -95,8 +95,8 @@ pub struct Run {
     pub every: u64,
     /// Steps of the whole duration.
     pub total_steps: u64,
-    /// Largest connection force (N) over the steps since the last sample.
-    peak_since_sample: f64,
+    /// Square of the largest connection force (N²) over the steps since the last sample.
+    peak_sq_since_sample: f64,
 }
 
 impl Run {
@@ -111,7 +111,7 @@ impl Run {
             samples,
             every,
             total_steps,
-            peak_since_sample: 0.0,
+            peak_sq_since_sample: 0.0,
         })
     }
 
@@ -126,15 +126,15 @@ impl Run {
         self.world.step()?;
         if let Some(t) = &self.world.tether {
             let [fa, fb] = t.connection_force;
-            self.peak_since_sample = self
-                .peak_since_sample
+            self.peak_sq_since_sample = self
+                .peak_sq_since_sample
                 .max(fa.length_squared())
                 .max(fb.length_squared());
         }
         if self.world.steps % self.every == 0 || self.world.steps == self.total_steps {
             let mut sample = Sample::of(&self.world);
-            sample.peak_force_n = self.peak_since_sample.sqrt();
-            self.peak_since_sample = 0.0;
+            sample.peak_force_n = self.peak_sq_since_sample.sqrt();
+            self.peak_sq_since_sample = 0.0;
             self.samples.push(sample);
         }
         Ok(())
