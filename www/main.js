@@ -19,7 +19,7 @@ let groove = [1.4, 1.1, 0.15];
 let grainCount = 0;
 let latest = null;   // the last frame of the current run
 let csvWaiter = null;
-const perf = { frames: 0, simStart: 0, wallStart: performance.now(), rtf: NaN, fps: NaN };
+const perf = { frames: 0, window: [], shown: 0, rtf: NaN, fps: NaN };
 
 function showMessage(text) {
   const m = $('message');
@@ -403,9 +403,7 @@ function onFrame(m) {
   if (m.runId !== asked) return;
   if (!latest || latest.runId !== m.runId) {
     samples = [];
-    perf.simStart = m.time;
-    perf.wallStart = performance.now();
-    perf.frames = 0;
+    perf.window = []; // rates restart with the run
   }
   for (let i = 0; i < m.samples.length; i += 9) samples.push(Array.from(m.samples.subarray(i, i + 9)));
   if (m.failed && !(latest && latest.failed)) {
@@ -421,13 +419,16 @@ function tick(now) {
     drawOblique(latest.frame, latest.detectors, latest.tether);
     drawPlots();
     perf.frames += 1;
-    const elapsed = (now - perf.wallStart) / 1000;
-    if (elapsed >= 1) {
-      perf.rtf = running ? (latest.time - perf.simStart) / elapsed : 0;
-      perf.fps = perf.frames / elapsed;
-      perf.frames = 0;
-      perf.simStart = latest.time;
-      perf.wallStart = now;
+    // Rates over the last 3 s of wall time (a 1 s window jitters with the worker's
+    // stepping chunks), shown twice a second.
+    perf.window.push([now, latest.time, perf.frames]);
+    while (perf.window.length > 2 && now - perf.window[0][0] > 3000) perf.window.shift();
+    if (now - perf.shown >= 500 && now - perf.window[0][0] >= 900) {
+      const [w0, s0, f0] = perf.window[0];
+      const elapsed = (now - w0) / 1000;
+      perf.rtf = running ? (latest.time - s0) / elapsed : 0;
+      perf.fps = (perf.frames - f0) / elapsed;
+      perf.shown = now;
       $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
       $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
     }
@@ -463,9 +464,7 @@ function bindControls() {
     worker.postMessage({ type: 'running', value: running });
     $('play').textContent = running ? 'Pause' : 'Play';
     $('play').setAttribute('aria-pressed', String(running));
-    perf.simStart = latest ? latest.time : 0;
-    perf.wallStart = performance.now();
-    perf.frames = 0;
+    perf.window = [];
   });
   $('reset').addEventListener('click', () => {
     asked += 1;
@@ -518,7 +517,7 @@ async function main() {
     const wait = () => (latest ? resolve() : (worker.postMessage({ type: 'frame' }), setTimeout(wait, 20)));
     wait();
   });
-  requestAnimationFrame((now) => { perf.wallStart = now; tick(now); });
+  requestAnimationFrame(tick);
 }
 
 const ready = main();
