@@ -122,7 +122,24 @@ pub fn detector_wall_contacts(
     }
 }
 
+/// Substeps per detector–detector impact: one pair only, so they are cheap, and
+/// this many put the rebound within 1 % of the restitution coefficient.
+pub const SUBSTEPS_PER_IMPACT: f64 = 100.0;
+
 /// Two sphere bodies against each other; `xi` is the pair's history.
+///
+/// Aluminium on aluminium is far stiffer than the soil: at the grains' step an impact
+/// would span only a few steps (MODEL.md's detectors at 0.3 m/s: about 2 in the
+/// reduced preset). So the pair's contact is sub-cycled: over the step `dt` (s) the
+/// relative motion of the two spheres under their contact force alone is integrated
+/// (symplectic Euler, as the grains) in substeps short enough for
+/// [`SUBSTEPS_PER_IMPACT`] substeps per impact, spins held fixed. The impulse and the angular impulses
+/// gathered over the substeps enter both dual forces as step averages, so momentum
+/// is exchanged exactly. The step's drift moves the pair by its final relative
+/// velocity × `dt`; the bodies are shifted, mass-weighted so that their centre of
+/// mass stays put, by the difference from the sub-cycled path, so the next step
+/// starts where the sub-cycled impact left off and the rebound follows the
+/// restitution coefficient.
 pub fn detector_detector_contact(
     a: &mut RigidBody,
     b: &mut RigidBody,
@@ -130,31 +147,63 @@ pub fn detector_detector_contact(
     c: &PairConstants,
     dt: f64,
 ) {
-    let delta = a.position() - b.position();
-    let dist = delta.length();
-    let overlap = a.radius + b.radius - dist;
-    if overlap <= 0.0 {
+    let rsum = a.radius + b.radius;
+    let start = a.position() - b.position();
+    let mut delta = start;
+    let mut v_lin = a.velocity() - b.velocity();
+    // Skip when the spheres cannot meet within this step.
+    if delta.length() - rsum > v_lin.length() * dt {
         *xi = DVec3::ZERO;
         return;
     }
-    let n = delta * (1.0 / dist);
-    let (ca, cb) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
-    let v_rel = a.velocity()
-        - b.velocity()
-        - (ca * a.angular_velocity() + cb * b.angular_velocity()).cross(n);
-    let contact = Contact {
-        overlap,
-        normal: n,
-        r_eff: a.radius * b.radius / (a.radius + b.radius),
-        m_eff: a.mass * b.mass / (a.mass + b.mass),
-        v_rel,
-    };
-    let f = contact_force(c, &contact, xi, dt);
-    let arm = n.cross(f.tangential);
-    a.force += f.force;
-    a.torque -= ca * arm;
-    a.roll += c.rolling_friction * f.normal_elastic * ca;
-    b.force -= f.force;
-    b.torque -= cb * arm;
-    b.roll += c.rolling_friction * f.normal_elastic * cb;
+    let r_eff = a.radius * b.radius / rsum;
+    let m_eff = a.mass * b.mass / (a.mass + b.mass);
+    let (wa, wb) = (a.angular_velocity(), b.angular_velocity());
+    let speed = v_lin.length().max(1e-3);
+    let t_c = c.hertz_contact_duration(r_eff, m_eff, speed);
+    let substeps = libm::ceil(SUBSTEPS_PER_IMPACT * dt / t_c).clamp(1.0, 10_000.0) as usize;
+    let h = dt / substeps as f64;
+    let (mut impulse, mut ang_a, mut ang_b, mut roll_a, mut roll_b) =
+        (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 0.0, 0.0);
+    for _ in 0..substeps {
+        let dist = delta.length();
+        let overlap = rsum - dist;
+        if overlap > 0.0 {
+            let n = delta * (1.0 / dist);
+            let (ca, cb) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
+            let contact = Contact {
+                overlap,
+                normal: n,
+                r_eff,
+                m_eff,
+                v_rel: v_lin - (ca * wa + cb * wb).cross(n),
+            };
+            let f = contact_force(c, &contact, xi, h);
+            let arm = n.cross(f.tangential);
+            // a feels +F and b −F: the relative velocity changes by F h / m*.
+            v_lin += f.force * (h / m_eff);
+            impulse += f.force * h;
+            ang_a -= ca * arm * h;
+            ang_b -= cb * arm * h;
+            roll_a += c.rolling_friction * f.normal_elastic * ca * h;
+            roll_b += c.rolling_friction * f.normal_elastic * cb * h;
+        } else {
+            *xi = DVec3::ZERO;
+        }
+        delta += v_lin * h;
+    }
+    // The drift will move the pair by v_lin·dt; the sub-cycled path moved it by
+    // delta − start. Shift both bodies by the difference, split by mass.
+    let shift = (delta - start) - v_lin * dt;
+    if shift != DVec3::ZERO {
+        a.translate(shift * (m_eff / a.mass));
+        b.translate(-shift * (m_eff / b.mass));
+    }
+    let inv_dt = 1.0 / dt;
+    a.force += impulse * inv_dt;
+    b.force -= impulse * inv_dt;
+    a.torque += ang_a * inv_dt;
+    b.torque += ang_b * inv_dt;
+    a.roll += roll_a * inv_dt;
+    b.roll += roll_b * inv_dt;
 }

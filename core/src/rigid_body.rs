@@ -161,6 +161,11 @@ impl RigidBody {
         self.pose = shift.mul(&self.pose.mul(&turn)).normalize();
     }
 
+    /// Moves the body by `d` (m) in the world frame, keeping its attitude and momenta.
+    pub fn translate(&mut self, d: DVec3) {
+        self.pose = DualQuat::from_translation(d).mul(&self.pose).normalize();
+    }
+
     /// True when the pose and momenta are finite.
     pub fn is_finite(&self) -> bool {
         self.momentum.is_finite()

@@ -301,9 +301,8 @@ impl World {
             });
         }
         if s.detectors.enabled {
-            // Detector–detector (aluminium on aluminium) is not checked: it is far
-            // stiffer, the tether keeps the spheres apart, and a grain-scale step
-            // resolves it only coarsely (its impulse is still momentum-conserving).
+            // Detector–detector (aluminium on aluminium) needs no check: it is
+            // sub-cycled (`detector_detector_contact`).
             let (rd, md) = (s.detectors.radius_m, s.detectors.mass_kg);
             checks.push(PairCheck {
                 name: "grain–detector",

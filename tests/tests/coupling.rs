@@ -1,6 +1,7 @@
 //! Coupling of detectors, tether and soil: Newton's third law across every contact
 //! kind (grain–grain, grain–detector, grain–tether, detector–detector, the tether's
-//! joints) keeps total linear momentum.
+//! joints) keeps total linear momentum; the sub-cycled detector–detector impact
+//! rebounds with the restitution coefficient.
 
 use tetherdem::{DVec3, GrainRecord, World};
 use tetherdem_tests::{bare_scenario, total_momentum, Lcg};
@@ -57,4 +58,55 @@ fn detectors_striking_loose_grains_conserve_momentum() {
         "the tether must touch the grains: {rod_contacts}"
     );
     assert!(dp < 1e-10, "momentum drift {dp}");
+}
+
+/// Hertz with damping from the restitution coefficient, detector on detector: two
+/// aluminium spheres meeting head-on at the grains' time step separate at e times
+/// their approach speed (MODEL.md's P–D e = 0.8), with momentum kept. Their contact is
+/// far stiffer than the grains' (a few steps at the grain step), so this checks that
+/// it is resolved finely enough.
+#[test]
+fn detector_collision_rebounds_with_the_restitution_coefficient() {
+    use tetherdem::glam::DMat3;
+    use tetherdem::rigid_body::RigidBody;
+    let mut s = tetherdem::Scenario::preset(tetherdem::Scale::Reduced);
+    s.gravity_m_s2 = [0.0; 3];
+    s.groove.walls = false;
+    s.tether.enabled = false;
+    s.pairs.detector_detector.friction = 0.0;
+    s.pairs.detector_detector.rolling_friction = 0.0;
+    let e = s.pairs.detector_detector.restitution;
+    let mut w = World::new(&s, &[]).expect("valid");
+    let (m, r) = (s.detectors.mass_kg, s.detectors.radius_m);
+    let inertia = DMat3::from_cols_array_2d(&s.detectors.inertia_kg_m2);
+    for speed in [0.05, 0.3, 1.0] {
+        let centre = DVec3::new(1.0, 1.0, 1.0);
+        // Just out of contact, approaching at `speed` each.
+        let gap = DVec3::new(0.0, 0.0, r + 0.001);
+        w.detectors[0] = RigidBody::new(m, inertia, r, centre - gap, DVec3::Z * speed);
+        w.detectors[1] = RigidBody::new(m, inertia, r, centre + gap, -DVec3::Z * speed);
+        w.detector_pair_xi = DVec3::ZERO;
+        let p0 = w.detectors[0].momentum + w.detectors[1].momentum;
+        let mut touched = false;
+        for _ in 0..20_000 {
+            w.step().expect("stable");
+            let d = (w.detectors[1].position() - w.detectors[0].position()).length();
+            touched |= d < 2.0 * r;
+            if touched && d > 2.0 * r + 0.001 {
+                break;
+            }
+        }
+        let v_sep = (w.detectors[1].velocity() - w.detectors[0].velocity()).z;
+        let e_measured = v_sep / (2.0 * speed);
+        let dp = (w.detectors[0].momentum + w.detectors[1].momentum - p0).length();
+        println!(
+            "approach {speed} m/s each: e = {e_measured:.4} (want {e}), |Δp| = {dp:.2e} kg·m/s"
+        );
+        assert!(touched, "the detectors never met at {speed} m/s");
+        assert!(
+            (e_measured - e).abs() < 0.01 * e,
+            "restitution {e_measured:.4} at {speed} m/s (want {e} within 1%)"
+        );
+        assert!(dp < 1e-12, "momentum changed by {dp:e} kg·m/s");
+    }
 }
