@@ -132,10 +132,10 @@ pub const SUBSTEPS_PER_IMPACT: f64 = 100.0;
 /// would span only a few steps (MODEL.md's detectors at 0.3 m/s: about 2 in the
 /// reduced preset). So the pair's contact is sub-cycled: over the step `dt` (s) the
 /// relative motion of the two spheres under their contact force alone is integrated
-/// (symplectic Euler, as the grains) in substeps short enough for
-/// [`SUBSTEPS_PER_IMPACT`] substeps per impact, spins held fixed. The impulse and the angular impulses
-/// gathered over the substeps enter both dual forces as step averages, so momentum
-/// is exchanged exactly. The step's drift moves the pair by its final relative
+/// (symplectic Euler, as the grains) in [`SUBSTEPS_PER_IMPACT`] substeps per impact,
+/// spins held fixed. The impulse and the angular impulses gathered over the
+/// substeps enter both dual forces as step averages, so momentum is exchanged
+/// exactly. The step's drift moves the pair by its final relative
 /// velocity × `dt`; the bodies are shifted, mass-weighted so that their centre of
 /// mass stays put, by the difference from the sub-cycled path, so the next step
 /// starts where the sub-cycled impact left off and the rebound follows the
@@ -165,10 +165,12 @@ pub fn detector_detector_contact(
     let h = dt / substeps as f64;
     let (mut impulse, mut ang_a, mut ang_b, mut roll_a, mut roll_b) =
         (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 0.0, 0.0);
+    let mut touched = false;
     for _ in 0..substeps {
         let dist = delta.length();
         let overlap = rsum - dist;
         if overlap > 0.0 {
+            touched = true;
             let n = delta * (1.0 / dist);
             let (ca, cb) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
             let contact = Contact {
@@ -192,13 +194,14 @@ pub fn detector_detector_contact(
         }
         delta += v_lin * h;
     }
+    if !touched {
+        return;
+    }
     // The drift will move the pair by v_lin·dt; the sub-cycled path moved it by
     // delta − start. Shift both bodies by the difference, split by mass.
     let shift = (delta - start) - v_lin * dt;
-    if shift != DVec3::ZERO {
-        a.translate(shift * (m_eff / a.mass));
-        b.translate(-shift * (m_eff / b.mass));
-    }
+    a.translate(shift * (m_eff / a.mass));
+    b.translate(-shift * (m_eff / b.mass));
     let inv_dt = 1.0 / dt;
     a.force += impulse * inv_dt;
     b.force -= impulse * inv_dt;
