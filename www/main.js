@@ -341,6 +341,7 @@ function drawSeries(g, box, t, series, yLabel, fromZero = false) {
   if (fromZero) lo = 0;
   let step;
   [lo, hi, step] = niceRange(lo, hi);
+  if (fromZero) lo = Math.max(lo, 0); // an all-zero series still starts at 0
   const X = (v) => x0 + (v / tMax) * w, Y = (v) => y0 + h - ((v - lo) / (hi - lo)) * h;
   g.strokeStyle = '#35506b';
   g.lineWidth = 1;
