@@ -19,12 +19,7 @@ cargo build -q -p tetherdem-web --lib --target wasm32-unknown-unknown --release
 pkg=target/wasm-node
 wasm-bindgen --target nodejs --no-typescript --out-dir "$pkg" \
   target/wasm32-unknown-unknown/release/tetherdem_web.wasm
-if [ ! -x web/node_modules/.bin/wasm-opt ]; then
-  npm install --prefix web --no-audit --no-fund --silent
-fi
-web/node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
-  --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
-  "$pkg/tetherdem_web_bg.wasm" -o "$pkg/tetherdem_web_bg.wasm"
+bash web/wasm-opt.sh "$pkg/tetherdem_web_bg.wasm"
 
 log=$(mktemp)
 mem=$(mktemp)

@@ -12,23 +12,7 @@ cargo build -p tetherdem-web --lib --target wasm32-unknown-unknown --release
 wasm-bindgen --target web --no-typescript --out-dir www/pkg \
   target/wasm32-unknown-unknown/release/tetherdem_web.wasm
 
-if [ ! -x web/node_modules/.bin/wasm-opt ]; then
-  npm install --prefix web --no-audit --no-fund --silent || true
-fi
-wasm=www/pkg/tetherdem_web_bg.wasm
-if [ -x web/node_modules/.bin/wasm-opt ]; then
-  if web/node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
-      --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
-      "$wasm" -o "$wasm.opt"; then
-    before=$(stat -c %s "$wasm"); after=$(stat -c %s "$wasm.opt")
-    if [ "$after" -lt "$before" ]; then
-      mv "$wasm.opt" "$wasm"
-      echo "wasm-opt: $before -> $after bytes"
-    else
-      rm -f "$wasm.opt"
-    fi
-  fi
-fi
+bash web/wasm-opt.sh www/pkg/tetherdem_web_bg.wasm
 
 # The pre-settled bed of the reduced preset (seed 1), the same bed as
 # `tetherdem paper`'s; remade when the solver changes.

@@ -56,19 +56,14 @@ function loop() {
     target = demo.time_s();
   }
   if (demo && frameWanted) sendFrame();
-  yieldThen(loop);
+  channel.port2.postMessage(0);
 }
 
 // Yield to the message queue (frame requests, controls) and come straight back:
 // a MessageChannel message, because nested setTimeout(0) is clamped to 4 ms, which
 // would leave the core idle a third of the time.
 const channel = new MessageChannel();
-let pending = null;
-channel.port1.onmessage = () => pending();
-function yieldThen(f) {
-  pending = f;
-  channel.port2.postMessage(0);
-}
+channel.port1.onmessage = () => loop();
 
 onmessage = async (ev) => {
   const m = ev.data;
