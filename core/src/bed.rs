@@ -33,8 +33,8 @@ pub struct PreparedBed {
     pub deposit_time_s: f64,
     /// Mean grain speed at the end (m/s).
     pub mean_speed_m_s: f64,
-    /// Whether the mean speed fell below `bed.rest_speed_m_s` before
-    /// `bed.max_settle_time_s` ran out.
+    /// Whether every grain came to rest (slower than `bed.rest_speed_m_s` and near
+    /// equilibrium for `sleep.time_s`) before `bed.max_settle_time_s` ran out.
     pub settled: bool,
 }
 
@@ -143,8 +143,10 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     let dt = w.dt;
     let report = ((0.05 / dt).ceil() as u64).max(1);
 
-    // Deposition under the stronger gravity, with less friction and damping.
+    // Deposition under the stronger gravity, with less friction and damping; grains
+    // that have come to rest at the bottom sleep meanwhile.
     w.gravity = down * g_prep;
+    w.set_sleeping(s.sleep.enabled);
     w.damping_per_s = b.prep_damping_per_s;
     w.set_grain_friction(b.prep_friction);
     // At least `deposit_time_s`, then until the packed bed is nearly still (mean
@@ -177,7 +179,9 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
         .collect();
     w.retain_grains(&keep);
 
-    // Ramp gravity down geometrically (linearly if the target is zero), still damped.
+    // Ramp gravity down geometrically (linearly if the target is zero), still damped;
+    // every grain feels the change.
+    w.set_sleeping(false);
     let ramp_steps = (b.ramp_time_s / dt).ceil() as u64;
     for k in 0..ramp_steps {
         let f = (k + 1) as f64 / ramp_steps as f64;
@@ -193,20 +197,36 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
         }
     }
 
-    // Settle under the target gravity, damping fading out, until at rest.
+    // Settle under the target gravity, damping fading out, until at rest: every
+    // grain asleep, that is slow and near equilibrium for `sleep.time_s`
+    // (see `crate::sleep`), with the bed's rest speed as the speed limit.
     w.gravity = target;
+    w.set_sleeping(true);
+    w.sleep.speed_m_s = b.rest_speed_m_s;
     let settle_steps = (b.max_settle_time_s / dt).ceil() as u64;
     let fade = (0.5 / dt).ceil() as u64;
     let mut settled = false;
     for k in 0..settle_steps {
         w.damping_per_s = b.prep_damping_per_s * (1.0 - (k as f64 / fade as f64)).max(0.0);
+        let (v0, w0) = (w.grains.vel.clone(), w.grains.omega.clone());
         w.step()?;
         if k % report == 0 {
             progress(w.time_s);
-            if k >= fade && w.grains.mean_speed() < b.rest_speed_m_s {
-                settled = true;
-                break;
+            if std::env::var("TD_DEBUG").is_ok() && k % (20 * report) == 0 {
+                for &i in w.sleep.awake_list.iter().take(4) {
+                    let i = i as usize;
+                    eprintln!("  grain {i} v={:.2e} |dv|/dt={:.2e} |w|r={:.2e} |dw|r/dt={:.2e}", w.grains.vel[i].length(), (w.grains.vel[i]-v0[i]).length()/dt, w.grains.omega[i].length()*w.grains.radius[i], (w.grains.omega[i]-w0[i]).length()*w.grains.radius[i]/dt);
+                }
+                let aw = &w.sleep.awake_list;
+                let vmax = aw.iter().map(|&i| w.grains.vel[i as usize].length()).fold(0.0, f64::max);
+                eprintln!("settle t={:.2} awake={} vmax_awake={:.2e} mean={:.2e}", w.time_s, aw.len(), vmax, w.grains.mean_speed());
+                let imax = aw.iter().copied().max_by(|&a, &b| w.grains.vel[a as usize].length().total_cmp(&w.grains.vel[b as usize].length()));
+                if let Some(i) = imax { let i = i as usize; eprintln!("   fastest {i} pos {:?} vel {:?} omega {:?}", w.grains.pos[i], w.grains.vel[i], w.grains.omega[i]); }
             }
+        }
+        if k >= fade && w.sleep.awake_list.is_empty() {
+            settled = true;
+            break;
         }
     }
     w.damping_per_s = 0.0;

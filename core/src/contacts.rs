@@ -1,16 +1,19 @@
 //! The grain–grain contact stage: Hertz–Mindlin over the Verlet list, with each
-//! pair's history walked in list order.
+//! pair's history walked in list order, for every pair with at least one awake grain
+//! (see [`crate::sleep`]); and the read-only evaluation of a sleeping grain's frozen
+//! contacts for its wake check.
 
 use crate::grains::Grains;
 use crate::hertz_mindlin::{contact_force, hertz_energy, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
+use crate::sleep::Sleep;
 use glam::DVec3;
 
 /// Counts and the worst overlap seen in one step's contact stages.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactStats {
-    /// Number of contacts of every kind.
+    /// Number of contacts evaluated (contacts between sleeping grains are not).
     pub count: usize,
     /// Largest overlap divided by the smaller radius of its pair.
     pub max_overlap_ratio: f64,
@@ -32,83 +35,169 @@ impl ContactStats {
     }
 }
 
+/// What one grain–grain contact does to grains i and j.
+#[derive(Clone, Copy, Debug)]
+pub struct PairLoad {
+    /// Force on i (N); j feels its opposite.
+    pub force: DVec3,
+    /// Torque on i (N·m).
+    pub torque_i: DVec3,
+    /// Torque on j (N·m).
+    pub torque_j: DVec3,
+    /// Rolling budgets of i and j (N·m).
+    pub roll: [f64; 2],
+    /// Normal overlap (m).
+    pub overlap: f64,
+}
+
+/// Hertz–Mindlin between grains i and j (the pair's row owner i, its history `xi`),
+/// or None when they do not touch.
+#[inline(always)]
+pub fn pair_load(
+    g: &Grains,
+    i: usize,
+    j: usize,
+    c: &PairConstants,
+    xi: &mut DVec3,
+    dt: f64,
+) -> Option<PairLoad> {
+    let d = g.pos[i] - g.pos[j];
+    let (ri, rj) = (g.radius[i], g.radius[j]);
+    let rsum = ri + rj;
+    let d2 = d.length_squared();
+    if d2 >= rsum * rsum {
+        return None;
+    }
+    let dist = d2.sqrt();
+    let nrm = d * (1.0 / dist);
+    let overlap = rsum - dist;
+    let ci = ri - 0.5 * overlap;
+    let cj = rj - 0.5 * overlap;
+    let v_rel = g.vel[i] - g.vel[j] - (ci * g.omega[i] + cj * g.omega[j]).cross(nrm);
+    // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) with one division.
+    let msum = g.inv_mass[i] + g.inv_mass[j];
+    let inv = 1.0 / (rsum * msum);
+    let k = Contact {
+        overlap,
+        normal: nrm,
+        r_eff: ri * rj * msum * inv,
+        m_eff: rsum * inv,
+        v_rel,
+    };
+    let f = contact_force(c, &k, xi, dt);
+    let arm = nrm.cross(f.tangential);
+    let mu_r = c.rolling_friction;
+    Some(PairLoad {
+        force: f.force,
+        torque_i: -(ci * arm),
+        torque_j: -(cj * arm),
+        roll: [mu_r * f.normal_elastic * ci, mu_r * f.normal_elastic * cj],
+        overlap,
+    })
+}
+
 /// Grain–grain contacts of one material pair: adds forces, torques and rolling
-/// budgets to both grains of each touching pair, and clears the history of listed
-/// pairs that do not touch.
+/// budgets to both grains of each touching pair with at least one awake grain, and
+/// clears the history of such listed pairs that do not touch. Sleeping grains that
+/// feel a force are noted in `sleep` for their wake check.
 pub fn grain_grain_contacts(
     g: &mut Grains,
     list: &mut NeighbourList,
     c: &PairConstants,
     dt: f64,
     stats: &mut ContactStats,
+    sleep: &mut Sleep,
 ) {
     let n = g.len();
-    let mu_r = c.rolling_friction;
-    // Slices of one length n let the compiler share the bounds checks.
-    let (pos, radius, vel, omega, inv_mass) = (
-        &g.pos[..n],
-        &g.radius[..n],
-        &g.vel[..n],
-        &g.omega[..n],
-        &g.inv_mass[..n],
-    );
-    let (force, torque, roll) = (&mut g.force[..n], &mut g.torque[..n], &mut g.roll[..n]);
-    let start = &list.start[..n + 1];
-    let partner = &list.partner[..];
-    let history = &mut list.history[..partner.len()];
-    for i in 0..n {
-        let (s, e) = (start[i] as usize, start[i + 1] as usize);
-        if s == e {
+    if list.start.len() != n + 1 {
+        return;
+    }
+    for a in 0..sleep.awake_list.len() {
+        let i = sleep.awake_list[a] as usize;
+        let (s, e) = (list.start[i] as usize, list.start[i + 1] as usize);
+        let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+        // Row i: the pairs (i, j > i), whatever j's state.
+        for k in s..e {
+            let j = list.partner[k] as usize;
+            let Some(l) = pair_load(g, i, j, c, &mut list.history[k], dt) else {
+                list.history[k] = DVec3::ZERO;
+                continue;
+            };
+            fi += l.force;
+            ti += l.torque_i;
+            roll_i += l.roll[0];
+            g.force[j] -= l.force;
+            g.torque[j] += l.torque_j;
+            g.roll[j] += l.roll[1];
+            stats.record(l.overlap, g.radius[i].min(g.radius[j]), i);
+            sleep.touch(j);
+        }
+        g.force[i] += fi;
+        g.torque[i] += ti;
+        g.roll[i] += roll_i;
+        // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
+        if sleep.enabled {
+            for r in list.rev_start[i] as usize..list.rev_start[i + 1] as usize {
+                let (h, k) = list.rev[r];
+                let (h, k) = (h as usize, k as usize);
+                if sleep.is_awake(h) {
+                    continue;
+                }
+                let Some(l) = pair_load(g, h, i, c, &mut list.history[k], dt) else {
+                    list.history[k] = DVec3::ZERO;
+                    continue;
+                };
+                g.force[h] += l.force;
+                g.torque[h] += l.torque_i;
+                g.roll[h] += l.roll[0];
+                g.force[i] -= l.force;
+                g.torque[i] += l.torque_j;
+                g.roll[i] += l.roll[1];
+                stats.record(l.overlap, g.radius[i].min(g.radius[h]), i);
+                sleep.touch(h);
+            }
+        }
+    }
+}
+
+/// The load on sleeping grain `i` from its contacts with other sleeping grains,
+/// evaluated without changing their histories: (force N, torque N·m, rolling budget
+/// N·m).
+pub fn frozen_grain_load(
+    g: &Grains,
+    list: &NeighbourList,
+    c: &PairConstants,
+    dt: f64,
+    sleep: &Sleep,
+    i: usize,
+) -> (DVec3, DVec3, f64) {
+    let (mut f, mut t, mut roll) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+    for k in list.start[i] as usize..list.start[i + 1] as usize {
+        let j = list.partner[k] as usize;
+        if sleep.is_awake(j) {
             continue;
         }
-        let pi = pos[i];
-        let ri = radius[i];
-        let vi = vel[i];
-        let wi = omega[i];
-        let inv_mi = inv_mass[i];
-        let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-        for (&j, xi) in partner[s..e].iter().zip(history[s..e].iter_mut()) {
-            let j = j as usize;
-            let d = pi - pos[j];
-            let rj = radius[j];
-            let rsum = ri + rj;
-            let d2 = d.length_squared();
-            if d2 >= rsum * rsum {
-                *xi = DVec3::ZERO;
-                continue;
-            }
-            let dist = d2.sqrt();
-            let nrm = d * (1.0 / dist);
-            let overlap = rsum - dist;
-            let ci = ri - 0.5 * overlap;
-            let cj = rj - 0.5 * overlap;
-            let v_rel = vi - vel[j] - (ci * wi + cj * omega[j]).cross(nrm);
-            // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) with one division.
-            let msum = inv_mi + inv_mass[j];
-            let inv = 1.0 / (rsum * msum);
-            let r_eff = ri * rj * msum * inv;
-            let m_eff = rsum * inv;
-            let k = Contact {
-                overlap,
-                normal: nrm,
-                r_eff,
-                m_eff,
-                v_rel,
-            };
-            let f = contact_force(c, &k, xi, dt);
-            let arm = nrm.cross(f.tangential);
-            fi += f.force;
-            ti -= ci * arm;
-            roll_i += mu_r * f.normal_elastic * ci;
-            force[j] -= f.force;
-            torque[j] -= cj * arm;
-            roll[j] += mu_r * f.normal_elastic * cj;
-            stats.record(overlap, ri.min(rj), i);
+        let mut xi = list.history[k];
+        if let Some(l) = pair_load(g, i, j, c, &mut xi, dt) {
+            f += l.force;
+            t += l.torque_i;
+            roll += l.roll[0];
         }
-        force[i] += fi;
-        torque[i] += ti;
-        roll[i] += roll_i;
     }
+    for r in list.rev_start[i] as usize..list.rev_start[i + 1] as usize {
+        let (h, k) = list.rev[r];
+        let h = h as usize;
+        if sleep.is_awake(h) {
+            continue;
+        }
+        let mut xi = list.history[k as usize];
+        if let Some(l) = pair_load(g, h, i, c, &mut xi, dt) {
+            f -= l.force;
+            t += l.torque_j;
+            roll += l.roll[1];
+        }
+    }
+    (f, t, roll)
 }
 
 /// Elastic energy stored in all grain–grain contacts (J).

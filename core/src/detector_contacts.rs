@@ -8,6 +8,7 @@ use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;
 use crate::rigid_body::RigidBody;
+use crate::sleep::Sleep;
 use crate::walls::Plane;
 use glam::DVec3;
 
@@ -34,6 +35,7 @@ pub fn grain_detector_contacts(
     c: &PairConstants,
     dt: f64,
     stats: &mut ContactStats,
+    sleep: &mut Sleep,
 ) {
     let centre = d.position();
     let rd = d.radius;
@@ -84,6 +86,7 @@ pub fn grain_detector_contacts(
         d.torque -= cd * arm;
         d.roll += c.rolling_friction * f.normal_elastic * cd;
         stats.record(overlap, ri.min(rd), i);
+        sleep.touch(i);
         hist.next.push((i as u32, xi));
     }
     std::mem::swap(&mut hist.grains, &mut hist.next);

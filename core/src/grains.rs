@@ -25,6 +25,8 @@ pub struct Grains {
     pub inv_mass: Vec<f64>,
     /// 1 / moment of inertia, 1 / (2/5 m r²) (1/(kg·m²)).
     pub inv_inertia: Vec<f64>,
+    /// Largest radius (m), kept up to date by [`Grains::push`].
+    r_max: f64,
 }
 
 /// One grain as read from or written to a bed file.
@@ -95,6 +97,7 @@ impl Grains {
         self.torque.push(DVec3::ZERO);
         self.roll.push(0.0);
         self.radius.push(r.radius);
+        self.r_max = self.r_max.max(r.radius);
         self.inv_mass.push(1.0 / mass);
         self.inv_inertia
             .push(1.0 / (0.4 * mass * r.radius * r.radius));
@@ -159,7 +162,7 @@ impl Grains {
 
     /// Largest radius (m), 0 without grains.
     pub fn max_radius(&self) -> f64 {
-        self.radius.iter().copied().fold(0.0, f64::max)
+        self.r_max
     }
 
     /// Smallest radius (m), 0 without grains.

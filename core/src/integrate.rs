@@ -2,30 +2,38 @@
 //!
 //! The kick advances velocities with the forces of the current positions
 //! (v ← v + Δt a, ω ← ω + Δt τ/I, then rolling friction against the step's initial
-//! ω), the drift advances positions with the new velocities (x ← x + Δt v). It is
-//! first-order, symplectic, and conserves linear and angular momentum of pair forces
-//! exactly up to round-off.
+//! ω, or static rolling resistance from rest), the drift advances positions with the
+//! new velocities (x ← x + Δt v). It is first-order, symplectic, and conserves linear
+//! and angular momentum of pair forces exactly up to round-off.
 
 use crate::grains::Grains;
 use crate::rolling_friction;
+use crate::sleep::QuietLimits;
 use glam::DVec3;
 
-/// Kick and drift of every grain in one pass; clears the force, torque and rolling
-/// buffers for the next step. `damping_per_s` (1/s) is an artificial viscous damping
-/// used only in bed preparation (0 in runs), applied implicitly: v ← v / (1 + c Δt).
+/// Kick and drift of the grains `list` (the awake ones) in one pass; clears their
+/// force, torque and rolling buffers for the next step. `damping_per_s` (1/s) is an
+/// artificial viscous damping used only in bed preparation (0 in runs), applied
+/// implicitly: v ← v / (1 + c Δt). With `quiet` (sleeping on), counts each grain's
+/// quiet steps in a row in `quiet_steps` (see [`crate::sleep`]).
 /// Returns the first grain whose new position is not finite, if any (a non-finite
 /// velocity makes the position non-finite in the same step, a non-finite spin in the
 /// next).
 pub fn integrate_grains(
     g: &mut Grains,
+    list: &[u32],
     gravity: DVec3,
     damping_per_s: f64,
     dt: f64,
+    quiet: Option<QuietLimits>,
+    quiet_steps: &mut [u32],
 ) -> Option<usize> {
     let damp = 1.0 / (1.0 + damping_per_s * dt);
     let mut bad = None;
-    for i in 0..g.len() {
-        let mut v = g.vel[i] + dt * (g.force[i] * g.inv_mass[i] + gravity);
+    for &i in list {
+        let i = i as usize;
+        let v0 = g.vel[i];
+        let mut v = v0 + dt * (g.force[i] * g.inv_mass[i] + gravity);
         let w0 = g.omega[i];
         let inv_i = g.inv_inertia[i];
         let w_pre = w0 + dt * inv_i * g.torque[i];
@@ -35,6 +43,17 @@ pub fn integrate_grains(
             w *= damp;
         }
         let p = g.pos[i] + dt * v;
+        if let Some(q) = quiet {
+            let r2 = g.radius[i] * g.radius[i];
+            let still = v.length_squared() < q.speed2
+                && w.length_squared() * r2 < q.speed2
+                && (v - v0).length_squared() < q.dv2;
+            quiet_steps[i] = if still {
+                quiet_steps[i].saturating_add(1)
+            } else {
+                0
+            };
+        }
         g.vel[i] = v;
         g.omega[i] = w;
         g.pos[i] = p;

@@ -150,6 +150,12 @@ pub struct NeighbourList {
     pub history: Vec<DVec3>,
     /// The cell grid of the last build.
     pub grid: CellGrid,
+    /// Start of each grain's entries in `rev` (len = grains + 1).
+    pub rev_start: Vec<u32>,
+    /// For grain j, the pairs (i, k) with i < j in whose row j is listed: row i and
+    /// slot k of `partner`/`history`, ascending by i. Lets a grain find the pairs it
+    /// is the partner of (the sleeping-grain stages need them).
+    pub rev: Vec<(u32, u32)>,
     ref_pos: Vec<DVec3>,
     new_start: Vec<u32>,
     new_partner: Vec<u32>,
@@ -175,6 +181,8 @@ impl NeighbourList {
         self.start.clear();
         self.partner.clear();
         self.history.clear();
+        self.rev_start.clear();
+        self.rev.clear();
     }
 
     /// Rebuilds at the next update, keeping the history of existing rows.
@@ -256,10 +264,54 @@ impl NeighbourList {
         std::mem::swap(&mut self.start, &mut self.new_start);
         std::mem::swap(&mut self.partner, &mut self.new_partner);
         std::mem::swap(&mut self.history, &mut self.new_history);
+        self.build_reverse(n);
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(pos);
         self.valid = true;
         self.builds += 1;
+    }
+
+    /// The reverse index: counting sort of the slots by partner.
+    fn build_reverse(&mut self, n: usize) {
+        self.rev_start.clear();
+        self.rev_start.resize(n + 1, 0);
+        for &j in &self.partner {
+            self.rev_start[j as usize + 1] += 1;
+        }
+        for j in 0..n {
+            self.rev_start[j + 1] += self.rev_start[j];
+        }
+        self.rev.clear();
+        self.rev.resize(self.partner.len(), (0, 0));
+        let mut next = std::mem::take(&mut self.new_start);
+        next.clear();
+        next.extend_from_slice(&self.rev_start);
+        for i in 0..n {
+            for k in self.start[i] as usize..self.start[i + 1] as usize {
+                let j = self.partner[k] as usize;
+                self.rev[next[j] as usize] = (i as u32, k as u32);
+                next[j] += 1;
+            }
+        }
+        self.new_start = next;
+    }
+
+    /// Whether some grain of `which` has moved more than half the skin since the
+    /// last build (the others are known not to have moved).
+    pub fn moved_too_far(&self, pos: &[DVec3], which: &[u32]) -> bool {
+        if !self.valid || self.ref_pos.len() != pos.len() {
+            return true;
+        }
+        let lim = 0.25 * self.skin * self.skin;
+        which.iter().any(|&i| {
+            let i = i as usize;
+            (pos[i] - self.ref_pos[i]).length_squared() > lim
+        })
+    }
+
+    /// Rebuilds now, keeping the history of listed pairs.
+    pub fn rebuild_now(&mut self, pos: &[DVec3], radius: &[f64], max_radius: f64) {
+        self.rebuild(pos, radius, max_radius);
     }
 
     /// Number of listed pairs.
@@ -278,6 +330,8 @@ impl NeighbourList {
             + self.new_partner.capacity())
             * 4
             + (self.history.capacity() + self.new_history.capacity() + self.ref_pos.capacity()) * v3
+            + self.rev_start.capacity() * 4
+            + self.rev.capacity() * 8
             + self.grid.memory_bytes()
     }
 }

@@ -47,6 +47,39 @@ pub struct Scenario {
     pub detectors: DetectorParams,
     /// The tether between them.
     pub tether: TetherParams,
+    /// Sleeping of grains at rest (see [`crate::sleep`]).
+    pub sleep: SleepParams,
+}
+
+/// Sleeping grains: grains at rest are neither integrated nor evaluated against each
+/// other until a force wakes them (see [`crate::sleep`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SleepParams {
+    /// Whether grains at rest sleep (default: `true`; `--no-sleep` turns it off).
+    pub enabled: bool,
+    /// A grain is slow when its speed and its surface spin speed |ω| r are below
+    /// this (m/s) (default: `1e-4`; allowed > 0 and ≤ 1).
+    pub speed_m_s: f64,
+    /// A slow grain whose acceleration stays below half of
+    /// `wake_acceleration_m_s2` for this long falls asleep (s) (default: `0.2`;
+    /// allowed 0 to 100).
+    pub time_s: f64,
+    /// A sleeping grain wakes when the net force (or torque beyond its static rolling
+    /// resistance) on it would accelerate it by more than this (m/s²) (default:
+    /// `0.005`, half the study's gravity; allowed > 0 and ≤ 1000).
+    pub wake_acceleration_m_s2: f64,
+}
+
+impl Default for SleepParams {
+    fn default() -> Self {
+        SleepParams {
+            enabled: true,
+            speed_m_s: 1e-4,
+            time_s: 0.2,
+            wake_acceleration_m_s2: 0.005,
+        }
+    }
 }
 
 /// How the time step is chosen and checked.
@@ -383,6 +416,7 @@ impl Scenario {
             pairs: PairTable::default(),
             detectors: DetectorParams::default(),
             tether: TetherParams::default(),
+            sleep: SleepParams::default(),
         };
         if scale == Scale::Reduced {
             s.grains.diameter_m = 0.05;
@@ -726,6 +760,24 @@ impl Scenario {
             v.material("tether.material", &te.material);
             v.in_range("tether.damping_s", te.damping_s, 0.0, true, 1.0, "0 to 1 s");
         }
+        let sl = &self.sleep;
+        v.in_range(
+            "sleep.speed_m_s",
+            sl.speed_m_s,
+            0.0,
+            false,
+            1.0,
+            "> 0 and ≤ 1 m/s",
+        );
+        v.in_range("sleep.time_s", sl.time_s, 0.0, true, 100.0, "0 to 100 s");
+        v.in_range(
+            "sleep.wake_acceleration_m_s2",
+            sl.wake_acceleration_m_s2,
+            0.0,
+            false,
+            1e3,
+            "> 0 and ≤ 1000 m/s²",
+        );
         v.done()
     }
 

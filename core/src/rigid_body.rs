@@ -11,7 +11,7 @@
 //! order). q̂ is renormalised after every step to remove round-off.
 
 use crate::dual_quat::{rotation_exp, DualQuat};
-use crate::rolling_friction::{rolling_decrement, OMEGA_EPS};
+use crate::rolling_friction::{rolling_decrement, static_rolling, OMEGA_EPS};
 use glam::{DMat3, DVec3};
 
 /// A rigid body: pose, world-frame momenta, mass properties, and this step's loads.
@@ -132,11 +132,13 @@ impl RigidBody {
 
     /// Momentum update with the accumulated loads, gravity `g` (m/s²) and the control
     /// force; rolling friction against the spin at the start of the step, capped so
-    /// that it cannot reverse it. Clears the accumulators.
+    /// that it cannot reverse it, or static when the body starts the step at rest.
+    /// Clears the accumulators.
     pub fn kick(&mut self, g: DVec3, dt: f64) {
         let iw = self.inv_inertia_world();
         let w0 = iw * self.angular_momentum;
         self.momentum += dt * (self.force + self.mass * g + self.control_force);
+        let l0 = self.angular_momentum;
         self.angular_momentum += dt * self.torque;
         let w2 = w0.length_squared();
         if self.roll > 0.0 && w2 > OMEGA_EPS * OMEGA_EPS {
@@ -144,6 +146,9 @@ impl RigidBody {
             let along = (iw * self.angular_momentum).dot(dir);
             let dl = rolling_decrement(self.roll, dt, along, dir.dot(iw * dir));
             self.angular_momentum -= dl * dir;
+        } else if self.roll > 0.0 {
+            // At rest: static resistance against the angular impulse of this step.
+            self.angular_momentum = l0 + static_rolling(dt * self.torque, self.roll * dt);
         }
         self.force = DVec3::ZERO;
         self.torque = DVec3::ZERO;

@@ -1,14 +1,34 @@
-//! Constant-torque rolling friction: Tr = −μr |Fn| ri ω̂i, capped so that it cannot
-//! reverse ωi within one step (otherwise a resting grain jitters).
+//! Constant-torque rolling friction (EDEM's "type A"): Tr = −μr |Fn| ri ω̂i, capped so
+//! that it cannot reverse ωi within one step (otherwise a resting grain jitters), and
+//! **static** when the body does not spin (MODEL.md): it then cancels the spin the
+//! other torques would start, up to the same magnitude, so a sphere on a slope
+//! gentler than its rolling resistance stays at rest instead of creeping.
 //!
 //! Contacts add μr |Fn| ri to a body's rolling budget (N·m); the integrator then
-//! applies the budget against the body's own angular velocity at the start of the
-//! step with [`rolling_decrement`].
+//! applies the budget: against the body's own angular velocity at the start of the
+//! step when it spins ([`rolling_decrement`]), or against the spin the step's other
+//! torques would give it when it starts from rest ([`static_rolling`]).
 
 use glam::DVec3;
 
-/// Below this angular speed (rad/s) a body is taken as not rolling: no torque.
+/// Below this angular speed (rad/s) a body is taken as not rolling: the rolling torque
+/// is static.
 pub const OMEGA_EPS: f64 = 1e-12;
+
+/// Static rolling resistance: a body at rest would spin up by `spin_up` (the angular
+/// momentum or angular velocity change the other torques give it over the step); a
+/// resistance able to remove up to `capacity` of it (same units) cancels it entirely
+/// when it can, and otherwise removes `capacity` along its direction. Returns what is
+/// left.
+#[inline(always)]
+pub fn static_rolling(spin_up: DVec3, capacity: f64) -> DVec3 {
+    let s2 = spin_up.length_squared();
+    if s2 <= capacity * capacity {
+        DVec3::ZERO
+    } else {
+        spin_up * (1.0 - capacity / s2.sqrt())
+    }
+}
 
 /// The rolling impulse (N·m·s) to remove along ω̂ (the unit angular velocity at the
 /// start of the step) for a budget `budget_nm` over `dt`, capped so that the new
@@ -35,8 +55,12 @@ pub fn apply_to_sphere(
     dt: f64,
 ) -> DVec3 {
     let w2 = omega_start.length_squared();
-    if budget_nm <= 0.0 || w2 <= OMEGA_EPS * OMEGA_EPS {
+    if budget_nm <= 0.0 {
         return omega_pre;
+    }
+    if w2 <= OMEGA_EPS * OMEGA_EPS {
+        // At rest: the resistance is static, up to the same torque.
+        return omega_start + static_rolling(omega_pre - omega_start, budget_nm * dt * inv_inertia);
     }
     let dir = omega_start * (1.0 / w2.sqrt());
     let dw = (budget_nm * dt * inv_inertia).min(omega_pre.dot(dir).max(0.0));
@@ -66,10 +90,17 @@ mod tests {
         assert!(out.length() < 1e-15, "ω = {out}");
     }
 
-    /// No torque on a body that does not spin.
+    /// Static rolling resistance: a torque below the budget starts no spin.
     #[test]
-    fn no_torque_at_rest() {
-        let out = apply_to_sphere(DVec3::ZERO, DVec3::X, 1.0, 1.0, 1.0);
-        assert_eq!(out, DVec3::X);
+    fn static_below_budget_holds() {
+        let out = apply_to_sphere(DVec3::ZERO, DVec3::X * 0.5, 1.0, 1.0, 1.0);
+        assert_eq!(out, DVec3::ZERO);
+    }
+
+    /// Above the budget, the spin that starts is reduced by the budget.
+    #[test]
+    fn static_above_budget_reduces() {
+        let out = apply_to_sphere(DVec3::ZERO, DVec3::X * 3.0, 1.0, 1.0, 1.0);
+        assert!((out.x - 2.0).abs() < 1e-15, "ω = {out}");
     }
 }

@@ -31,6 +31,7 @@ use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;
 use crate::rigid_body::RigidBody;
+use crate::sleep::Sleep;
 use glam::DVec3;
 
 /// What holds an end of the tether.
@@ -276,6 +277,7 @@ impl Tether {
         bodies: &mut [RigidBody],
         c: &PairConstants,
         stats: &mut ContactStats,
+        sleep: &mut Sleep,
     ) {
         let n = self.rods();
         for e in 0..2 {
@@ -348,6 +350,7 @@ impl Tether {
                 self.node_acc[r] -= (1.0 - sig) * f.force;
                 self.node_acc[r + 1] -= sig * f.force;
                 stats.record(overlap, ri, i);
+                sleep.touch(i);
             }
             self.touching = touching;
             // Free nodes: v* = v + h (g + f/m). Anchored ends pass contact forces on.

@@ -8,6 +8,7 @@ use crate::contacts::ContactStats;
 use crate::grains::Grains;
 use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
+use crate::sleep::Sleep;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -120,17 +121,49 @@ impl Walls {
     }
 }
 
-/// Grain–wall Hertz–Mindlin contacts: adds forces, torques and rolling budgets.
+impl Walls {
+    /// Removes wall `w`: its contact histories go, the others are kept. Returns the
+    /// grains that were touching it (their support changed).
+    pub fn remove(&mut self, w: usize, pos: &[DVec3], radius: &[f64]) -> Vec<u32> {
+        let nw = self.planes.len();
+        let plane = self.planes[w];
+        let touching: Vec<u32> = (0..pos.len())
+            .filter(|&i| plane.distance(pos[i]) < radius[i])
+            .map(|i| i as u32)
+            .collect();
+        let mut history = Vec::with_capacity(pos.len() * (nw - 1));
+        for i in 0..pos.len() {
+            for k in 0..nw {
+                if k != w {
+                    history.push(self.history[i * nw + k]);
+                }
+            }
+            let low = self.live[i] & ((1u8 << w) - 1);
+            let high = (self.live[i] >> (w + 1)) << w;
+            self.live[i] = low | high;
+        }
+        self.history = history;
+        self.planes.remove(w);
+        touching
+    }
+}
+
+/// Grain–wall Hertz–Mindlin contacts of the awake grains: adds forces, torques and
+/// rolling budgets (a sleeping grain's wall contacts are frozen with it).
 pub fn grain_wall_contacts(
     g: &mut Grains,
     walls: &mut Walls,
     c: &PairConstants,
     dt: f64,
     stats: &mut ContactStats,
+    sleep: &Sleep,
 ) {
     let nw = walls.planes.len();
     for &i in &walls.candidates {
         let i = i as usize;
+        if !sleep.is_awake(i) {
+            continue;
+        }
         let p = g.pos[i];
         let r = g.radius[i];
         for (w, plane) in walls.planes.iter().enumerate() {
@@ -162,4 +195,39 @@ pub fn grain_wall_contacts(
             stats.record(overlap, r, i);
         }
     }
+}
+
+/// The load on sleeping grain `i` from its walls, evaluated without changing the
+/// histories: (force N, torque N·m, rolling budget N·m).
+pub fn frozen_wall_load(
+    g: &Grains,
+    walls: &Walls,
+    c: &PairConstants,
+    dt: f64,
+    i: usize,
+) -> (DVec3, DVec3, f64) {
+    let nw = walls.planes.len();
+    let (mut f, mut t, mut roll) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+    let (p, r) = (g.pos[i], g.radius[i]);
+    for (w, plane) in walls.planes.iter().enumerate() {
+        let overlap = r - plane.distance(p);
+        if overlap <= 0.0 {
+            continue;
+        }
+        let mut xi = walls.history[i * nw + w];
+        let n = plane.normal;
+        let ci = r - 0.5 * overlap;
+        let k = Contact {
+            overlap,
+            normal: n,
+            r_eff: r,
+            m_eff: 1.0 / g.inv_mass[i],
+            v_rel: g.vel[i] - ci * g.omega[i].cross(n),
+        };
+        let cf = contact_force(c, &k, &mut xi, dt);
+        f += cf.force;
+        t += -ci * n.cross(cf.tangential);
+        roll += c.rolling_friction * cf.normal_elastic * ci;
+    }
+    (f, t, roll)
 }

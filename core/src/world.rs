@@ -1,7 +1,7 @@
 //! The world: grains, walls, detectors and tether, and [`World::step`], which reads as
 //! the list of its stages.
 
-use crate::contacts::{grain_grain_contacts, ContactStats};
+use crate::contacts::{frozen_grain_load, grain_grain_contacts, ContactStats};
 use crate::detector_contacts::{
     detector_detector_contact, detector_wall_contacts, grain_detector_contacts, DetectorHistory,
 };
@@ -12,9 +12,10 @@ use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario};
 use crate::rigid_body::RigidBody;
+use crate::sleep::Sleep;
 use crate::tether::{Anchor, Tether};
 use crate::time_step::{self, PairCheck, StepChoice};
-use crate::walls::{grain_wall_contacts, groove_planes, Walls};
+use crate::walls::{frozen_wall_load, grain_wall_contacts, groove_planes, Walls};
 use glam::DVec3;
 use thiserror::Error;
 
@@ -132,6 +133,8 @@ pub struct World {
     pub detector_pair_xi: DVec3,
     /// The tether, when present.
     pub tether: Option<Tether>,
+    /// Which grains sleep (see [`crate::sleep`]).
+    pub sleep: Sleep,
 }
 
 impl World {
@@ -155,6 +158,13 @@ impl World {
         };
         let (detectors, tether) =
             Self::build_detectors(scenario, &grains, &constants, step_choice.dt);
+        let mut sleep = Sleep::new(
+            &scenario.sleep,
+            grains.len(),
+            step_choice.dt,
+            scenario.gravity(),
+        );
+        sleep.count_slow_as_quiet(&grains.vel, &grains.omega, &grains.radius);
         let mut w = World {
             scenario: scenario.clone(),
             time_s: 0.0,
@@ -172,6 +182,7 @@ impl World {
             detectors,
             detector_pair_xi: DVec3::ZERO,
             tether,
+            sleep,
         };
         w.update_neighbours();
         Ok(w)
@@ -333,28 +344,45 @@ impl World {
     /// found by the failing check; outputs recorded before stay valid.
     pub fn step(&mut self) -> Result<(), StepError> {
         let mut stats = ContactStats::default();
+        self.wake_on_gravity_change();
         self.update_neighbours();
         self.grain_contacts(&mut stats);
         self.detector_contacts(&mut stats);
         self.kick_detectors();
         self.tether_stage(&mut stats);
+        self.wake_check();
         self.check_overlaps(&stats)?;
         self.integrate()?;
         self.drift_detectors()?;
+        self.fall_asleep();
         self.stats = stats;
         self.steps += 1;
         self.time_s = self.steps as f64 * self.dt;
         Ok(())
     }
 
+    /// Stage 0, sleeping: a change of gravity wakes every sleeping grain (they were
+    /// balanced under the old one).
+    fn wake_on_gravity_change(&mut self) {
+        if self.gravity != self.sleep.gravity {
+            self.sleep.gravity = self.gravity;
+            if self.sleep.enabled {
+                self.sleep.wake_all();
+            }
+        }
+    }
+
     /// Stage 1, neighbour grid: rebuilds the Verlet list when a grain moved more than
-    /// half the skin.
+    /// half the skin (only awake grains move, and those that just fell asleep moved
+    /// in the last step).
     fn update_neighbours(&mut self) {
-        let r_max = self.grains.max_radius();
-        if self
-            .neighbours
-            .update(&self.grains.pos, &self.grains.radius, r_max)
+        let pos = &self.grains.pos;
+        if self.neighbours.moved_too_far(pos, &self.sleep.awake_list)
+            || self.neighbours.moved_too_far(pos, &self.sleep.just_slept)
         {
+            let r_max = self.grains.max_radius();
+            self.neighbours
+                .rebuild_now(&self.grains.pos, &self.grains.radius, r_max);
             self.walls.update_candidates(
                 &self.grains.pos,
                 &self.grains.radius,
@@ -372,6 +400,7 @@ impl World {
             &self.constants.grain_grain,
             dt,
             stats,
+            &mut self.sleep,
         );
         grain_wall_contacts(
             &mut self.grains,
@@ -379,6 +408,7 @@ impl World {
             &self.constants.grain_wall,
             dt,
             stats,
+            &self.sleep,
         );
     }
 
@@ -400,6 +430,7 @@ impl World {
                 &self.constants.grain_detector,
                 dt,
                 stats,
+                &mut self.sleep,
             );
             detector_wall_contacts(d, &self.walls.planes, h, &self.constants.detector_wall, dt);
         }
@@ -434,11 +465,58 @@ impl World {
                 &mut self.detectors,
                 &self.constants.grain_tether,
                 stats,
+                &mut self.sleep,
             );
         }
     }
 
-    /// Stage 7, rigid bodies: the detectors' poses.
+    /// Stage 6, wake check: each sleeping grain that felt a force from an awake body
+    /// this step gets its frozen contacts evaluated (read only); it wakes, and is
+    /// integrated in this step, when the net force would accelerate it by more than
+    /// `sleep.wake_acceleration_m_s2`. The others drop the gathered load.
+    fn wake_check(&mut self) {
+        let boundary = self.sleep.take_boundary();
+        let (dt, a) = (self.dt, self.sleep.wake_acceleration_m_s2);
+        let a2 = a * a;
+        for &k in &boundary {
+            let k = k as usize;
+            let g = &self.grains;
+            let (f1, t1, r1) = frozen_grain_load(
+                g,
+                &self.neighbours,
+                &self.constants.grain_grain,
+                dt,
+                &self.sleep,
+                k,
+            );
+            let (f2, t2, r2) = frozen_wall_load(g, &self.walls, &self.constants.grain_wall, dt, k);
+            let f = g.force[k] + f1 + f2;
+            let t = g.torque[k] + t1 + t2;
+            let roll = g.roll[k] + r1 + r2;
+            let acc = f * g.inv_mass[k] + self.gravity;
+            let g = &mut self.grains;
+            if acc.length_squared() > a2 {
+                g.force[k] = f;
+                g.torque[k] = t;
+                g.roll[k] = roll;
+                self.sleep.wake(k);
+            } else {
+                g.force[k] = DVec3::ZERO;
+                g.torque[k] = DVec3::ZERO;
+                g.roll[k] = 0.0;
+            }
+        }
+        self.sleep.return_boundary(boundary);
+        self.sleep.merge_woken();
+    }
+
+    /// Stage 10, sleeping: grains quiet for `sleep.time_s` fall asleep.
+    fn fall_asleep(&mut self) {
+        self.sleep
+            .fall_asleep(&mut self.grains.vel, &mut self.grains.omega);
+    }
+
+    /// Stage 9, rigid bodies: the detectors' poses.
     fn drift_detectors(&mut self) -> Result<(), StepError> {
         for (k, d) in self.detectors.iter_mut().enumerate() {
             let before = d.position();
@@ -479,11 +557,18 @@ impl World {
         Ok(())
     }
 
-    /// Stage 6, integrate: symplectic Euler kick and drift of the grains.
+    /// Stage 8, integrate: symplectic Euler kick and drift of the awake grains.
     fn integrate(&mut self) -> Result<(), StepError> {
-        if let Some(i) =
-            integrate_grains(&mut self.grains, self.gravity, self.damping_per_s, self.dt)
-        {
+        let quiet = self.sleep.quiet_limits(self.dt);
+        if let Some(i) = integrate_grains(
+            &mut self.grains,
+            &self.sleep.awake_list,
+            self.gravity,
+            self.damping_per_s,
+            self.dt,
+            quiet,
+            &mut self.sleep.quiet,
+        ) {
             let p = self.grains.pos[i];
             return Err(StepError::NonFinite {
                 time_s: self.time_s + self.dt,
@@ -497,6 +582,7 @@ impl World {
         Ok(())
     }
 
+    /// Stage 7: the largest overlap against the limit.
     fn check_overlaps(&self, stats: &ContactStats) -> Result<(), StepError> {
         let limit = self.scenario.time_step.max_overlap_ratio;
         if stats.max_overlap_ratio > limit {
@@ -525,20 +611,60 @@ impl World {
         self.constants = Constants::new(&self.scenario);
     }
 
-    /// Keeps only the grains with `keep[i]`; contact histories are dropped.
+    /// Keeps only the grains with `keep[i]`; contact histories are dropped and every
+    /// grain is awake.
     pub fn retain_grains(&mut self, keep: &[bool]) {
         self.grains.retain(keep, &self.scenario.grains.material);
         self.neighbours.invalidate();
         self.walls.reset_history(self.grains.len());
+        self.reset_sleep();
     }
 
-    /// Appends grains (pouring); existing contact histories are kept.
+    /// Appends grains (pouring); existing contact histories are kept, and every grain
+    /// is awake.
     pub fn add_grains(&mut self, records: &[GrainRecord]) {
         for r in records {
             self.grains.push(r, &self.scenario.grains.material);
         }
         self.walls.grow(self.grains.len());
         self.neighbours.force_rebuild();
+        self.reset_sleep();
+    }
+
+    fn reset_sleep(&mut self) {
+        let mut p = self.scenario.sleep.clone();
+        p.enabled = self.sleep.enabled;
+        self.sleep = Sleep::new(&p, self.grains.len(), self.dt, self.gravity);
+    }
+
+    /// Turns sleeping on or off; turning it off wakes every grain.
+    pub fn set_sleeping(&mut self, on: bool) {
+        if !on {
+            self.sleep.wake_all();
+        }
+        self.sleep.enabled = on;
+    }
+
+    /// Removes wall `w` (an index into `walls.planes`); the grains that touched it
+    /// wake, since their support changed.
+    pub fn remove_wall(&mut self, w: usize) {
+        let touching = self
+            .walls
+            .remove(w, &self.grains.pos, &self.grains.radius);
+        for i in touching {
+            self.sleep.wake(i as usize);
+        }
+        self.sleep.merge_woken();
+        for h in &mut self.detector_history {
+            if w < h.walls.len() {
+                h.walls.remove(w);
+            }
+        }
+    }
+
+    /// Share of the grains awake (0–1).
+    pub fn awake_fraction(&self) -> f64 {
+        self.sleep.awake_fraction()
     }
 
     /// Kinetic energy of everything that moves (J).
@@ -588,6 +714,10 @@ impl World {
             }
         }
         h.vec(self.detector_pair_xi);
+        for (a, q) in self.sleep.awake.iter().zip(&self.sleep.quiet) {
+            h.f64(*a as f64);
+            h.f64(*q as f64);
+        }
         if let Some(t) = &self.tether {
             for (p, v) in t.pos.iter().zip(&t.vel) {
                 h.vec(*p);
@@ -618,5 +748,7 @@ impl World {
             + self.walls.history.capacity() * v3
             + self.walls.live.capacity()
             + self.walls.candidates.capacity() * 4
+            + self.sleep.awake.capacity() * 6
+            + self.sleep.awake_list.capacity() * 4
     }
 }

@@ -24,12 +24,19 @@ pub struct BenchArgs {
     /// Time step (s).
     #[arg(long, default_value_t = 5e-5)]
     dt: f64,
+    /// Integrate every grain in every step (by default grains at rest sleep; the
+    /// comparison with LAMMPS, which has no sleeping, needs this).
+    #[arg(long)]
+    no_sleep: bool,
 }
 
 /// Runs the benchmark and prints `natoms=N steps=S cpu_s=T particle_steps_per_cpu_s=R`.
 pub fn bench(a: BenchArgs) -> CliResult<()> {
     let grains = read_bed(&a.bed).map_err(|e| e.to_string())?;
-    let s = Scenario::bench_box(a.side, a.gravity, a.dt);
+    let mut s = Scenario::bench_box(a.side, a.gravity, a.dt);
+    if a.no_sleep {
+        s.sleep.enabled = false;
+    }
     let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
     let t0 = cpu_seconds();
     for _ in 0..a.steps {
@@ -43,10 +50,11 @@ pub fn bench(a: BenchArgs) -> CliResult<()> {
         n as f64 * a.steps as f64 / cpu
     );
     eprintln!(
-        "neighbour builds={} listed pairs={} contacts={} state bytes/grain={} peak_rss_bytes={}",
+        "neighbour builds={} listed pairs={} contacts={} awake={:.3} state bytes/grain={} peak_rss_bytes={}",
         w.neighbours.builds,
         w.neighbours.pairs(),
         w.stats.count,
+        w.awake_fraction(),
         w.memory_bytes() / n.max(1),
         peak_rss_bytes().map_or("?".into(), |b| b.to_string())
     );

@@ -52,6 +52,9 @@ pub struct PaperArgs {
     /// Parallel runs (default: the machine's cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// Integrate every grain in every step (by default grains at rest sleep).
+    #[arg(long)]
+    no_sleep: bool,
 }
 
 fn parse_ocs(spec: &str) -> CliResult<Vec<u8>> {
@@ -176,6 +179,9 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
     let mut base = Scenario::preset(scale);
     if let Some(d) = a.duration {
         base.duration_s = d;
+    }
+    if a.no_sleep {
+        base.sleep.enabled = false;
     }
     // Validate every condition before anything is written.
     for &oc in &ocs {

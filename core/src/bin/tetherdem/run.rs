@@ -32,6 +32,9 @@ pub struct RunArgs {
     /// Output folder.
     #[arg(long, default_value = "out/run")]
     out: PathBuf,
+    /// Integrate every grain in every step (by default grains at rest sleep).
+    #[arg(long)]
+    no_sleep: bool,
 }
 
 /// Runs the scenario.
@@ -51,6 +54,9 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     }
     if let Some(dt) = a.dt {
         s.time_step.dt_s = Some(dt);
+    }
+    if a.no_sleep {
+        s.sleep.enabled = false;
     }
     s.validate().map_err(|e| e.to_string())?;
     let grains = match &s.bed.file {
