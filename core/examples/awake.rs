@@ -12,7 +12,8 @@ fn main() {
     if args.len() > 5 { s.sleep.enabled = args[5] == "1"; }
     if args.len() > 6 { s.sleep.speed_m_s = args[6].parse().unwrap(); }
     if args.len() > 7 { s.sleep.wake_acceleration_m_s2 = args[7].parse().unwrap(); }
-    let mut run = Run::new(&s, &bed).unwrap();
+    let contacts = tetherdem::io::read_contacts(std::path::Path::new(&args[1])).unwrap().unwrap_or_default();
+    let mut run = Run::with_contacts(&s, &bed, &contacts).unwrap();
     let t0 = std::time::Instant::now();
     let mut next = 0.0;
     while !run.finished() {

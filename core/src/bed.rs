@@ -3,7 +3,7 @@
 //! finished when the mean grain speed is below a threshold (MODEL.md "Bed
 //! preparation": gravity is never switched abruptly, so the bed does not spring apart).
 
-use crate::grains::GrainRecord;
+use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{InvalidField, Scenario};
 use crate::world::{StepError, World};
 use glam::DVec3;
@@ -27,6 +27,8 @@ pub enum BedError {
 pub struct PreparedBed {
     /// The grains, at rest.
     pub grains: Vec<GrainRecord>,
+    /// The tangential histories of their contacts, which hold them there.
+    pub contacts: Vec<ContactRecord>,
     /// Simulated preparation time (s).
     pub prep_time_s: f64,
     /// When the deposition under the stronger gravity ended (s).
@@ -179,6 +181,22 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
         .collect();
     w.retain_grains(&keep);
 
+    // Hold the trimmed bed under the deposition gravity, with the grains' own
+    // friction, until every grain sleeps: grains left perched by the trim roll into
+    // place here, where that takes a fraction of a second, instead of under the
+    // target gravity, where it takes tens of seconds.
+    w.set_sleeping(true);
+    let hold_steps = (b.deposit_time_s / dt).ceil() as u64;
+    for k in 0..hold_steps {
+        w.step()?;
+        if k % report == 0 {
+            progress(w.time_s);
+        }
+        if w.sleep.awake_list.is_empty() {
+            break;
+        }
+    }
+
     // Ramp gravity down geometrically (linearly if the target is zero), still damped;
     // every grain feels the change.
     w.set_sleeping(false);
@@ -208,21 +226,9 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     let mut settled = false;
     for k in 0..settle_steps {
         w.damping_per_s = b.prep_damping_per_s * (1.0 - (k as f64 / fade as f64)).max(0.0);
-        let (v0, w0) = (w.grains.vel.clone(), w.grains.omega.clone());
         w.step()?;
         if k % report == 0 {
             progress(w.time_s);
-            if std::env::var("TD_DEBUG").is_ok() && k % (20 * report) == 0 {
-                for &i in w.sleep.awake_list.iter().take(4) {
-                    let i = i as usize;
-                    eprintln!("  grain {i} v={:.2e} |dv|/dt={:.2e} |w|r={:.2e} |dw|r/dt={:.2e}", w.grains.vel[i].length(), (w.grains.vel[i]-v0[i]).length()/dt, w.grains.omega[i].length()*w.grains.radius[i], (w.grains.omega[i]-w0[i]).length()*w.grains.radius[i]/dt);
-                }
-                let aw = &w.sleep.awake_list;
-                let vmax = aw.iter().map(|&i| w.grains.vel[i as usize].length()).fold(0.0, f64::max);
-                eprintln!("settle t={:.2} awake={} vmax_awake={:.2e} mean={:.2e}", w.time_s, aw.len(), vmax, w.grains.mean_speed());
-                let imax = aw.iter().copied().max_by(|&a, &b| w.grains.vel[a as usize].length().total_cmp(&w.grains.vel[b as usize].length()));
-                if let Some(i) = imax { let i = i as usize; eprintln!("   fastest {i} pos {:?} vel {:?} omega {:?}", w.grains.pos[i], w.grains.vel[i], w.grains.omega[i]); }
-            }
         }
         if k >= fade && w.sleep.awake_list.is_empty() {
             settled = true;
@@ -235,6 +241,7 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
         deposit_time_s: deposited_at,
         prep_time_s: w.time_s,
         grains: w.grains.records(),
+        contacts: w.contact_records(),
         settled,
     })
 }

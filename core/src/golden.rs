@@ -17,7 +17,8 @@ pub fn reduced_oc2_hash() -> u64 {
     s.bed.ramp_time_s = 0.3;
     s.bed.max_settle_time_s = 0.2;
     let bed = prepare_bed(&s, &mut |_| {}).expect("the reduced bed prepares");
-    let mut run = Run::new(&s, &bed.grains).expect("the reduced scenario is valid");
+    let mut run =
+        Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("the reduced scenario is valid");
     run.advance(GOLDEN_STEPS)
         .expect("the reduced OC 2 is stable");
     run.world.state_hash()
@@ -27,4 +28,4 @@ pub fn reduced_oc2_hash() -> u64 {
 /// the physics that is intended changes it: run
 /// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
 /// change is wanted, and paste the printed hash here.
-pub const REDUCED_OC2_HASH: &str = "f7b93a7cfac17c89";
+pub const REDUCED_OC2_HASH: &str = "475f0fdfc80760f9";

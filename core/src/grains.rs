@@ -42,6 +42,20 @@ pub struct GrainRecord {
     pub omega: DVec3,
 }
 
+/// The tangential history of one grain contact, as saved with a bed so that a
+/// loaded bed keeps its frictional equilibrium (a bed without them starts with every
+/// tangential spring relaxed, and its grains slide until they find a new one).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactRecord {
+    /// The grain (row index in the bed).
+    pub i: u32,
+    /// The other grain j > i, or −1 − w for wall w of the groove (floor, x = 0,
+    /// x = length, z = 0, z = width).
+    pub j: i64,
+    /// Tangential displacement ξ (m).
+    pub xi: DVec3,
+}
+
 impl GrainRecord {
     /// Records from a flat array of 10 values per grain,
     /// `x,y,z,radius,vx,vy,vz,wx,wy,wz` (SI). Errors name the grain and the value.

@@ -45,9 +45,13 @@ pub fn integrate_grains(
         let p = g.pos[i] + dt * v;
         if let Some(q) = quiet {
             let r2 = g.radius[i] * g.radius[i];
+            // The spin the step's torques would start from rest, beyond the static
+            // rolling resistance.
+            let spin_up = rolling_friction::static_rolling(w_pre - w0, g.roll[i] * dt * inv_i);
             let still = v.length_squared() < q.speed2
                 && w.length_squared() * r2 < q.speed2
-                && (v - v0).length_squared() < q.dv2;
+                && (v - v0).length_squared() < q.dv2
+                && spin_up.length_squared() * r2 < q.dv2;
             quiet_steps[i] = if still {
                 quiet_steps[i].saturating_add(1)
             } else {

@@ -1,7 +1,7 @@
 //! Files of native builds: bed CSVs `x,y,z,radius[,vx,vy,vz,wx,wy,wz]` in SI units,
 //! and scenario TOML on top of a preset.
 
-use crate::grains::GrainRecord;
+use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{Scale, Scenario};
 use glam::DVec3;
 use std::path::Path;
@@ -107,14 +107,16 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
     Ok(out)
 }
 
-/// Writes a bed CSV with all ten columns.
+/// Writes a bed CSV with all ten columns, to a temporary file renamed into place (a
+/// crash half-way leaves no partial bed).
 pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
     let p = path.display().to_string();
     let io = |e: std::io::Error| BedFileError::Io {
         path: p.clone(),
         source: e,
     };
-    let mut w = csv::Writer::from_path(path).map_err(|e| io(e.into()))?;
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    let mut w = csv::Writer::from_path(&tmp).map_err(|e| io(e.into()))?;
     w.write_record(["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"])
         .map_err(|e| io(e.into()))?;
     for g in grains {
@@ -125,7 +127,81 @@ pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError
         w.write_record(row.iter().map(|x| format!("{x:e}")))
             .map_err(|e| io(e.into()))?;
     }
-    w.flush().map_err(io)
+    w.flush().map_err(io)?;
+    drop(w);
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// The contact-history file saved beside bed `path`: `NAME.csv` → `NAME.contacts.csv`.
+pub fn contacts_path(path: &Path) -> std::path::PathBuf {
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    path.with_file_name(format!("{stem}.contacts.csv"))
+}
+
+/// Writes the contact histories of a bed (`i,j,xi_x_m,xi_y_m,xi_z_m`; j < 0 is wall
+/// −1 − j), to a temporary file renamed into place.
+pub fn write_contacts(path: &Path, contacts: &[ContactRecord]) -> Result<(), BedFileError> {
+    let p = path.display().to_string();
+    let io = |e: std::io::Error| BedFileError::Io {
+        path: p.clone(),
+        source: e,
+    };
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    let mut w = csv::Writer::from_path(&tmp).map_err(|e| io(e.into()))?;
+    w.write_record(["i", "j", "xi_x_m", "xi_y_m", "xi_z_m"])
+        .map_err(|e| io(e.into()))?;
+    for c in contacts {
+        w.write_record([
+            c.i.to_string(),
+            c.j.to_string(),
+            format!("{:e}", c.xi.x),
+            format!("{:e}", c.xi.y),
+            format!("{:e}", c.xi.z),
+        ])
+        .map_err(|e| io(e.into()))?;
+    }
+    w.flush().map_err(io)?;
+    drop(w);
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// Reads the contact histories beside bed `bed_path`, if that file exists.
+pub fn read_contacts(bed_path: &Path) -> Result<Option<Vec<ContactRecord>>, BedFileError> {
+    let path = contacts_path(bed_path);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let p = path.display().to_string();
+    let mut r = csv::Reader::from_path(&path).map_err(|e| BedFileError::Io {
+        path: p.clone(),
+        source: e.into(),
+    })?;
+    let mut out = Vec::new();
+    for (k, rec) in r.records().enumerate() {
+        let line = k as u64 + 2;
+        let bad = |m: String| BedFileError::Format {
+            path: p.clone(),
+            line,
+            message: m,
+        };
+        let rec = rec.map_err(|e| bad(e.to_string()))?;
+        if rec.len() != 5 {
+            return Err(bad(format!("expected 5 columns (i,j,xi_x_m,xi_y_m,xi_z_m), found {}", rec.len())));
+        }
+        let i: u32 = rec[0].trim().parse().map_err(|_| bad(format!("column i: not a grain index: {}", &rec[0])))?;
+        let j: i64 = rec[1].trim().parse().map_err(|_| bad(format!("column j: not an index: {}", &rec[1])))?;
+        let mut xi = [0.0; 3];
+        for (c, name) in ["xi_x_m", "xi_y_m", "xi_z_m"].iter().enumerate() {
+            xi[c] = rec[2 + c]
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| bad(format!("column {name}: not a finite number: {}", &rec[2 + c])))?;
+        }
+        out.push(ContactRecord { i, j, xi: DVec3::from_array(xi) });
+    }
+    Ok(Some(out))
 }
 
 /// Parses a scenario: the optional top-level key `preset` ("reduced", the default,

@@ -33,6 +33,6 @@ pub mod world;
 
 pub use glam;
 pub use glam::DVec3;
-pub use grains::GrainRecord;
+pub use grains::{ContactRecord, GrainRecord};
 pub use params::{InvalidField, OperatingCondition, Scale, Scenario, SleepParams, OPERATING_CONDITIONS};
 pub use world::{StepError, World};

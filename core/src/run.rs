@@ -1,7 +1,7 @@
 //! One run of a scenario with detectors: steps the world and records a [`Sample`]
 //! every output interval (the rows of `oc{N}.csv`).
 
-use crate::grains::GrainRecord;
+use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{InvalidField, Scenario};
 use crate::world::{StepError, World};
 use glam::DVec3;
@@ -102,7 +102,24 @@ pub struct Run {
 impl Run {
     /// Builds the world of `scenario` on the bed `grains`.
     pub fn new(scenario: &Scenario, grains: &[GrainRecord]) -> Result<Run, InvalidField> {
-        let world = World::new(scenario, grains)?;
+        Run::with_contacts(scenario, grains, &[])
+    }
+
+    /// Builds the world of `scenario` on the bed `grains` with its saved contact
+    /// histories `contacts` (see [`World::restore_contacts`]).
+    pub fn with_contacts(
+        scenario: &Scenario,
+        grains: &[GrainRecord],
+        contacts: &[ContactRecord],
+    ) -> Result<Run, InvalidField> {
+        let mut world = World::new(scenario, grains)?;
+        world
+            .restore_contacts(contacts)
+            .map_err(|e| InvalidField {
+                field: "bed contacts".into(),
+                value: e,
+                allowed: "the contact histories saved with this bed".into(),
+            })?;
         let every = ((scenario.output_interval_s / world.dt).round() as u64).max(1);
         let total_steps = (scenario.duration_s / world.dt).round() as u64;
         let samples = vec![Sample::of(&world)];

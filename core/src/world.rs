@@ -5,13 +5,14 @@ use crate::contacts::{frozen_grain_load, grain_grain_contacts, ContactStats};
 use crate::detector_contacts::{
     detector_detector_contact, detector_wall_contacts, grain_detector_contacts, DetectorHistory,
 };
-use crate::grains::{GrainRecord, Grains};
+use crate::grains::{ContactRecord, GrainRecord, Grains};
 use crate::hash::StateHasher;
 use crate::integrate::integrate_grains;
 use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario};
 use crate::rigid_body::RigidBody;
+use crate::rolling_friction::static_rolling;
 use crate::sleep::Sleep;
 use crate::tether::{Anchor, Tether};
 use crate::time_step::{self, PairCheck, StepChoice};
@@ -494,8 +495,11 @@ impl World {
             let t = g.torque[k] + t1 + t2;
             let roll = g.roll[k] + r1 + r2;
             let acc = f * g.inv_mass[k] + self.gravity;
+            let inv_i = g.inv_inertia[k];
+            let spin = static_rolling(dt * inv_i * t, roll * dt * inv_i);
+            let spin2 = spin.length_squared() * g.radius[k] * g.radius[k];
             let g = &mut self.grains;
-            if acc.length_squared() > a2 {
+            if acc.length_squared() > a2 || spin2 > a2 * dt * dt {
                 g.force[k] = f;
                 g.torque[k] = t;
                 g.roll[k] = roll;
@@ -660,6 +664,69 @@ impl World {
                 h.walls.remove(w);
             }
         }
+    }
+
+    /// The tangential histories of every live grain–grain and grain–wall contact.
+    pub fn contact_records(&self) -> Vec<ContactRecord> {
+        let mut out = Vec::new();
+        let l = &self.neighbours;
+        for i in 0..self.grains.len().min(l.start.len().saturating_sub(1)) {
+            for k in l.start[i] as usize..l.start[i + 1] as usize {
+                if l.history[k] != DVec3::ZERO {
+                    out.push(ContactRecord {
+                        i: i as u32,
+                        j: l.partner[k] as i64,
+                        xi: l.history[k],
+                    });
+                }
+            }
+        }
+        let nw = self.walls.planes.len();
+        for (n, xi) in self.walls.history.iter().enumerate() {
+            if *xi != DVec3::ZERO {
+                out.push(ContactRecord {
+                    i: (n / nw) as u32,
+                    j: -1 - (n % nw) as i64,
+                    xi: *xi,
+                });
+            }
+        }
+        out
+    }
+
+    /// Restores saved tangential histories (see [`World::contact_records`]); a record
+    /// whose pair is not in contact range is refused with its row.
+    pub fn restore_contacts(&mut self, records: &[ContactRecord]) -> Result<(), String> {
+        let n = self.grains.len();
+        let nw = self.walls.planes.len();
+        for (row, c) in records.iter().enumerate() {
+            let i = c.i as usize;
+            if i >= n {
+                return Err(format!("contact row {}: grain {i} is not in the bed ({n} grains)", row + 1));
+            }
+            if c.j < 0 {
+                let w = (-1 - c.j) as usize;
+                if w >= nw {
+                    return Err(format!("contact row {}: wall {w} does not exist ({nw} walls)", row + 1));
+                }
+                self.walls.history[i * nw + w] = c.xi;
+                self.walls.live[i] |= 1 << w;
+                continue;
+            }
+            let l = &mut self.neighbours;
+            let (s, e) = (l.start[i] as usize, l.start[i + 1] as usize);
+            match l.partner[s..e].binary_search(&(c.j as u32)) {
+                Ok(k) => l.history[s + k] = c.xi,
+                Err(_) => {
+                    return Err(format!(
+                        "contact row {}: grains {i} and {} are not neighbours",
+                        row + 1,
+                        c.j
+                    ))
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Share of the grains awake (0–1).

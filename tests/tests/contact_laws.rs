@@ -219,3 +219,109 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
         "after stopping: |v| = {v} m/s, |ω| = {omega} rad/s"
     );
 }
+
+/// A grain on the floor under gravity tilted by θ (so the floor is an incline of
+/// angle θ), with its static overlap settled first.
+fn grain_on_incline(theta: f64, steps_s: f64) -> (f64, World) {
+    let r: f64 = 0.01;
+    let g = 9.81;
+    let mut s = bare_scenario();
+    s.groove.walls = true;
+    s.groove.length_x_m = 10.0;
+    s.groove.width_z_m = 10.0;
+    s.sleep.enabled = false;
+    s.gravity_m_s2 = [g * theta.sin(), -g * theta.cos(), 0.0];
+    s.time_step.max_speed_m_s = Some(0.1);
+    let w = World::new(&s, &[grain(DVec3::new(5.0, r - 1.4e-5, 5.0), r)]).expect("valid");
+    (steps_s, w)
+}
+
+/// Static rolling resistance (MODEL.md): a sphere on an incline gentler than its
+/// rolling friction (tan θ = 0.2 < μr = 0.25 against the wall) comes to rest and
+/// stays there; with the old kinetic-only rule it crept downhill at about
+/// dt g sin θ / 0.8 for ever.
+#[test]
+fn sphere_on_gentle_incline_stays_at_rest() {
+    let theta = 0.2f64.atan();
+    let (_, mut w) = grain_on_incline(theta, 0.0);
+    for _ in 0..(1.0 / w.dt) as u64 {
+        w.step().expect("stable");
+    }
+    let x0 = w.grains.pos[0].x;
+    let mut v_max: f64 = 0.0;
+    for _ in 0..(0.5 / w.dt) as u64 {
+        w.step().expect("stable");
+        v_max = v_max.max(w.grains.vel[0].length());
+    }
+    let creep = w.grains.pos[0].x - x0;
+    println!("gentle incline: largest speed {v_max:.3e} m/s, creep {creep:.3e} m in 0.5 s");
+    assert!(v_max < 1e-9, "speed {v_max} m/s on tan θ = 0.2 < μr");
+    assert!(creep.abs() < 1e-9, "crept {creep} m");
+}
+
+/// Rolling with constant-torque resistance on an incline steeper than μr: rolling
+/// without slip, m a = m g sin θ − F and I α = F r − μr N r with I = 2/5 m r², give
+/// a = (5/7) g (sin θ − μr cos θ).
+#[test]
+fn sphere_on_steep_incline_rolls_at_textbook_acceleration() {
+    let theta = 0.4f64.atan();
+    let (_, mut w) = grain_on_incline(theta, 0.0);
+    let mu_r = w.scenario.pairs.grain_wall.rolling_friction;
+    for _ in 0..(0.02 / w.dt) as u64 {
+        w.step().expect("stable");
+    }
+    let (t0, v0) = (w.time_s, w.grains.vel[0].x);
+    for _ in 0..(0.1 / w.dt) as u64 {
+        w.step().expect("stable");
+    }
+    let a = (w.grains.vel[0].x - v0) / (w.time_s - t0);
+    let g = 9.81;
+    let a_ref = 5.0 / 7.0 * g * (theta.sin() - mu_r * theta.cos());
+    println!("steep incline: a = {a:.5} m/s², (5/7) g (sin θ − μr cos θ) = {a_ref:.5} m/s²");
+    assert!((a / a_ref - 1.0).abs() < 0.01, "a = {a} vs {a_ref}");
+}
+
+/// Static rolling resistance on a detector (dual-quaternion body) resting on the
+/// floor: on an incline gentler than μr it does not roll; on a steeper one it rolls
+/// at (5/7) g (sin θ − μr cos θ) (the detector is a homogeneous sphere, I = 2/5 m r²).
+#[test]
+fn detector_on_incline_rests_or_rolls() {
+    for (tan, rolls) in [(0.15, false), (0.45, true)] {
+        let theta = f64::atan(tan);
+        let g = 9.81;
+        let mut s = bare_scenario();
+        s.groove.walls = true;
+        s.groove.length_x_m = 10.0;
+        s.groove.width_z_m = 10.0;
+        s.detectors.enabled = true;
+        s.detectors.start_gap_m = 0.0;
+        s.detectors.velocity_m_s = [0.0; 3];
+        s.detectors.start_from_rear_wall_m = 5.0;
+        s.gravity_m_s2 = [g * theta.sin(), -g * theta.cos(), 0.0];
+        s.time_step.max_speed_m_s = Some(0.1);
+        s.time_step.dt_s = Some(2e-5);
+        let i = 0.4 * s.detectors.mass_kg * s.detectors.radius_m.powi(2);
+        s.detectors.inertia_kg_m2 = [[i, 0.0, 0.0], [0.0, i, 0.0], [0.0, 0.0, i]];
+        let mu_r = s.pairs.detector_detector.rolling_friction;
+        let mut w = World::new(&s, &[]).unwrap_or_else(|e| panic!("{e}"));
+        // Let it settle onto the floor first (it starts touching, without overlap).
+        let settle = if rolls { 0.05 } else { 3.0 };
+        for _ in 0..(settle / w.dt) as u64 {
+            w.step().expect("stable");
+        }
+        let (t0, v0) = (w.time_s, w.detectors[0].velocity().x);
+        for _ in 0..(0.1 / w.dt) as u64 {
+            w.step().expect("stable");
+        }
+        let v1 = w.detectors[0].velocity().x;
+        let a = (v1 - v0) / (w.time_s - t0);
+        if rolls {
+            let a_ref = 5.0 / 7.0 * g * (theta.sin() - mu_r * theta.cos());
+            println!("detector, tan θ = {tan}: a = {a:.5} m/s² vs {a_ref:.5}");
+            assert!((a / a_ref - 1.0).abs() < 0.01, "a = {a} vs {a_ref}");
+        } else {
+            println!("detector, tan θ = {tan}: speed {v1:.3e} m/s");
+            assert!(v1.abs() < 1e-9, "speed {v1} m/s on tan θ < μr");
+        }
+    }
+}

@@ -4,7 +4,7 @@ use crate::common::{load_scenario, set_time, time_bar, CliResult};
 use clap::Args;
 use std::path::PathBuf;
 use tetherdem::bed::{packing_fraction, prepare_bed, surface_height};
-use tetherdem::io::write_bed;
+use tetherdem::io::{contacts_path, write_bed, write_contacts};
 use tetherdem::DVec3;
 
 /// Arguments of `tetherdem bed`.
@@ -60,6 +60,7 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
     let bed = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
     pb.finish_and_clear();
     write_bed(&a.out, &bed.grains).map_err(|e| e.to_string())?;
+    write_contacts(&contacts_path(&a.out), &bed.contacts).map_err(|e| e.to_string())?;
     let d = 2.0 * s.grains.diameter_m;
     let top = surface_height(&bed.grains);
     let phi = packing_fraction(
@@ -68,8 +69,9 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
         DVec3::new(s.groove.length_x_m - d, top, s.groove.width_z_m - d),
     );
     println!(
-        "{}: {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated (deposition {:.2} s) in {:.1} s",
+        "{} (+ {}): {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated (deposition {:.2} s) in {:.1} s",
         a.out.display(),
+        contacts_path(&a.out).display(),
         bed.grains.len(),
         bed.mean_speed_m_s,
         if bed.settled { "" } else { " (NOT settled within bed.max_settle_time_s)" },

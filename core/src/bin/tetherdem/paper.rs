@@ -11,10 +11,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use tetherdem::bed::prepare_bed;
 use tetherdem::hash::StateHasher;
-use tetherdem::io::{read_bed, write_bed};
+use tetherdem::io::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Run;
-use tetherdem::{GrainRecord, OperatingCondition, Scale, Scenario};
+use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 
 /// Scale of the study.
 #[derive(Clone, Copy, ValueEnum)]
@@ -199,12 +199,15 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
 
     // Beds: one per seed, from the cache or prepared (in parallel).
     let seeds: Vec<u64> = (1..=a.seeds).collect();
-    let beds: Vec<Result<Vec<GrainRecord>, String>> = parallel(seeds.len(), workers, |i| {
+    type Bed = (Vec<GrainRecord>, Vec<ContactRecord>);
+    let beds: Vec<Result<Bed, String>> = parallel(seeds.len(), workers, |i| {
         let mut s = base.clone();
         s.bed.seed = seeds[i];
         let path = a.cache.join(format!("{}.csv", bed_key(&s)));
-        if let Ok(b) = read_bed(&path) {
-            return Ok(b);
+        // The contacts are written first and the grains last (each renamed into
+        // place), so a bed file that exists has its contacts beside it.
+        if let (Ok(b), Ok(Some(c))) = (read_bed(&path), read_contacts(&path)) {
+            return Ok((b, c));
         }
         let pb = bar(
             &mp,
@@ -215,11 +218,12 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         pb.finish_and_clear();
         // Only a bed at rest goes into the cache; an unsettled one is used once.
         if check_settled(&b, &s, &format!("bed seed {}", seeds[i])) {
+            write_contacts(&contacts_path(&path), &b.contacts).map_err(|e| e.to_string())?;
             write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
         }
-        Ok(b.grains)
+        Ok((b.grains, b.contacts))
     });
-    let beds: Vec<Vec<GrainRecord>> = beds.into_iter().collect::<Result<_, _>>()?;
+    let beds: Vec<Bed> = beds.into_iter().collect::<Result<_, _>>()?;
 
     // Runs: every (seed, condition), in parallel; both runs of a pair share the bed.
     let jobs: Vec<(usize, u8)> = (0..seeds.len())
@@ -232,7 +236,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         let mut s = base.clone();
         s.bed.seed = seeds[k];
         s.apply_condition(&cond);
-        let mut run = match Run::new(&s, &beds[k]) {
+        let mut run = match Run::with_contacts(&s, &beds[k].0, &beds[k].1) {
             Ok(r) => r,
             Err(e) => {
                 return Outcome {

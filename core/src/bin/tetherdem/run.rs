@@ -5,7 +5,7 @@ use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
 use tetherdem::bed::prepare_bed;
-use tetherdem::io::{read_bed, write_bed};
+use tetherdem::io::{read_bed, read_contacts, write_bed};
 use tetherdem::run::{Sample, CSV_HEADER};
 use tetherdem::World;
 
@@ -59,8 +59,12 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         s.sleep.enabled = false;
     }
     s.validate().map_err(|e| e.to_string())?;
-    let grains = match &s.bed.file {
-        Some(f) => read_bed(std::path::Path::new(f)).map_err(|e| e.to_string())?,
+    let (grains, contacts) = match &s.bed.file {
+        Some(f) => {
+            let p = std::path::Path::new(f);
+            let g = read_bed(p).map_err(|e| e.to_string())?;
+            (g, read_contacts(p).map_err(|e| e.to_string())?.unwrap_or_default())
+        }
         None => {
             let pb = time_bar(
                 s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s,
@@ -69,10 +73,12 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
             pb.finish_and_clear();
             check_settled(&b, &s, "run");
-            b.grains
+            (b.grains, b.contacts)
         }
     };
     let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
+    w.restore_contacts(&contacts)
+        .map_err(|e| format!("bed contacts: {e}"))?;
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
     let ts_path = a.out.join("timeseries.csv");
     let file =
