@@ -16,6 +16,6 @@ bash web/wasm-opt.sh www/pkg/tetherdem_web_bg.wasm
 
 # The pre-settled bed of the reduced preset (seed 1), the same bed as
 # `tetherdem paper`'s; remade when the solver changes.
-if [ ! -f www/bed.csv ] || [ -n "$(find core/src core/Cargo.toml -newer www/bed.csv -print -quit)" ]; then
+if [ ! -f www/bed.csv ] || [ ! -f www/bed.contacts.csv ] || [ -n "$(find core/src core/Cargo.toml -newer www/bed.csv -print -quit)" ]; then
   cargo run --release -q -p tetherdem -- bed core/scenarios/reduced.toml --out www/bed.csv
 fi

@@ -95,6 +95,19 @@ async function loadBed() {
   return out;
 }
 
+/** The bed's saved contact histories (5 numbers each), or an empty array. */
+async function loadContacts() {
+  const res = await fetch('bed.contacts.csv');
+  if (!res.ok) return new Float64Array(0);
+  const lines = (await res.text()).trim().split('\n').slice(1).filter((l) => l.length);
+  const out = new Float64Array(lines.length * 5);
+  lines.forEach((line, i) => {
+    const v = line.split(',').map(Number);
+    for (let k = 0; k < 5; k++) out[i * 5 + k] = v[k];
+  });
+  return out;
+}
+
 // ---------------------------------------------------------------- colours
 
 /** A perceptual blue → teal → yellow ramp for t in [0, 1]. */
@@ -491,6 +504,7 @@ async function main() {
   syncControls();
   if (notes.length) showMessage(notes.join(' '));
   const bed = await loadBed();
+  const contacts = await loadContacts();
   worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
   const started = new Promise((resolve, reject) => {
     worker.onmessage = (ev) => {
@@ -508,7 +522,7 @@ async function main() {
     worker.onerror = (e) => reject(new Error(e.message));
   });
   asked = 1;
-  worker.postMessage({ type: 'init', id: asked, bed, params: { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether } }, [bed.buffer]);
+  worker.postMessage({ type: 'init', id: asked, bed, contacts, params: { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether } }, [bed.buffer, contacts.buffer]);
   worker.postMessage({ type: 'speed', value: settings.speed });
   await started;
   writeUrl();

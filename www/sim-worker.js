@@ -72,6 +72,7 @@ onmessage = async (ev) => {
       case 'init':
         wasm = await init();
         demo = new Demo(m.bed, m.params);
+        if (m.contacts && m.contacts.length) demo.set_contacts(m.contacts);
         restart(m.id);
         postMessage({ type: 'ready', grains: demo.grain_count(), groove: Array.from(demo.groove()), dt: demo.dt_s() });
         last = performance.now();

@@ -246,6 +246,12 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     })
 }
 
+/// The longest simulated time a preparation of `s` can take (s): deposition (up to
+/// four times `bed.deposit_time_s`), the hold, the ramp and the settling.
+pub fn prep_time_bound(s: &Scenario) -> f64 {
+    5.0 * s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s
+}
+
 /// Height of the bed surface (m): the highest grain top.
 pub fn surface_height(grains: &[GrainRecord]) -> f64 {
     grains

@@ -134,7 +134,10 @@ pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError
 
 /// The contact-history file saved beside bed `path`: `NAME.csv` → `NAME.contacts.csv`.
 pub fn contacts_path(path: &Path) -> std::path::PathBuf {
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     path.with_file_name(format!("{stem}.contacts.csv"))
 }
 
@@ -186,10 +189,19 @@ pub fn read_contacts(bed_path: &Path) -> Result<Option<Vec<ContactRecord>>, BedF
         };
         let rec = rec.map_err(|e| bad(e.to_string()))?;
         if rec.len() != 5 {
-            return Err(bad(format!("expected 5 columns (i,j,xi_x_m,xi_y_m,xi_z_m), found {}", rec.len())));
+            return Err(bad(format!(
+                "expected 5 columns (i,j,xi_x_m,xi_y_m,xi_z_m), found {}",
+                rec.len()
+            )));
         }
-        let i: u32 = rec[0].trim().parse().map_err(|_| bad(format!("column i: not a grain index: {}", &rec[0])))?;
-        let j: i64 = rec[1].trim().parse().map_err(|_| bad(format!("column j: not an index: {}", &rec[1])))?;
+        let i: u32 = rec[0]
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("column i: not a grain index: {}", &rec[0])))?;
+        let j: i64 = rec[1]
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("column j: not an index: {}", &rec[1])))?;
         let mut xi = [0.0; 3];
         for (c, name) in ["xi_x_m", "xi_y_m", "xi_z_m"].iter().enumerate() {
             xi[c] = rec[2 + c]
@@ -197,9 +209,18 @@ pub fn read_contacts(bed_path: &Path) -> Result<Option<Vec<ContactRecord>>, BedF
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| bad(format!("column {name}: not a finite number: {}", &rec[2 + c])))?;
+                .ok_or_else(|| {
+                    bad(format!(
+                        "column {name}: not a finite number: {}",
+                        &rec[2 + c]
+                    ))
+                })?;
         }
-        out.push(ContactRecord { i, j, xi: DVec3::from_array(xi) });
+        out.push(ContactRecord {
+            i,
+            j,
+            xi: DVec3::from_array(xi),
+        });
     }
     Ok(Some(out))
 }

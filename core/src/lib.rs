@@ -34,5 +34,7 @@ pub mod world;
 pub use glam;
 pub use glam::DVec3;
 pub use grains::{ContactRecord, GrainRecord};
-pub use params::{InvalidField, OperatingCondition, Scale, Scenario, SleepParams, OPERATING_CONDITIONS};
+pub use params::{
+    InvalidField, OperatingCondition, Scale, Scenario, SleepParams, OPERATING_CONDITIONS,
+};
 pub use world::{StepError, World};

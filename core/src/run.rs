@@ -113,13 +113,11 @@ impl Run {
         contacts: &[ContactRecord],
     ) -> Result<Run, InvalidField> {
         let mut world = World::new(scenario, grains)?;
-        world
-            .restore_contacts(contacts)
-            .map_err(|e| InvalidField {
-                field: "bed contacts".into(),
-                value: e,
-                allowed: "the contact histories saved with this bed".into(),
-            })?;
+        world.restore_contacts(contacts).map_err(|e| InvalidField {
+            field: "bed contacts".into(),
+            value: e,
+            allowed: "the contact histories saved with this bed".into(),
+        })?;
         let every = ((scenario.output_interval_s / world.dt).round() as u64).max(1);
         let total_steps = (scenario.duration_s / world.dt).round() as u64;
         let samples = vec![Sample::of(&world)];

@@ -652,9 +652,7 @@ impl World {
     /// Removes wall `w` (an index into `walls.planes`); the grains that touched it
     /// wake, since their support changed.
     pub fn remove_wall(&mut self, w: usize) {
-        let touching = self
-            .walls
-            .remove(w, &self.grains.pos, &self.grains.radius);
+        let touching = self.walls.remove(w, &self.grains.pos, &self.grains.radius);
         for i in touching {
             self.sleep.wake(i as usize);
         }
@@ -702,12 +700,18 @@ impl World {
         for (row, c) in records.iter().enumerate() {
             let i = c.i as usize;
             if i >= n {
-                return Err(format!("contact row {}: grain {i} is not in the bed ({n} grains)", row + 1));
+                return Err(format!(
+                    "contact row {}: grain {i} is not in the bed ({n} grains)",
+                    row + 1
+                ));
             }
             if c.j < 0 {
                 let w = (-1 - c.j) as usize;
                 if w >= nw {
-                    return Err(format!("contact row {}: wall {w} does not exist ({nw} walls)", row + 1));
+                    return Err(format!(
+                        "contact row {}: wall {w} does not exist ({nw} walls)",
+                        row + 1
+                    ));
                 }
                 self.walls.history[i * nw + w] = c.xi;
                 self.walls.live[i] |= 1 << w;

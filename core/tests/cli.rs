@@ -277,11 +277,21 @@ fn paper_writes_every_output() {
     }
     assert!(out.join("vtk").join("oc2_tether_00001.vtk").exists());
     assert!(out.join("vtk").join("oc1_grains_00000.vtk").exists());
-    let cached: Vec<PathBuf> = std::fs::read_dir(&cache)
+    let mut cached: Vec<PathBuf> = std::fs::read_dir(&cache)
         .expect("cache")
         .map(|e| e.expect("entry").path())
         .collect();
-    assert_eq!(cached.len(), 1, "one bed for one seed: {cached:?}");
+    cached.sort();
+    assert_eq!(
+        cached.len(),
+        2,
+        "one bed and its contacts for one seed: {cached:?}"
+    );
+    assert!(
+        cached[0].to_string_lossy().ends_with(".contacts.csv"),
+        "{cached:?}"
+    );
+    cached.remove(0);
     // A second run of two conditions loads the cached bed (the file is not rewritten)
     // and, being deterministic, reproduces the first run's rows exactly.
     let modified = |p: &PathBuf| {

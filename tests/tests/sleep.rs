@@ -45,7 +45,10 @@ fn sleeping_bed_does_not_drift() {
     assert!(asleep_at < 2.0, "grains still awake at {asleep_at} s");
     assert!(moved < 1e-6, "a grain moved {moved} m");
     assert!(w.grains.pos == pos, "a sleeping grain moved");
-    assert!(w.contact_records() == contacts, "a sleeping contact changed");
+    assert!(
+        w.contact_records() == contacts,
+        "a sleeping contact changed"
+    );
 }
 
 /// A pile of grains held by a side wall under 1 m/s², settled: the state both runs
@@ -112,15 +115,15 @@ fn pile_collapses_when_its_wall_goes_as_without_sleeping() {
     let (c0, r0) = out[0];
     let (c1, r1) = out[1];
     println!("pile awake share before {asleep:.3}; sleeping off: centre {c0:.4}, runout {r0:.4} m; on: centre {c1:.4}, runout {r1:.4} m");
-    assert!(r0 > 0.15, "the pile did not collapse with sleeping off: runout {r0}");
+    assert!(
+        r0 > 0.15,
+        "the pile did not collapse with sleeping off: runout {r0}"
+    );
     assert!(
         (r1 - r0).abs() < 0.1 * r0,
         "runout {r1} m with sleeping vs {r0} m without"
     );
-    assert!(
-        (c1 - c0).length() < 0.1 * r0,
-        "centre of mass {c1} vs {c0}"
-    );
+    assert!((c1 - c0).length() < 0.1 * r0, "centre of mass {c1} vs {c0}");
 }
 
 /// The detectors' landings are unchanged by sleeping: in each of the six reduced

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 use tetherdem::run::{Run, Sample, CSV_HEADER};
-use tetherdem::{GrainRecord, OperatingCondition, Scale, Scenario};
+use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
 
 /// The settings the page controls.
@@ -78,6 +78,7 @@ pub const FRAME_STRIDE: usize = 5;
 #[wasm_bindgen]
 pub struct Demo {
     bed: Vec<GrainRecord>,
+    contacts: Vec<ContactRecord>,
     params: DemoParams,
     run: Run,
     frame: Vec<f32>,
@@ -100,6 +101,7 @@ impl Demo {
         let run = Run::new(&params.scenario(), &bed).map_err(js_err)?;
         Ok(Demo {
             bed,
+            contacts: Vec::new(),
             params,
             run,
             frame: Vec::new(),
@@ -111,7 +113,7 @@ impl Demo {
     pub fn set_params(&mut self, params: JsValue) -> Result<(), JsValue> {
         let p: DemoParams = serde_wasm_bindgen::from_value(params).map_err(js_err)?;
         p.validate().map_err(js_err)?;
-        let run = Run::new(&p.scenario(), &self.bed).map_err(js_err)?;
+        let run = Run::with_contacts(&p.scenario(), &self.bed, &self.contacts).map_err(js_err)?;
         self.params = p;
         self.run = run;
         Ok(())
@@ -124,8 +126,46 @@ impl Demo {
 
     /// Restarts the current settings from t = 0 on the same bed.
     pub fn reset(&mut self) -> Result<(), JsValue> {
-        self.run = Run::new(&self.params.scenario(), &self.bed).map_err(js_err)?;
+        self.run = Run::with_contacts(&self.params.scenario(), &self.bed, &self.contacts)
+            .map_err(js_err)?;
         Ok(())
+    }
+
+    /// Sets the bed's saved contact histories (5 values per contact: i, j, ξx, ξy, ξz
+    /// as in `bed.contacts.csv`, SI; j < 0 is wall −1 − j) and restarts from t = 0, so
+    /// the bed starts in its frictional equilibrium and its grains asleep.
+    pub fn set_contacts(&mut self, flat: &[f64]) -> Result<(), JsValue> {
+        if flat.len() % 5 != 0 {
+            return Err(js_err(format!(
+                "contacts need 5 values each (i,j,xi_x_m,xi_y_m,xi_z_m), got {}",
+                flat.len()
+            )));
+        }
+        let mut contacts = Vec::with_capacity(flat.len() / 5);
+        for (row, v) in flat.chunks_exact(5).enumerate() {
+            if !v.iter().all(|x| x.is_finite())
+                || v[0] < 0.0
+                || v[0].fract() != 0.0
+                || v[1].fract() != 0.0
+            {
+                return Err(js_err(format!("contact {row}: bad values {v:?}")));
+            }
+            contacts.push(ContactRecord {
+                i: v[0] as u32,
+                j: v[1] as i64,
+                xi: tetherdem::DVec3::new(v[2], v[3], v[4]),
+            });
+        }
+        let run =
+            Run::with_contacts(&self.params.scenario(), &self.bed, &contacts).map_err(js_err)?;
+        self.contacts = contacts;
+        self.run = run;
+        Ok(())
+    }
+
+    /// Share of the grains awake (0–1).
+    pub fn awake_fraction(&self) -> f64 {
+        self.run.world.awake_fraction()
     }
 
     /// Steps until `sim_s` more seconds are simulated or `max_steps` steps are taken;

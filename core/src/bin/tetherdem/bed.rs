@@ -1,9 +1,9 @@
 //! `tetherdem bed`: prepare a settled bed and write it as CSV.
 
-use crate::common::{load_scenario, set_time, time_bar, CliResult};
+use crate::common::{load_scenario, CliResult, Progress};
 use clap::Args;
 use std::path::PathBuf;
-use tetherdem::bed::{packing_fraction, prepare_bed, surface_height};
+use tetherdem::bed::{packing_fraction, prep_time_bound, prepare_bed, surface_height};
 use tetherdem::io::{contacts_path, write_bed, write_contacts};
 use tetherdem::DVec3;
 
@@ -54,11 +54,10 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
     s.detectors.enabled = false;
     s.tether.enabled = false;
     s.validate().map_err(|e| e.to_string())?;
-    let total = s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s;
-    let pb = time_bar(total, "bed");
+    let mut pb = Progress::new(None, prep_time_bound(&s), "bed");
     let started = std::time::Instant::now();
-    let bed = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
-    pb.finish_and_clear();
+    let bed = prepare_bed(&s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
+    pb.finish();
     write_bed(&a.out, &bed.grains).map_err(|e| e.to_string())?;
     write_contacts(&contacts_path(&a.out), &bed.contacts).map_err(|e| e.to_string())?;
     let d = 2.0 * s.grains.diameter_m;

@@ -1,7 +1,9 @@
 //! Helpers shared by the subcommands: loading scenarios, progress bars, CPU time.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::Path;
+use std::time::Instant;
 use tetherdem::bed::PreparedBed;
 use tetherdem::Scenario;
 
@@ -31,24 +33,83 @@ pub fn check_settled(bed: &PreparedBed, s: &Scenario, label: &str) -> bool {
     bed.settled
 }
 
-/// A progress bar over simulated time `total_s`, with the ETA.
-pub fn time_bar(total_s: f64, label: &str) -> ProgressBar {
-    let pb = ProgressBar::new((total_s * 1000.0).ceil() as u64);
-    pb.set_style(
-        ProgressStyle::with_template(
-            "{prefix:>14} [{bar:30}] {msg} elapsed {elapsed_precise} eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    pb.set_prefix(label.to_string());
-    pb
+/// Progress over simulated time: a bar with the ETA on a terminal, and a plain line
+/// every few seconds when stderr is a log (a cluster job, a pipe).
+pub struct Progress {
+    pb: ProgressBar,
+    label: String,
+    total_s: f64,
+    tty: bool,
+    started: Instant,
+    last_line: Instant,
 }
 
-/// Sets a time bar to simulated time `t_s`.
-pub fn set_time(pb: &ProgressBar, t_s: f64) {
-    pb.set_position((t_s * 1000.0) as u64);
-    pb.set_message(format!("t = {t_s:.2} s"));
+/// Seconds between plain progress lines when stderr is not a terminal.
+const LOG_EVERY_S: f64 = 5.0;
+
+impl Progress {
+    /// Progress of `label` over `total_s` simulated seconds, drawn in `mp` if given.
+    pub fn new(mp: Option<&MultiProgress>, total_s: f64, label: &str) -> Progress {
+        let tty = std::io::stderr().is_terminal();
+        let pb = ProgressBar::new((total_s * 1000.0).ceil() as u64);
+        let pb = match mp {
+            Some(m) => m.add(pb),
+            None => pb,
+        };
+        if !tty {
+            pb.set_draw_target(ProgressDrawTarget::hidden());
+        }
+        pb.set_style(
+            ProgressStyle::with_template(
+                "{prefix:>14} [{bar:28}] {msg} elapsed {elapsed_precise} eta {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        pb.set_prefix(label.to_string());
+        let now = Instant::now();
+        Progress {
+            pb,
+            label: label.to_string(),
+            total_s,
+            tty,
+            started: now,
+            last_line: now,
+        }
+    }
+
+    /// Simulated time now (s) and, where grains sleep, the share of them awake (0–1).
+    pub fn set(&mut self, t_s: f64, awake: Option<f64>) {
+        let awake_text = awake.map_or(String::new(), |a| format!(", {:.1}% awake", 100.0 * a));
+        self.pb.set_position((t_s * 1000.0) as u64);
+        self.pb.set_message(format!("t = {t_s:.2} s{awake_text}"));
+        if !self.tty && self.last_line.elapsed().as_secs_f64() >= LOG_EVERY_S {
+            self.last_line = Instant::now();
+            let wall = self.started.elapsed().as_secs_f64();
+            let frac = (t_s / self.total_s).clamp(0.0, 1.0);
+            let eta = if frac > 0.0 {
+                format!("{:.0} s", wall * (1.0 - frac) / frac)
+            } else {
+                "?".into()
+            };
+            eprintln!(
+                "{}: t = {t_s:.2} of {:.2} s ({:.0}%){awake_text}, elapsed {wall:.0} s, eta {eta}",
+                self.label,
+                self.total_s,
+                100.0 * frac
+            );
+        }
+    }
+
+    /// Removes the bar.
+    pub fn finish(&self) {
+        self.pb.finish_and_clear();
+    }
+
+    /// Leaves the bar where it stopped.
+    pub fn abandon(&self) {
+        self.pb.abandon();
+    }
 }
 
 /// CPU time of this process (s).

@@ -1,15 +1,15 @@
 //! `tetherdem paper`: the study's operating conditions, run in parallel, compared,
 //! tabulated and plotted.
 
-use crate::common::{check_settled, set_time, CliResult};
+use crate::common::{check_settled, CliResult, Progress};
 use crate::{plots, vtk};
 use clap::{Args, ValueEnum};
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use indicatif::MultiProgress;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use tetherdem::bed::prepare_bed;
+use tetherdem::bed::{prep_time_bound, prepare_bed};
 use tetherdem::hash::StateHasher;
 use tetherdem::io::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use tetherdem::metrics::Metrics;
@@ -114,19 +114,6 @@ fn bed_key(s: &Scenario) -> String {
     )
 }
 
-fn bar(mp: &MultiProgress, total_s: f64, label: String) -> ProgressBar {
-    let pb = mp.add(ProgressBar::new((total_s * 1000.0).ceil() as u64));
-    pb.set_style(
-        ProgressStyle::with_template(
-            "{prefix:>12} [{bar:28}] {msg} elapsed {elapsed_precise} eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    pb.set_prefix(label);
-    pb
-}
-
 /// Runs `jobs` closures on up to `workers` threads, in order of index.
 fn parallel<T: Send>(n: usize, workers: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
     let next = AtomicUsize::new(0);
@@ -209,13 +196,13 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         if let (Ok(b), Ok(Some(c))) = (read_bed(&path), read_contacts(&path)) {
             return Ok((b, c));
         }
-        let pb = bar(
-            &mp,
-            s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s,
-            format!("bed seed {}", seeds[i]),
+        let mut pb = Progress::new(
+            Some(&mp),
+            prep_time_bound(&s),
+            &format!("bed seed {}", seeds[i]),
         );
-        let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
-        pb.finish_and_clear();
+        let b = prepare_bed(&s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
+        pb.finish();
         // Only a bed at rest goes into the cache; an unsettled one is used once.
         if check_settled(&b, &s, &format!("bed seed {}", seeds[i])) {
             write_contacts(&contacts_path(&path), &b.contacts).map_err(|e| e.to_string())?;
@@ -248,7 +235,11 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
                 }
             }
         };
-        let pb = bar(&mp, s.duration_s, format!("OC{oc} seed {}", seeds[k]));
+        let mut pb = Progress::new(
+            Some(&mp),
+            s.duration_s,
+            &format!("OC{oc} seed {}", seeds[k]),
+        );
         let vtk_steps = a
             .vtk_every
             .filter(|_| k == 0)
@@ -273,10 +264,11 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
                 break;
             }
             if run.world.steps % 200 == 0 {
-                set_time(&pb, run.world.time_s);
+                let w = &run.world;
+                pb.set(w.time_s, w.sleep.enabled.then(|| w.awake_fraction()));
             }
         }
-        pb.finish_and_clear();
+        pb.finish();
         Outcome {
             oc,
             seed: seeds[k],

@@ -1,10 +1,10 @@
 //! `tetherdem run`: one scenario, its final grains and its time series.
 
-use crate::common::{check_settled, load_scenario, set_time, time_bar, CliResult};
+use crate::common::{check_settled, load_scenario, CliResult, Progress};
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
-use tetherdem::bed::prepare_bed;
+use tetherdem::bed::{prep_time_bound, prepare_bed};
 use tetherdem::io::{read_bed, read_contacts, write_bed};
 use tetherdem::run::{Sample, CSV_HEADER};
 use tetherdem::World;
@@ -63,15 +63,17 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         Some(f) => {
             let p = std::path::Path::new(f);
             let g = read_bed(p).map_err(|e| e.to_string())?;
-            (g, read_contacts(p).map_err(|e| e.to_string())?.unwrap_or_default())
+            (
+                g,
+                read_contacts(p)
+                    .map_err(|e| e.to_string())?
+                    .unwrap_or_default(),
+            )
         }
         None => {
-            let pb = time_bar(
-                s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s,
-                "bed",
-            );
-            let b = prepare_bed(&s, &mut |t| set_time(&pb, t)).map_err(|e| e.to_string())?;
-            pb.finish_and_clear();
+            let mut pb = Progress::new(None, prep_time_bound(&s), "bed");
+            let b = prepare_bed(&s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
+            pb.finish();
             check_settled(&b, &s, "run");
             (b.grains, b.contacts)
         }
@@ -104,7 +106,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     row(&w, &mut ts).map_err(io)?;
     let steps = (s.duration_s / w.dt).round() as u64;
     let every = ((s.output_interval_s / w.dt).round() as u64).max(1);
-    let pb = time_bar(s.duration_s, "run");
+    let mut pb = Progress::new(None, s.duration_s, "run");
     let mut last_good = w.grains.records();
     let mut last_good_t = 0.0;
     // With detectors, their track in the columns of `tetherdem paper`'s oc files.
@@ -140,10 +142,10 @@ pub fn run(a: RunArgs) -> CliResult<()> {
                 rows.push_str(&Sample::of(&w).csv_row());
                 rows.push('\n');
             }
-            set_time(&pb, w.time_s);
+            pb.set(w.time_s, w.sleep.enabled.then(|| w.awake_fraction()));
         }
     }
-    pb.finish_and_clear();
+    pb.finish();
     ts.flush().map_err(io)?;
     let gf = a.out.join("grains_final.csv");
     write_bed(&gf, &w.grains.records()).map_err(|e| e.to_string())?;
