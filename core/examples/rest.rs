@@ -22,7 +22,14 @@ fn main() {
     s.detectors.enabled = false;
     s.tether.enabled = false;
     let t0 = std::time::Instant::now();
-    let bed = prepare_bed(&s, &mut |_| {}).unwrap();
+    let mut last = 0.0;
+    let bed = prepare_bed(&s, &mut |t| {
+        if t - last > 0.5 {
+            last = t;
+            eprintln!("  prep t={t:.2} wall={:.1}", t0.elapsed().as_secs_f64());
+        }
+    })
+    .unwrap();
     let prep_wall = t0.elapsed().as_secs_f64();
     let top = tetherdem::bed::surface_height(&bed.grains);
     let d = 2.0 * s.grains.diameter_m;

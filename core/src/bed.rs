@@ -185,7 +185,12 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     // friction, until every grain sleeps: grains left perched by the trim roll into
     // place here, where that takes a fraction of a second, instead of under the
     // target gravity, where it takes tens of seconds.
+    // The acceleration limit of the rest criterion scales with gravity (the speed
+    // limit does not: a grain rolling steadily at that speed is not at rest).
     w.set_sleeping(true);
+    let g_ratio = if g_end > 0.0 { g_prep / g_end } else { 1.0 };
+    w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2 * g_ratio;
+    w.sleep.speed_m_s = b.rest_speed_m_s;
     let hold_steps = (b.deposit_time_s / dt).ceil() as u64;
     for k in 0..hold_steps {
         w.step()?;
@@ -217,23 +222,32 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
 
     // Settle under the target gravity, damping fading out, until at rest: every
     // grain asleep, that is slow and near equilibrium for `sleep.time_s`
-    // (see `crate::sleep`), with the bed's rest speed as the speed limit.
+    // (see `crate::sleep`), with the bed's rest speed and acceleration as limits.
     w.gravity = target;
     w.set_sleeping(true);
     w.sleep.speed_m_s = b.rest_speed_m_s;
+    w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2;
     let settle_steps = (b.max_settle_time_s / dt).ceil() as u64;
     let fade = (0.5 / dt).ceil() as u64;
     let mut settled = false;
+    let mut checking = false;
     for k in 0..settle_steps {
         w.damping_per_s = b.prep_damping_per_s * (1.0 - (k as f64 / fade as f64)).max(0.0);
+        if checking {
+            // Every grain asleep: check each one's balance once more against its
+            // neighbours as they are now; done when none wakes.
+            w.sleep.touch_all_sleeping();
+        }
         w.step()?;
         if k % report == 0 {
             progress(w.time_s);
         }
-        if k >= fade && w.sleep.awake_list.is_empty() {
+        let all_asleep = k >= fade && w.sleep.awake_list.is_empty();
+        if checking && all_asleep {
             settled = true;
             break;
         }
+        checking = all_asleep;
     }
     w.damping_per_s = 0.0;
     Ok(PreparedBed {

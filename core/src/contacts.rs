@@ -136,7 +136,7 @@ pub fn grain_grain_contacts(
         g.torque[i] += ti;
         g.roll[i] += roll_i;
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
-        if sleep.enabled {
+        if sleep.awake_list.len() < n {
             for r in list.rev_start[i] as usize..list.rev_start[i + 1] as usize {
                 let (h, k) = list.rev[r];
                 let (h, k) = (h as usize, k as usize);

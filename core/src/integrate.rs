@@ -15,7 +15,8 @@ use glam::DVec3;
 /// force, torque and rolling buffers for the next step. `damping_per_s` (1/s) is an
 /// artificial viscous damping used only in bed preparation (0 in runs), applied
 /// implicitly: v ← v / (1 + c Δt). With `quiet` (sleeping on), counts each grain's
-/// quiet steps in a row in `quiet_steps` (see [`crate::sleep`]).
+/// quiet steps in a row in `quiet_steps`, and where it was when they began in
+/// `quiet_from` (see [`crate::sleep`]).
 /// Returns the first grain whose new position is not finite, if any (a non-finite
 /// velocity makes the position non-finite in the same step, a non-finite spin in the
 /// next).
@@ -27,6 +28,7 @@ pub fn integrate_grains(
     dt: f64,
     quiet: Option<QuietLimits>,
     quiet_steps: &mut [u32],
+    quiet_from: &mut [DVec3],
 ) -> Option<usize> {
     let damp = 1.0 / (1.0 + damping_per_s * dt);
     let mut bad = None;
@@ -52,11 +54,14 @@ pub fn integrate_grains(
                 && w.length_squared() * r2 < q.speed2
                 && (v - v0).length_squared() < q.dv2
                 && spin_up.length_squared() * r2 < q.dv2;
-            quiet_steps[i] = if still {
-                quiet_steps[i].saturating_add(1)
+            if !still {
+                quiet_steps[i] = 0;
             } else {
-                0
-            };
+                if quiet_steps[i] == 0 {
+                    quiet_from[i] = p;
+                }
+                quiet_steps[i] = quiet_steps[i].saturating_add(1);
+            }
         }
         g.vel[i] = v;
         g.omega[i] = w;

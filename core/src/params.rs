@@ -152,8 +152,13 @@ pub struct BedParams {
     /// Grain–grain friction during deposition only; lower values pack denser
     /// (default: `1.0`).
     pub prep_friction: f64,
-    /// Preparation ends when the mean grain speed is below this (m/s) (default: `1e-4`).
+    /// A grain of the bed is at rest when it stays slower than this (m/s) (default:
+    /// `1e-4`) ...
     pub rest_speed_m_s: f64,
+    /// ... with an acceleration below half of this (m/s²) (default: `5e-3`, half
+    /// of the study's gravity), without drifting, for `sleep.time_s`; preparation ends
+    /// when every grain is at rest.
+    pub rest_acceleration_m_s2: f64,
     /// Longest settling after the ramp before giving up (s) (default: `20`).
     pub max_settle_time_s: f64,
     /// Amplitude of an optional sinusoidal surface roughness (m) (default: `0`).
@@ -264,6 +269,7 @@ impl Default for BedParams {
             prep_damping_per_s: 4.0,
             prep_friction: 1.0,
             rest_speed_m_s: 1e-4,
+            rest_acceleration_m_s2: 5e-3,
             max_settle_time_s: 20.0,
             roughness_m: 0.0,
         }
@@ -628,6 +634,14 @@ impl Scenario {
             false,
             1.0,
             "> 0 and ≤ 1 m/s",
+        );
+        v.in_range(
+            "bed.rest_acceleration_m_s2",
+            b.rest_acceleration_m_s2,
+            0.0,
+            false,
+            1e3,
+            "> 0 and ≤ 1000 m/s²",
         );
         v.in_range(
             "bed.max_settle_time_s",

@@ -95,6 +95,8 @@ pub struct Run {
     pub every: u64,
     /// Steps of the whole duration.
     pub total_steps: u64,
+    /// Share of the grains awake (0–1) at each sample.
+    pub awake_share: Vec<f64>,
     /// Square of the largest connection force (N²) over the steps since the last sample.
     peak_sq_since_sample: f64,
 }
@@ -122,6 +124,7 @@ impl Run {
         let total_steps = (scenario.duration_s / world.dt).round() as u64;
         let samples = vec![Sample::of(&world)];
         Ok(Run {
+            awake_share: vec![world.awake_fraction()],
             world,
             samples,
             every,
@@ -151,6 +154,7 @@ impl Run {
             sample.peak_force_n = self.peak_sq_since_sample.sqrt();
             self.peak_sq_since_sample = 0.0;
             self.samples.push(sample);
+            self.awake_share.push(self.world.awake_fraction());
         }
         Ok(())
     }
@@ -164,6 +168,16 @@ impl Run {
             self.step()?;
         }
         Ok(())
+    }
+
+    /// Minimum, median and maximum of the awake share over the samples (0–1).
+    pub fn awake_summary(&self) -> [f64; 3] {
+        let mut a = self.awake_share.clone();
+        a.sort_by(f64::total_cmp);
+        match a.len() {
+            0 => [1.0; 3],
+            n => [a[0], a[n / 2], a[n - 1]],
+        }
     }
 
     /// The samples as CSV text with the header.

@@ -57,6 +57,11 @@ pub struct Sleep {
     pub awake: Vec<u8>,
     /// Quiet steps in a row of each grain.
     pub quiet: Vec<u32>,
+    /// Where each grain was when its quiet steps began (m).
+    pub quiet_from: Vec<DVec3>,
+    /// A grain that has moved farther than this over its quiet steps (m) is creeping
+    /// or rolling steadily, not at rest: `sleep.speed_m_s` × `sleep.time_s` / 4.
+    pub drift_m: f64,
     /// Awake grains, ascending.
     pub awake_list: Vec<u32>,
     /// Sleeping grains that felt a force from an awake body this step.
@@ -86,6 +91,8 @@ impl Sleep {
             steps_to_sleep: steps,
             awake: vec![1; n],
             quiet: vec![0; n],
+            quiet_from: vec![DVec3::ZERO; n],
+            drift_m: p.speed_m_s * p.time_s / 4.0,
             awake_list: (0..n as u32).collect(),
             boundary: Vec::new(),
             flagged: vec![0; n],
@@ -98,12 +105,19 @@ impl Sleep {
 
     /// Marks every grain slower than the threshold (speed and surface spin speed) as
     /// already quiet for the whole sleep time.
-    pub fn count_slow_as_quiet(&mut self, vel: &[DVec3], omega: &[DVec3], radius: &[f64]) {
+    pub fn count_slow_as_quiet(
+        &mut self,
+        pos: &[DVec3],
+        vel: &[DVec3],
+        omega: &[DVec3],
+        radius: &[f64],
+    ) {
         let v2 = self.speed_m_s * self.speed_m_s;
         for i in 0..vel.len() {
             let spin = omega[i].length_squared() * radius[i] * radius[i];
             if vel[i].length_squared() < v2 && spin < v2 {
                 self.quiet[i] = self.steps_to_sleep;
+                self.quiet_from[i] = pos[i];
             }
         }
     }
@@ -131,6 +145,15 @@ impl Sleep {
         if self.awake[i] == 0 && self.flagged[i] == 0 {
             self.flagged[i] = 1;
             self.boundary.push(i as u32);
+        }
+    }
+
+    /// Notes every sleeping grain for a wake check in the next step: their balance is
+    /// then checked against all their contacts as they are now (it was last checked
+    /// when they or a neighbour last felt an awake body).
+    pub fn touch_all_sleeping(&mut self) {
+        for i in 0..self.awake.len() {
+            self.touch(i);
         }
     }
 
@@ -187,17 +210,28 @@ impl Sleep {
         self.woken.clear();
     }
 
-    /// Puts to sleep the awake grains that have been quiet long enough: their
-    /// velocity and spin become zero. Returns how many fell asleep.
-    pub fn fall_asleep(&mut self, vel: &mut [DVec3], omega: &mut [DVec3]) -> usize {
+    /// Puts to sleep the awake grains that have been quiet long enough without
+    /// drifting: their velocity and spin become zero. A grain that drifted starts its
+    /// quiet count again. Returns how many fell asleep.
+    pub fn fall_asleep(&mut self, pos: &[DVec3], vel: &mut [DVec3], omega: &mut [DVec3]) -> usize {
         self.just_slept.clear();
         if !self.enabled {
             return 0;
         }
         let need = self.steps_to_sleep;
-        let (awake, quiet, slept) = (&mut self.awake, &self.quiet, &mut self.just_slept);
+        let drift2 = self.drift_m * self.drift_m;
+        let (awake, quiet, from, slept) = (
+            &mut self.awake,
+            &mut self.quiet,
+            &self.quiet_from,
+            &mut self.just_slept,
+        );
         self.awake_list.retain(|&i| {
             let k = i as usize;
+            if quiet[k] >= need && (pos[k] - from[k]).length_squared() >= drift2 {
+                quiet[k] = 0;
+                return true;
+            }
             if quiet[k] >= need {
                 awake[k] = 0;
                 vel[k] = DVec3::ZERO;

@@ -165,7 +165,7 @@ impl World {
             step_choice.dt,
             scenario.gravity(),
         );
-        sleep.count_slow_as_quiet(&grains.vel, &grains.omega, &grains.radius);
+        sleep.count_slow_as_quiet(&grains.pos, &grains.vel, &grains.omega, &grains.radius);
         let mut w = World {
             scenario: scenario.clone(),
             time_s: 0.0,
@@ -516,8 +516,8 @@ impl World {
 
     /// Stage 10, sleeping: grains quiet for `sleep.time_s` fall asleep.
     fn fall_asleep(&mut self) {
-        self.sleep
-            .fall_asleep(&mut self.grains.vel, &mut self.grains.omega);
+        let g = &mut self.grains;
+        self.sleep.fall_asleep(&g.pos, &mut g.vel, &mut g.omega);
     }
 
     /// Stage 9, rigid bodies: the detectors' poses.
@@ -572,6 +572,7 @@ impl World {
             self.dt,
             quiet,
             &mut self.sleep.quiet,
+            &mut self.sleep.quiet_from,
         ) {
             let p = self.grains.pos[i];
             return Err(StepError::NonFinite {
@@ -785,9 +786,16 @@ impl World {
             }
         }
         h.vec(self.detector_pair_xi);
-        for (a, q) in self.sleep.awake.iter().zip(&self.sleep.quiet) {
+        for ((a, q), p) in self
+            .sleep
+            .awake
+            .iter()
+            .zip(&self.sleep.quiet)
+            .zip(&self.sleep.quiet_from)
+        {
             h.f64(*a as f64);
             h.f64(*q as f64);
+            h.vec(*p);
         }
         if let Some(t) = &self.tether {
             for (p, v) in t.pos.iter().zip(&t.vel) {

@@ -39,6 +39,14 @@ fn invalid_fields_are_named() {
         }),
         ("bed.depth_m", "0.001", |s| s.bed.depth_m = 0.001),
         ("bed.rest_speed_m_s", "0", |s| s.bed.rest_speed_m_s = 0.0),
+        ("bed.rest_acceleration_m_s2", "0", |s| {
+            s.bed.rest_acceleration_m_s2 = 0.0
+        }),
+        ("sleep.speed_m_s", "-1", |s| s.sleep.speed_m_s = -1.0),
+        ("sleep.wake_acceleration_m_s2", "0", |s| {
+            s.sleep.wake_acceleration_m_s2 = 0.0
+        }),
+        ("sleep.time_s", "-1", |s| s.sleep.time_s = -1.0),
         ("pairs.grain_grain.restitution", "0", |s| {
             s.pairs.grain_grain.restitution = 0.0
         }),

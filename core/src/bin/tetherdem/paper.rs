@@ -146,6 +146,7 @@ struct Outcome {
     samples: Vec<tetherdem::run::Sample>,
     error: Option<String>,
     wall_s: f64,
+    awake: Option<[f64; 3]>,
 }
 
 /// Runs the selected conditions and writes every output.
@@ -232,6 +233,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
                     samples: Vec::new(),
                     error: Some(e.to_string()),
                     wall_s: 0.0,
+                    awake: None,
                 }
             }
         };
@@ -272,6 +274,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         Outcome {
             oc,
             seed: seeds[k],
+            awake: run.world.sleep.enabled.then(|| run.awake_summary()),
             samples: run.samples,
             error,
             wall_s: t0.elapsed().as_secs_f64(),
@@ -402,7 +405,12 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         scale.name(),
         a.seeds,
         if a.seeds == 1 { "" } else { "s" },
-        outcomes.iter().map(|o| format!("OC{} seed {} {:.1} s wall", o.oc, o.seed, o.wall_s)).collect::<Vec<_>>().join(", ")
+        outcomes.iter().map(|o| {
+            let awake = o.awake.map_or(String::new(), |[lo, med, hi]| {
+                format!(" (awake {:.1}/{:.1}/{:.1}% min/median/max)", 100.0 * lo, 100.0 * med, 100.0 * hi)
+            });
+            format!("OC{} seed {} {:.1} s wall{awake}", o.oc, o.seed, o.wall_s)
+        }).collect::<Vec<_>>().join(", ")
     );
     let mdp = a.out.join("comparison.md");
     std::fs::write(&mdp, md).map_err(|e| format!("{}: {e}", mdp.display()))?;
