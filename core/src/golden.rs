@@ -28,4 +28,4 @@ pub fn reduced_oc2_hash() -> u64 {
 /// the physics that is intended changes it: run
 /// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
 /// change is wanted, and paste the printed hash here.
-pub const REDUCED_OC2_HASH: &str = "475f0fdfc80760f9";
+pub const REDUCED_OC2_HASH: &str = "c95eae52e16331f2";

@@ -11,12 +11,23 @@ use crate::rolling_friction;
 use crate::sleep::QuietLimits;
 use glam::DVec3;
 
+/// Where the integrator counts quiet steps: the limits, and per grain the count and
+/// the position where it began.
+pub struct Quiet<'a> {
+    /// What a quiet step is.
+    pub limits: QuietLimits,
+    /// Quiet steps in a row, per grain.
+    pub steps: &'a mut [u32],
+    /// Position where they began, per grain (m).
+    pub from: &'a mut [DVec3],
+}
+
 /// Kick and drift of the grains `list` (the awake ones) in one pass; clears their
 /// force, torque and rolling buffers for the next step. `damping_per_s` (1/s) is an
 /// artificial viscous damping used only in bed preparation (0 in runs), applied
 /// implicitly: v ← v / (1 + c Δt). With `quiet` (sleeping on), counts each grain's
-/// quiet steps in a row in `quiet_steps`, and where it was when they began in
-/// `quiet_from` (see [`crate::sleep`]).
+/// quiet steps in a row, and notes where it was when they began (see
+/// [`crate::sleep`]).
 /// Returns the first grain whose new position is not finite, if any (a non-finite
 /// velocity makes the position non-finite in the same step, a non-finite spin in the
 /// next).
@@ -26,9 +37,7 @@ pub fn integrate_grains(
     gravity: DVec3,
     damping_per_s: f64,
     dt: f64,
-    quiet: Option<QuietLimits>,
-    quiet_steps: &mut [u32],
-    quiet_from: &mut [DVec3],
+    mut quiet: Option<Quiet>,
 ) -> Option<usize> {
     let damp = 1.0 / (1.0 + damping_per_s * dt);
     let mut bad = None;
@@ -45,7 +54,12 @@ pub fn integrate_grains(
             w *= damp;
         }
         let p = g.pos[i] + dt * v;
-        if let Some(q) = quiet {
+        if let Some(Quiet {
+            limits: q,
+            steps: quiet_steps,
+            from: quiet_from,
+        }) = &mut quiet
+        {
             let r2 = g.radius[i] * g.radius[i];
             // The spin the step's torques would start from rest, beyond the static
             // rolling resistance.

@@ -7,7 +7,7 @@ use crate::detector_contacts::{
 };
 use crate::grains::{ContactRecord, GrainRecord, Grains};
 use crate::hash::StateHasher;
-use crate::integrate::integrate_grains;
+use crate::integrate::{integrate_grains, Quiet};
 use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario};
@@ -563,16 +563,19 @@ impl World {
 
     /// Stage 8, integrate: symplectic Euler kick and drift of the awake grains.
     fn integrate(&mut self) -> Result<(), StepError> {
-        let quiet = self.sleep.quiet_limits(self.dt);
+        let sl = &mut self.sleep;
+        let quiet = sl.quiet_limits(self.dt).map(|limits| Quiet {
+            limits,
+            steps: &mut sl.quiet,
+            from: &mut sl.quiet_from,
+        });
         if let Some(i) = integrate_grains(
             &mut self.grains,
-            &self.sleep.awake_list,
+            &sl.awake_list,
             self.gravity,
             self.damping_per_s,
             self.dt,
             quiet,
-            &mut self.sleep.quiet,
-            &mut self.sleep.quiet_from,
         ) {
             let p = self.grains.pos[i];
             return Err(StepError::NonFinite {
