@@ -5,7 +5,7 @@ use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
 use tetherdem::bed::{prep_time_bound, prepare_bed};
-use tetherdem::io::{read_bed, read_contacts, write_bed};
+use tetherdem::io::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use tetherdem::run::{Sample, CSV_HEADER};
 use tetherdem::World;
 
@@ -149,6 +149,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     ts.flush().map_err(io)?;
     let gf = a.out.join("grains_final.csv");
     write_bed(&gf, &w.grains.records()).map_err(|e| e.to_string())?;
+    write_contacts(&contacts_path(&gf), &w.contact_records()).map_err(|e| e.to_string())?;
     write_det(&det_rows)?;
     println!(
         "ran {} grains for {:.3} s in {steps} steps of {:.3e} s\n  {}\n  {}",
