@@ -112,15 +112,18 @@ pub fn grain_grain_contacts(
     if list.start.len() != n + 1 {
         return;
     }
+    // With every grain awake there is no sleeping grain to note or to visit.
+    let any_asleep = sleep.awake_list.len() < n;
     for a in 0..sleep.awake_list.len() {
         let i = sleep.awake_list[a] as usize;
         let (s, e) = (list.start[i] as usize, list.start[i + 1] as usize);
         let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
         // Row i: the pairs (i, j > i), whatever j's state.
-        for k in s..e {
-            let j = list.partner[k] as usize;
-            let Some(l) = pair_load(g, i, j, c, &mut list.history[k], dt) else {
-                list.history[k] = DVec3::ZERO;
+        let (partner, history) = (&list.partner[s..e], &mut list.history[s..e]);
+        for (&j, xi) in partner.iter().zip(history.iter_mut()) {
+            let j = j as usize;
+            let Some(l) = pair_load(g, i, j, c, xi, dt) else {
+                *xi = DVec3::ZERO;
                 continue;
             };
             fi += l.force;
@@ -130,13 +133,15 @@ pub fn grain_grain_contacts(
             g.torque[j] += l.torque_j;
             g.roll[j] += l.roll[1];
             stats.record(l.overlap, g.radius[i].min(g.radius[j]), i);
-            sleep.touch(j);
+            if any_asleep {
+                sleep.touch(j);
+            }
         }
         g.force[i] += fi;
         g.torque[i] += ti;
         g.roll[i] += roll_i;
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
-        if sleep.awake_list.len() < n {
+        if any_asleep {
             for r in list.rev_start[i] as usize..list.rev_start[i + 1] as usize {
                 let (h, k) = list.rev[r];
                 let (h, k) = (h as usize, k as usize);
