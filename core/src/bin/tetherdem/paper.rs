@@ -204,11 +204,12 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         );
         let b = prepare_bed(&s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
         pb.finish();
-        // Only a bed at rest goes into the cache; an unsettled one is used once.
-        if check_settled(&b, &s, &format!("bed seed {}", seeds[i])) {
-            write_contacts(&contacts_path(&path), &b.contacts).map_err(|e| e.to_string())?;
-            write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
-        }
+        // Preparation is deterministic and the key holds `bed.max_settle_time_s`, so
+        // a bed that did not come to rest in time is cached too (with a warning):
+        // preparing it again would give the same bed.
+        check_settled(&b, &s, &format!("bed seed {}", seeds[i]));
+        write_contacts(&contacts_path(&path), &b.contacts).map_err(|e| e.to_string())?;
+        write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
         Ok((b.grains, b.contacts))
     });
     let beds: Vec<Bed> = beds.into_iter().collect::<Result<_, _>>()?;
