@@ -159,7 +159,9 @@ pub struct BedParams {
     /// of the study's gravity), without drifting, for `sleep.time_s`; preparation ends
     /// when every grain is at rest.
     pub rest_acceleration_m_s2: f64,
-    /// Longest settling after the ramp before giving up (s) (default: `20`).
+    /// Longest settling after the ramp before giving up (s) (default: `3`, reduced
+    /// preset `20`). At full scale most of the bed stays awake while it settles, so
+    /// each simulated second here costs minutes of wall time there.
     pub max_settle_time_s: f64,
     /// Amplitude of an optional sinusoidal surface roughness (m) (default: `0`).
     pub roughness_m: f64,
@@ -270,7 +272,7 @@ impl Default for BedParams {
             prep_friction: 1.0,
             rest_speed_m_s: 1e-4,
             rest_acceleration_m_s2: 5e-3,
-            max_settle_time_s: 20.0,
+            max_settle_time_s: 3.0,
             roughness_m: 0.0,
         }
     }
@@ -430,6 +432,7 @@ impl Scenario {
             s.groove.width_z_m = 1.1;
             s.bed.depth_m = 0.15;
             s.time_step.rayleigh_fraction = 0.25;
+            s.bed.max_settle_time_s = 20.0;
         }
         s
     }

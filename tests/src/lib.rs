@@ -16,7 +16,7 @@ pub fn bare_scenario() -> Scenario {
 }
 
 /// The full-scale grains in a small square groove of side `side` (m), filled to
-/// `depth` (m), with no detectors and no tether.
+/// `depth` (m), with no detectors and no tether, and up to 20 s to settle.
 pub fn small_bed_scenario(side: f64, depth: f64) -> Scenario {
     let mut s = Scenario::preset(Scale::Full);
     s.detectors.enabled = false;
@@ -24,6 +24,7 @@ pub fn small_bed_scenario(side: f64, depth: f64) -> Scenario {
     s.groove.length_x_m = side;
     s.groove.width_z_m = side;
     s.bed.depth_m = depth;
+    s.bed.max_settle_time_s = 20.0;
     s
 }
 
