@@ -1,17 +1,22 @@
 //! Sleeping grains: grains at rest are neither integrated nor evaluated against each
 //! other, and wake when the forces on them no longer balance.
 //!
-//! **Falling asleep.** A grain is *quiet* in a step when its speed and its surface
-//! spin speed |ω| r are below `sleep.speed_m_s` and its acceleration over the step is
-//! below half of `sleep.wake_acceleration_m_s2`, that is, when it is slow *and* near
-//! equilibrium (a trembling grain passes its equilibrium at its fastest and stops
-//! where the force on it is largest, so it is never both). The angular acceleration
-//! is not asked: resting grains keep a fast, tiny spin jitter from their tangential
-//! springs (|ω| r ~ 1e-6 m/s) whose angular accelerations are large, and any spin a
-//! frozen contact would start also shows in the force balance of the contact. After `sleep.time_s` of quiet steps in a row it sleeps: its velocity
-//! and spin are set to zero and it is frozen. Grains loaded with speeds below the
-//! threshold count as having been quiet already, so a bed at rest sleeps from the
-//! first step on.
+//! **Falling asleep.** A grain is *quiet* in a step when
+//! - its speed and its surface spin speed |ω| r are below `sleep.speed_m_s`;
+//! - its acceleration over the step is below half of `sleep.wake_acceleration_m_s2`;
+//! - the torques on it would not start it spinning from rest beyond its static
+//!   rolling resistance (by more than the same limit, as a surface acceleration).
+//!
+//! That is, when it is slow *and* near equilibrium: a trembling grain passes its
+//! equilibrium at its fastest and stops where the force on it is largest, so it is
+//! never both. Its actual angular acceleration is not asked: resting grains keep a
+//! fast, tiny spin jitter from their tangential springs (|ω| r ~ 1e-6 m/s) whose
+//! angular accelerations are large. After `sleep.time_s` of quiet steps in a row, and
+//! if it has not drifted by more than `speed_m_s` × `time_s` / 4 meanwhile (a grain
+//! creeping or rolling steadily is slow and unaccelerated, but not at rest), it
+//! sleeps: its velocity and spin are set to zero and it is frozen. Grains loaded with
+//! speeds below the threshold count as having been quiet already, so a bed at rest
+//! sleeps from the first step on.
 //!
 //! **What a sleeping grain keeps.** Its position, and the tangential histories of all
 //! its contacts (grain–grain in the Verlet list, grain–wall), untouched: contacts
@@ -23,10 +28,12 @@
 //! detector, the tether) is evaluated as usual, and its force on a sleeping grain is
 //! gathered. Such a *boundary* grain then has its frozen contacts evaluated too, read
 //! only, and the net force on it (with gravity) gives the acceleration it would
-//! have. Above `sleep.wake_acceleration_m_s2` it wakes and is integrated in the same
-//! step, with its full force, torque and rolling budget. So a grain wakes when it is pushed, when its support changes (a neighbour
-//! or a wall goes away) or when the vibration reaching it is large enough, and not
-//! when its awake neighbours only tremble. A change of gravity, or a wall removed,
+//! have, and the net torque the spin it would start beyond its static rolling
+//! resistance. Above `sleep.wake_acceleration_m_s2` it wakes and is integrated in the
+//! same step, with its full force, torque and rolling budget. So a grain wakes when
+//! it is pushed, when its support changes (a neighbour or a wall goes away) or when
+//! the vibration reaching it is large enough, and not when its awake neighbours only
+//! tremble. A change of gravity, or a wall removed,
 //! wakes the grains it concerns explicitly.
 //!
 //! **Cost in accuracy.** A sleeping grain ignores imbalances below the wake
