@@ -1,7 +1,8 @@
 //! Bed preparation: seeded deposition of grains into the groove, settled under a
 //! stronger gravity that is then ramped down slowly with damping to the target, and
-//! finished when the mean grain speed is below a threshold (MODEL.md "Bed
-//! preparation": gravity is never switched abruptly, so the bed does not spring apart).
+//! finished when every grain is at rest, that is asleep (see [`crate::sleep`]), or
+//! when `bed.max_settle_time_s` runs out (MODEL.md "Bed preparation": gravity is never
+//! switched abruptly, so the bed does not spring apart).
 
 use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{InvalidField, Scenario};
@@ -35,8 +36,9 @@ pub struct PreparedBed {
     pub deposit_time_s: f64,
     /// Mean grain speed at the end (m/s).
     pub mean_speed_m_s: f64,
-    /// Whether every grain came to rest (slower than `bed.rest_speed_m_s` and near
-    /// equilibrium for `sleep.time_s`) before `bed.max_settle_time_s` ran out.
+    /// Whether every grain came to rest (slower than `bed.rest_speed_m_s`, with an
+    /// acceleration below half of `bed.rest_acceleration_m_s2` and no drift, for
+    /// `sleep.time_s`) before `bed.max_settle_time_s` ran out.
     pub settled: bool,
 }
 
@@ -184,9 +186,9 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     // Hold the trimmed bed under the deposition gravity, with the grains' own
     // friction, until every grain sleeps: grains left perched by the trim roll into
     // place here, where that takes a fraction of a second, instead of under the
-    // target gravity, where it takes tens of seconds.
-    // The acceleration limit of the rest criterion scales with gravity (the speed
-    // limit does not: a grain rolling steadily at that speed is not at rest).
+    // target gravity, where it takes tens of seconds. The acceleration limit of the
+    // rest criterion scales with gravity (the speed limit does not: a grain rolling
+    // steadily at that speed is not at rest).
     w.set_sleeping(true);
     let g_ratio = if g_end > 0.0 { g_prep / g_end } else { 1.0 };
     w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2 * g_ratio;

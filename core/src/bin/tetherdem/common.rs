@@ -26,7 +26,7 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
 pub fn check_settled(bed: &PreparedBed, s: &Scenario, label: &str) -> bool {
     if !bed.settled {
         eprintln!(
-            "warning: {label}: the bed did not settle within bed.max_settle_time_s = {} s (mean grain speed {:.2e} m/s, bed.rest_speed_m_s = {:.2e} m/s); using it as it is",
+            "warning: {label}: not every grain came to rest within bed.max_settle_time_s = {} s (mean grain speed {:.2e} m/s, bed.rest_speed_m_s = {:.2e} m/s); using it as it is",
             s.bed.max_settle_time_s, bed.mean_speed_m_s, s.bed.rest_speed_m_s
         );
     }
