@@ -107,9 +107,13 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
     Ok(out)
 }
 
-/// Writes a bed CSV with all ten columns, to a temporary file renamed into place (a
-/// crash half-way leaves no partial bed).
-pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
+/// Writes a CSV with `header` and `rows` to a temporary file beside `path`, then
+/// renames it into place, so a crash half-way never leaves a partial file.
+fn write_csv_atomically<R, I>(path: &Path, header: &[&str], rows: R) -> Result<(), BedFileError>
+where
+    R: IntoIterator<Item = I>,
+    I: IntoIterator<Item = String>,
+{
     let p = path.display().to_string();
     let io = |e: std::io::Error| BedFileError::Io {
         path: p.clone(),
@@ -117,19 +121,27 @@ pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError
     };
     let tmp = path.with_extension(format!("tmp{}", std::process::id()));
     let mut w = csv::Writer::from_path(&tmp).map_err(|e| io(e.into()))?;
-    w.write_record(["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"])
-        .map_err(|e| io(e.into()))?;
-    for g in grains {
-        let row = [
-            g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y,
-            g.omega.z,
-        ];
-        w.write_record(row.iter().map(|x| format!("{x:e}")))
-            .map_err(|e| io(e.into()))?;
+    w.write_record(header).map_err(|e| io(e.into()))?;
+    for row in rows {
+        w.write_record(row).map_err(|e| io(e.into()))?;
     }
     w.flush().map_err(io)?;
     drop(w);
     std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// Writes a bed CSV with all ten columns, to a temporary file renamed into place (a
+/// crash half-way leaves no partial bed).
+pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
+    let header = ["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"];
+    let rows = grains.iter().map(|g| {
+        [
+            g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y,
+            g.omega.z,
+        ]
+        .map(|x| format!("{x:e}"))
+    });
+    write_csv_atomically(path, &header, rows)
 }
 
 /// The contact-history file saved beside bed `path`: `NAME.csv` → `NAME.contacts.csv`.
@@ -144,28 +156,17 @@ pub fn contacts_path(path: &Path) -> std::path::PathBuf {
 /// Writes the contact histories of a bed (`i,j,xi_x_m,xi_y_m,xi_z_m`; j < 0 is wall
 /// −1 − j), to a temporary file renamed into place.
 pub fn write_contacts(path: &Path, contacts: &[ContactRecord]) -> Result<(), BedFileError> {
-    let p = path.display().to_string();
-    let io = |e: std::io::Error| BedFileError::Io {
-        path: p.clone(),
-        source: e,
-    };
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    let mut w = csv::Writer::from_path(&tmp).map_err(|e| io(e.into()))?;
-    w.write_record(["i", "j", "xi_x_m", "xi_y_m", "xi_z_m"])
-        .map_err(|e| io(e.into()))?;
-    for c in contacts {
-        w.write_record([
+    let header = ["i", "j", "xi_x_m", "xi_y_m", "xi_z_m"];
+    let rows = contacts.iter().map(|c| {
+        [
             c.i.to_string(),
             c.j.to_string(),
             format!("{:e}", c.xi.x),
             format!("{:e}", c.xi.y),
             format!("{:e}", c.xi.z),
-        ])
-        .map_err(|e| io(e.into()))?;
-    }
-    w.flush().map_err(io)?;
-    drop(w);
-    std::fs::rename(&tmp, path).map_err(io)
+        ]
+    });
+    write_csv_atomically(path, &header, rows)
 }
 
 /// Reads the contact histories beside bed `bed_path`, if that file exists.

@@ -190,20 +190,9 @@ impl NeighbourList {
         self.ref_pos.clear();
     }
 
-    /// Largest displacement (m) since the last build, squared, compared with (skin/2)².
-    fn needs_rebuild(&self, pos: &[DVec3]) -> bool {
-        if !self.valid || self.ref_pos.len() != pos.len() {
-            return true;
-        }
-        let lim = 0.25 * self.skin * self.skin;
-        pos.iter()
-            .zip(&self.ref_pos)
-            .any(|(p, r)| (*p - *r).length_squared() > lim)
-    }
-
     /// Rebuilds the list if needed; returns true when it did.
     pub fn update(&mut self, pos: &[DVec3], radius: &[f64], max_radius: f64) -> bool {
-        if !self.needs_rebuild(pos) {
+        if !self.moved_too_far(pos, 0..pos.len() as u32) {
             return false;
         }
         self.rebuild(pos, radius, max_radius);
@@ -298,12 +287,12 @@ impl NeighbourList {
 
     /// Whether some grain of `which` has moved more than half the skin since the
     /// last build (the others are known not to have moved).
-    pub fn moved_too_far(&self, pos: &[DVec3], which: &[u32]) -> bool {
+    pub fn moved_too_far(&self, pos: &[DVec3], which: impl IntoIterator<Item = u32>) -> bool {
         if !self.valid || self.ref_pos.len() != pos.len() {
             return true;
         }
         let lim = 0.25 * self.skin * self.skin;
-        which.iter().any(|&i| {
+        which.into_iter().any(|i| {
             let i = i as usize;
             (pos[i] - self.ref_pos[i]).length_squared() > lim
         })

@@ -148,6 +148,35 @@ impl Walls {
     }
 }
 
+/// Hertz–Mindlin between grain `i` and `plane`, overlapping by `overlap` (m), with
+/// the pair's history `xi`: (force N, torque N·m, rolling budget N·m) on the grain.
+#[inline(always)]
+fn wall_load(
+    g: &Grains,
+    i: usize,
+    plane: &Plane,
+    overlap: f64,
+    c: &PairConstants,
+    xi: &mut DVec3,
+    dt: f64,
+) -> (DVec3, DVec3, f64) {
+    let n = plane.normal;
+    let ci = g.radius[i] - 0.5 * overlap;
+    let k = Contact {
+        overlap,
+        normal: n,
+        r_eff: g.radius[i],
+        m_eff: 1.0 / g.inv_mass[i],
+        v_rel: g.vel[i] - ci * g.omega[i].cross(n),
+    };
+    let f = contact_force(c, &k, xi, dt);
+    (
+        f.force,
+        -ci * n.cross(f.tangential),
+        c.rolling_friction * f.normal_elastic * ci,
+    )
+}
+
 /// Grain–wall Hertz–Mindlin contacts of the awake grains: adds forces, torques and
 /// rolling budgets (a sleeping grain's wall contacts are frozen with it).
 pub fn grain_wall_contacts(
@@ -177,21 +206,10 @@ pub fn grain_wall_contacts(
                 continue;
             }
             walls.live[i] |= bit;
-            let xi = &mut walls.history[i * nw + w];
-            let n = plane.normal;
-            let ci = r - 0.5 * overlap;
-            let v_rel = g.vel[i] - ci * g.omega[i].cross(n);
-            let k = Contact {
-                overlap,
-                normal: n,
-                r_eff: r,
-                m_eff: 1.0 / g.inv_mass[i],
-                v_rel,
-            };
-            let f = contact_force(c, &k, xi, dt);
-            g.force[i] += f.force;
-            g.torque[i] += -ci * n.cross(f.tangential);
-            g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
+            let l = wall_load(g, i, plane, overlap, c, &mut walls.history[i * nw + w], dt);
+            g.force[i] += l.0;
+            g.torque[i] += l.1;
+            g.roll[i] += l.2;
             stats.record(overlap, r, i);
         }
     }
@@ -215,19 +233,10 @@ pub fn frozen_wall_load(
             continue;
         }
         let mut xi = walls.history[i * nw + w];
-        let n = plane.normal;
-        let ci = r - 0.5 * overlap;
-        let k = Contact {
-            overlap,
-            normal: n,
-            r_eff: r,
-            m_eff: 1.0 / g.inv_mass[i],
-            v_rel: g.vel[i] - ci * g.omega[i].cross(n),
-        };
-        let cf = contact_force(c, &k, &mut xi, dt);
-        f += cf.force;
-        t += -ci * n.cross(cf.tangential);
-        roll += c.rolling_friction * cf.normal_elastic * ci;
+        let l = wall_load(g, i, plane, overlap, c, &mut xi, dt);
+        f += l.0;
+        t += l.1;
+        roll += l.2;
     }
     (f, t, roll)
 }

@@ -378,9 +378,8 @@ impl World {
     /// in the last step).
     fn update_neighbours(&mut self) {
         let pos = &self.grains.pos;
-        if self.neighbours.moved_too_far(pos, &self.sleep.awake_list)
-            || self.neighbours.moved_too_far(pos, &self.sleep.just_slept)
-        {
+        let moved = self.sleep.awake_list.iter().chain(&self.sleep.just_slept);
+        if self.neighbours.moved_too_far(pos, moved.copied()) {
             let r_max = self.grains.max_radius();
             self.neighbours
                 .rebuild_now(&self.grains.pos, &self.grains.radius, r_max);

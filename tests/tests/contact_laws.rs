@@ -222,7 +222,7 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
 
 /// A grain on the floor under gravity tilted by θ (so the floor is an incline of
 /// angle θ), with its static overlap settled first.
-fn grain_on_incline(theta: f64, steps_s: f64) -> (f64, World) {
+fn grain_on_incline(theta: f64) -> World {
     let r: f64 = 0.01;
     let g = 9.81;
     let mut s = bare_scenario();
@@ -232,8 +232,7 @@ fn grain_on_incline(theta: f64, steps_s: f64) -> (f64, World) {
     s.sleep.enabled = false;
     s.gravity_m_s2 = [g * theta.sin(), -g * theta.cos(), 0.0];
     s.time_step.max_speed_m_s = Some(0.1);
-    let w = World::new(&s, &[grain(DVec3::new(5.0, r - 1.4e-5, 5.0), r)]).expect("valid");
-    (steps_s, w)
+    World::new(&s, &[grain(DVec3::new(5.0, r - 1.4e-5, 5.0), r)]).expect("valid")
 }
 
 /// Static rolling resistance (MODEL.md): a sphere on an incline gentler than its
@@ -243,7 +242,7 @@ fn grain_on_incline(theta: f64, steps_s: f64) -> (f64, World) {
 #[test]
 fn sphere_on_gentle_incline_stays_at_rest() {
     let theta = 0.2f64.atan();
-    let (_, mut w) = grain_on_incline(theta, 0.0);
+    let mut w = grain_on_incline(theta);
     for _ in 0..(1.0 / w.dt) as u64 {
         w.step().expect("stable");
     }
@@ -265,7 +264,7 @@ fn sphere_on_gentle_incline_stays_at_rest() {
 #[test]
 fn sphere_on_steep_incline_rolls_at_textbook_acceleration() {
     let theta = 0.4f64.atan();
-    let (_, mut w) = grain_on_incline(theta, 0.0);
+    let mut w = grain_on_incline(theta);
     let mu_r = w.scenario.pairs.grain_wall.rolling_friction;
     for _ in 0..(0.02 / w.dt) as u64 {
         w.step().expect("stable");

@@ -4,7 +4,7 @@
 
 use tetherdem::bed::prepare_bed;
 use tetherdem::run::Run;
-use tetherdem::{DVec3, OperatingCondition, Scale, Scenario, World};
+use tetherdem::{DVec3, Scale, Scenario, World};
 use tetherdem_tests::small_bed_scenario;
 
 /// A settled bed left alone with sleeping on. The loaded bed's few grains whose
@@ -156,7 +156,6 @@ fn landings_match_with_sleeping_on_and_off() {
             "OC{}: largest detector difference {:.3e} m over 0.5 s; awake share at 0.5 s {:.3}",
             oc.id, worst, tracks[1].1
         );
-        let _: &OperatingCondition = &oc;
         assert!(worst < 1e-4, "OC{}: detectors differ by {worst} m", oc.id);
     }
 }
