@@ -1,11 +1,17 @@
-//! Bed preparation: seeded deposition of grains into the groove, settled under a
-//! stronger gravity that is then ramped down slowly with damping to the target, and
-//! finished when every grain is at rest, that is asleep (see [`crate::sleep`]), or
-//! when `bed.max_settle_time_s` runs out (MODEL.md "Bed preparation": gravity is never
-//! switched abruptly, so the bed does not spring apart).
+//! Bed preparation: a seeded deposition of grains into the groove, trimmed to the
+//! bed depth and settled under the target gravity until every grain is at rest, that
+//! is asleep (see [`crate::sleep`]), or until `bed.max_settle_time_s` runs out.
+//!
+//! Two depositions (`bed.method`): `sequential` (default) drops grains one at a time
+//! and rolls each to a stable spot geometrically (see [`crate::deposition`]), so the
+//! bed is in equilibrium before the DEM steps it; `poured` lets a loose lattice fall
+//! under a stronger gravity that is then ramped down slowly with damping (MODEL.md
+//! "Bed preparation": gravity is never switched abruptly, so the bed does not spring
+//! apart).
 
+use crate::deposition::{deposit, Container};
 use crate::grains::{ContactRecord, GrainRecord};
-use crate::params::{InvalidField, Scenario};
+use crate::params::{BedMethod, InvalidField, Scenario};
 use crate::world::{StepError, World};
 use glam::DVec3;
 use rand_core::{RngCore, SeedableRng};
@@ -22,6 +28,18 @@ pub enum BedError {
     #[error("bed preparation failed: {0}")]
     Unstable(#[from] StepError),
 }
+
+/// Revision of the preparation algorithm: part of a cached bed's key, so that a bed
+/// cached by an older build is prepared again rather than reused.
+pub const REVISION: u32 = 2;
+
+/// Largest speed the settling of a sequential deposition resolves (m/s), ten times
+/// the fastest grain measured while the beds of both presets settle.
+const SETTLE_SPEED_M_S: f64 = 1e-3;
+/// Share of the Rayleigh step used while a sequential deposition settles: a binary
+/// contact at [`SETTLE_SPEED_M_S`] still spans more than 10 steps, and the stiffest
+/// resting contact (a grain on the floor under a 0.3 m bed) about 25.
+const SETTLE_RAYLEIGH_FRACTION: f64 = 0.9;
 
 /// A prepared bed and how it was made.
 #[derive(Clone, Debug)]
@@ -40,6 +58,8 @@ pub struct PreparedBed {
     /// acceleration below half of `bed.rest_acceleration_m_s2` and no drift, for
     /// `sleep.time_s`) before `bed.max_settle_time_s` ran out.
     pub settled: bool,
+    /// Grains still awake (not at rest) at the end.
+    pub awake: usize,
 }
 
 /// Uniform f64 in [0, 1) from 53 random bits.
@@ -127,10 +147,163 @@ fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
     p
 }
 
-/// Prepares the bed of scenario `s`; `progress` is called with the simulated
-/// preparation time (s) now and then.
+/// The grains of a sequential deposition (see [`crate::deposition`]): enough drops
+/// at seeded random spots to fill the groove above `bed.depth_m`, with random radii
+/// in d/2·(1 ± spread), trimmed to the depth.
+pub fn sequential_deposit(s: &Scenario) -> Vec<GrainRecord> {
+    let g = &s.grains;
+    let mut rng = Pcg64::seed_from_u64(s.bed.seed);
+    let r_mean = 0.5 * g.diameter_m;
+    let v_mean =
+        4.0 / 3.0 * core::f64::consts::PI * r_mean.powi(3) * (1.0 + g.diameter_spread.powi(2));
+    // A random loose packing is about 0.58 dense: 0.6 over three diameters more than
+    // the depth fills it above the trim everywhere.
+    let (lx, lz) = (s.groove.length_x_m, s.groove.width_z_m);
+    let volume = lx * lz * (s.bed.depth_m + 3.0 * g.diameter_m);
+    let n = (0.6 * volume / v_mean).ceil() as usize;
+    let mut radii = Vec::with_capacity(n);
+    let mut spots = Vec::with_capacity(n);
+    for _ in 0..n {
+        let r = r_mean * (1.0 + g.diameter_spread * (2.0 * uniform(&mut rng) - 1.0));
+        let x = r + (lx - 2.0 * r) * uniform(&mut rng);
+        let z = r + (lz - 2.0 * r) * uniform(&mut rng);
+        radii.push(r);
+        spots.push((x, z));
+    }
+    let c = Container {
+        length_x_m: lx,
+        width_z_m: lz,
+    };
+    deposit(c, &radii, &spots, &|p| below_trim(s, p))
+}
+
+/// Whether a grain centred at `p` lies below the trim: `bed.depth_m` less a mean
+/// radius, with the optional sinusoidal roughness.
+fn below_trim(s: &Scenario, p: DVec3) -> bool {
+    let r_mean = 0.5 * s.grains.diameter_m;
+    let lambda = 0.25 * s.groove.length_x_m.max(s.groove.width_z_m);
+    let tau = 2.0 * core::f64::consts::PI / lambda;
+    let rough = s.bed.roughness_m * libm::sin(tau * p.x) * libm::sin(tau * p.z);
+    p.y <= s.bed.depth_m - r_mean + rough
+}
+
+/// Prepares the bed of scenario `s` by `bed.method`; `progress` is called with the
+/// simulated preparation time (s) now and then.
 pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<PreparedBed, BedError> {
     s.validate()?;
+    match s.bed.method {
+        BedMethod::Sequential => prepare_sequential(s, progress),
+        BedMethod::Poured => prepare_poured(s, progress),
+    }
+}
+
+/// A sequential deposition, trimmed, then settled under the target gravity: the
+/// packing is in equilibrium as built, so only the grains' weight has to load the
+/// contacts.
+fn prepare_sequential(
+    s: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<PreparedBed, BedError> {
+    let grains = sequential_deposit(s);
+    // The grains only sink by the compression of their contacts (measured: below
+    // 0.1 mm/s), so the step resolves contacts at `SETTLE_SPEED_M_S` and is a larger
+    // share of the Rayleigh step than in a run (still below it, and checked as
+    // always); where that check fails, the scenario's own step is used.
+    let mut ps = prep_scenario(s, 0.0);
+    ps.time_step.max_speed_m_s = Some(SETTLE_SPEED_M_S);
+    ps.time_step.rayleigh_fraction = ps.time_step.rayleigh_fraction.max(SETTLE_RAYLEIGH_FRACTION);
+    let mut w = match World::new(&ps, &grains) {
+        Ok(w) => w,
+        Err(_) => World::new(&prep_scenario(s, 0.0), &grains)?,
+    };
+    w.gravity = s.gravity();
+    let settled = settle(
+        &mut w,
+        s,
+        Damping::WhileMostlyAwake(s.bed.settle_damping_per_s),
+        progress,
+    )?;
+    Ok(PreparedBed {
+        mean_speed_m_s: w.grains.mean_speed(),
+        deposit_time_s: 0.0,
+        prep_time_s: w.time_s,
+        grains: w.grains.records(),
+        contacts: w.contact_records(),
+        settled,
+        awake: w.sleep.awake_list.len(),
+    })
+}
+
+/// Steps at which progress is reported: every 0.05 s of simulated time.
+fn report_every(w: &World) -> u64 {
+    ((0.05 / w.dt).ceil() as u64).max(1)
+}
+
+/// Artificial damping while a bed settles.
+#[derive(Clone, Copy, Debug)]
+enum Damping {
+    /// This much (1/s) while more than 1 % of the grains are awake, none after: the
+    /// few grains still rolling into place then get there at their own pace rather
+    /// than at a damped crawl.
+    WhileMostlyAwake(f64),
+    /// This much (1/s) at first, fading linearly to zero over 0.5 s; no grain counts
+    /// as at rest before it has faded.
+    FadingOver05s(f64),
+}
+
+/// Settles `w` under the target gravity, with artificial `damping`, until at rest:
+/// every grain asleep, that is slow and near equilibrium for `sleep.time_s` (see `crate::sleep`), with the bed's rest speed and acceleration as
+/// limits, and still so when each is checked once more against its neighbours as
+/// they are then. Returns whether that happened within `bed.max_settle_time_s`.
+fn settle(
+    w: &mut World,
+    s: &Scenario,
+    damping: Damping,
+    progress: &mut dyn FnMut(f64),
+) -> Result<bool, BedError> {
+    let b = &s.bed;
+    let dt = w.dt;
+    let report = report_every(w);
+    w.gravity = s.gravity();
+    w.set_sleeping(true);
+    w.sleep.speed_m_s = b.rest_speed_m_s;
+    w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2;
+    let settle_steps = (b.max_settle_time_s / dt).ceil() as u64;
+    let fade = match damping {
+        Damping::WhileMostlyAwake(_) => 0,
+        Damping::FadingOver05s(_) => (0.5 / dt).ceil() as u64,
+    };
+    let mut settled = false;
+    let mut checking = false;
+    for k in 0..settle_steps {
+        w.damping_per_s = match damping {
+            Damping::WhileMostlyAwake(c) if w.awake_fraction() > 0.01 => c,
+            Damping::WhileMostlyAwake(_) => 0.0,
+            Damping::FadingOver05s(c) => c * (1.0 - (k as f64 / fade as f64)).max(0.0),
+        };
+        if checking {
+            // Every grain asleep: check each one's balance once more against its
+            // neighbours as they are now; done when none wakes.
+            w.sleep.touch_all_sleeping();
+        }
+        w.step()?;
+        if k % report == 0 {
+            progress(w.time_s);
+        }
+        let all_asleep = k >= fade && w.sleep.awake_list.is_empty();
+        if checking && all_asleep {
+            settled = true;
+            break;
+        }
+        checking = all_asleep;
+    }
+    w.damping_per_s = 0.0;
+    Ok(settled)
+}
+
+/// The poured bed: deposition from a loose lattice under the stronger gravity, a
+/// hold, a ramp down to the target gravity, and the settling.
+fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<PreparedBed, BedError> {
     let lattice = initial_lattice(s);
     let fill = lattice.iter().map(|g| g.pos.y).fold(0.0, f64::max);
     let ps = prep_scenario(s, fill);
@@ -145,7 +318,7 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     let g_prep = b.prep_gravity_m_s2;
     let g_end = target.length();
     let dt = w.dt;
-    let report = ((0.05 / dt).ceil() as u64).max(1);
+    let report = report_every(&w);
 
     // Deposition under the stronger gravity, with less friction and damping; grains
     // that have come to rest at the bottom sleep meanwhile.
@@ -169,18 +342,7 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
     w.restore_constants();
 
     // Trim to the target depth (with the optional roughness) while the bed is packed.
-    let r_mean = 0.5 * s.grains.diameter_m;
-    let lambda = 0.25 * s.groove.length_x_m.max(s.groove.width_z_m);
-    let keep: Vec<bool> = w
-        .grains
-        .pos
-        .iter()
-        .map(|p| {
-            let tau = 2.0 * core::f64::consts::PI / lambda;
-            let rough = b.roughness_m * libm::sin(tau * p.x) * libm::sin(tau * p.z);
-            p.y <= b.depth_m - r_mean + rough
-        })
-        .collect();
+    let keep: Vec<bool> = w.grains.pos.iter().map(|&p| below_trim(s, p)).collect();
     w.retain_grains(&keep);
 
     // Hold the trimmed bed under the deposition gravity, with the grains' own
@@ -222,36 +384,8 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
         }
     }
 
-    // Settle under the target gravity, damping fading out, until at rest: every
-    // grain asleep, that is slow and near equilibrium for `sleep.time_s`
-    // (see `crate::sleep`), with the bed's rest speed and acceleration as limits.
-    w.gravity = target;
-    w.set_sleeping(true);
-    w.sleep.speed_m_s = b.rest_speed_m_s;
-    w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2;
-    let settle_steps = (b.max_settle_time_s / dt).ceil() as u64;
-    let fade = (0.5 / dt).ceil() as u64;
-    let mut settled = false;
-    let mut checking = false;
-    for k in 0..settle_steps {
-        w.damping_per_s = b.prep_damping_per_s * (1.0 - (k as f64 / fade as f64)).max(0.0);
-        if checking {
-            // Every grain asleep: check each one's balance once more against its
-            // neighbours as they are now; done when none wakes.
-            w.sleep.touch_all_sleeping();
-        }
-        w.step()?;
-        if k % report == 0 {
-            progress(w.time_s);
-        }
-        let all_asleep = k >= fade && w.sleep.awake_list.is_empty();
-        if checking && all_asleep {
-            settled = true;
-            break;
-        }
-        checking = all_asleep;
-    }
-    w.damping_per_s = 0.0;
+    let fading = Damping::FadingOver05s(s.bed.prep_damping_per_s);
+    let settled = settle(&mut w, s, fading, progress)?;
     Ok(PreparedBed {
         mean_speed_m_s: w.grains.mean_speed(),
         deposit_time_s: deposited_at,
@@ -259,13 +393,20 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
         grains: w.grains.records(),
         contacts: w.contact_records(),
         settled,
+        awake: w.sleep.awake_list.len(),
     })
 }
 
-/// The longest simulated time a preparation of `s` can take (s): deposition (up to
-/// four times `bed.deposit_time_s`), the hold, the ramp and the settling.
+/// The longest simulated time a preparation of `s` can take (s): the settling, and
+/// for a poured bed the deposition (up to four times `bed.deposit_time_s`), the hold
+/// and the ramp before it.
 pub fn prep_time_bound(s: &Scenario) -> f64 {
-    5.0 * s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s
+    match s.bed.method {
+        BedMethod::Sequential => s.bed.max_settle_time_s,
+        BedMethod::Poured => {
+            5.0 * s.bed.deposit_time_s + s.bed.ramp_time_s + s.bed.max_settle_time_s
+        }
+    }
 }
 
 /// Height of the bed surface (m): the highest grain top.

@@ -8,14 +8,11 @@ use crate::run::Run;
 /// Steps of the golden run after the bed is prepared.
 pub const GOLDEN_STEPS: u64 = 300;
 
-/// Hash of the full state after `GOLDEN_STEPS` steps of the reduced OC 2, the bed
-/// prepared from seed 1 with its preparation shortened to keep the check quick.
+/// Hash of the full state after `GOLDEN_STEPS` steps of the reduced OC 2, on the
+/// reduced bed of seed 1 as the study prepares it.
 pub fn reduced_oc2_hash() -> u64 {
     let oc = OperatingCondition::get(2).expect("OC 2 exists");
-    let mut s = Scenario::for_condition(Scale::Reduced, &oc);
-    s.bed.deposit_time_s = 0.5;
-    s.bed.ramp_time_s = 0.3;
-    s.bed.max_settle_time_s = 0.2;
+    let s = Scenario::for_condition(Scale::Reduced, &oc);
     let bed = prepare_bed(&s, &mut |_| {}).expect("the reduced bed prepares");
     let mut run =
         Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("the reduced scenario is valid");
@@ -28,4 +25,4 @@ pub fn reduced_oc2_hash() -> u64 {
 /// the physics that is intended changes it: run
 /// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
 /// change is wanted, and paste the printed hash here.
-pub const REDUCED_OC2_HASH: &str = "c95eae52e16331f2";
+pub const REDUCED_OC2_HASH: &str = "5dbd8267b125ac35";

@@ -9,6 +9,7 @@
 
 pub mod bed;
 pub mod contacts;
+pub mod deposition;
 pub mod detector_contacts;
 pub mod dual_quat;
 pub mod golden;

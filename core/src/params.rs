@@ -138,9 +138,11 @@ pub struct BedParams {
     pub file: Option<String>,
     /// Bed depth (m) (default: `0.3`; reduced preset `0.15`).
     pub depth_m: f64,
+    /// How the bed is built (default: `"sequential"`, see [`BedMethod`]).
+    pub method: BedMethod,
     /// Seed of the deposition (default: `1`).
     pub seed: u64,
-    /// Gravity magnitude of the deposition, ramped down afterwards to the scenario's
+    /// Poured beds: gravity magnitude of the deposition, ramped down afterwards to the scenario's
     /// (m/s²) (default: `1`).
     pub prep_gravity_m_s2: f64,
     /// Time of the deposition under `prep_gravity_m_s2` (s) (default: `1.5`).
@@ -149,6 +151,11 @@ pub struct BedParams {
     pub ramp_time_s: f64,
     /// Artificial viscous damping during deposition and ramp (1/s) (default: `4`).
     pub prep_damping_per_s: f64,
+    /// Viscous damping while a sequential deposition settles, as long as more than
+    /// 1 % of its grains are awake (1/s) (default: `20`, about half the critical
+    /// damping of a 0.3 m bed's slowest vertical mode, so the loading wave dies in a
+    /// few tenths of a second).
+    pub settle_damping_per_s: f64,
     /// Grain–grain friction during deposition only; lower values pack denser
     /// (default: `1.0`).
     pub prep_friction: f64,
@@ -159,12 +166,27 @@ pub struct BedParams {
     /// of the study's gravity), without drifting, for `sleep.time_s`; preparation ends
     /// when every grain is at rest.
     pub rest_acceleration_m_s2: f64,
-    /// Longest settling after the ramp before giving up (s) (default: `3`, reduced
-    /// preset `20`). At full scale most of the bed stays awake while it settles, so
-    /// each simulated second here costs minutes of wall time there.
+    /// Longest settling under the target gravity before giving up (s) (default:
+    /// `3`, reduced preset `20`). A sequential bed of either preset is at rest in
+    /// under 1 s; a poured one takes longer, and at full scale each of its seconds
+    /// costs minutes.
     pub max_settle_time_s: f64,
     /// Amplitude of an optional sinusoidal surface roughness (m) (default: `0`).
     pub roughness_m: f64,
+}
+
+/// How a bed is built before it settles under the target gravity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BedMethod {
+    /// Grains dropped one at a time and rolled, as rigid frictionless spheres, to the
+    /// lowest stable spot (see [`crate::deposition`]); the packing is in equilibrium
+    /// as built, so it settles under the target gravity in a fraction of a second.
+    Sequential,
+    /// Grains poured from a loose lattice under `prep_gravity_m_s2`, held, and
+    /// ramped down to the target gravity, all stepped by the DEM (the `deposit_*`,
+    /// `ramp_time_s`, `prep_gravity_m_s2` and `prep_friction` keys apply).
+    Poured,
 }
 
 /// Pair properties for each kind of grain contact, and for the detectors.
@@ -264,11 +286,13 @@ impl Default for BedParams {
         BedParams {
             file: None,
             depth_m: 0.3,
+            method: BedMethod::Sequential,
             seed: 1,
             prep_gravity_m_s2: 1.0,
             deposit_time_s: 1.5,
             ramp_time_s: 1.5,
             prep_damping_per_s: 4.0,
+            settle_damping_per_s: 20.0,
             prep_friction: 1.0,
             rest_speed_m_s: 1e-4,
             rest_acceleration_m_s2: 5e-3,
@@ -617,6 +641,14 @@ impl Scenario {
         v.in_range(
             "bed.prep_damping_per_s",
             b.prep_damping_per_s,
+            0.0,
+            true,
+            1e3,
+            "0 to 1000 1/s",
+        );
+        v.in_range(
+            "bed.settle_damping_per_s",
+            b.settle_damping_per_s,
             0.0,
             true,
             1e3,

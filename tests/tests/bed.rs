@@ -1,18 +1,114 @@
 //! Bed preparation: packing, rest, and staying at rest under microgravity; the angle
 //! of repose of a poured pile.
 
-use tetherdem::bed::{packing_fraction, prepare_bed, surface_height};
-use tetherdem::{DVec3, GrainRecord, World};
+use tetherdem::bed::{
+    packing_fraction, prepare_bed, sequential_deposit, surface_height, PreparedBed,
+};
+use tetherdem::deposition::TOLERANCE_FRACTION;
+use tetherdem::params::BedMethod;
+use tetherdem::{DVec3, GrainRecord, Scale, Scenario, World};
 use tetherdem_tests::{bare_scenario, small_bed_scenario, Lcg};
 
-/// Random loose packing: a bed deposited and settled to 0.01 m/s² has a bulk
-/// packing fraction between 0.55 and 0.64, is at rest (mean speed < 0.1 mm/s), and
-/// stays at rest for the next simulated second: grains move 0.05 mm on average and
-/// none more than a tenth of a diameter, and the surface stays within 1 mm (it does
-/// not spring apart).
+/// Random loose packing by sequential deposition (Visscher & Bolsterli, Nature 239,
+/// 504, 1972, whose rule this is: each sphere rolls, frictionless, to the lowest
+/// stable spot): grains dropped into a box pack, away from its walls and floor, to
+/// the 0.582 that they and later studies report for monosized spheres (accepted:
+/// 0.57–0.60); no two grains overlap by more than 1e-8 of a radius.
 #[test]
-fn prepared_bed_packs_and_stays_at_rest() {
-    let s = small_bed_scenario(0.3, 0.12);
+fn sequential_deposition_packs_as_visscher_bolsterli() {
+    let s = small_bed_scenario(0.3, 0.2);
+    let g = sequential_deposit(&s);
+    let d = s.grains.diameter_m;
+    let lo = DVec3::new(2.0 * d, 2.0 * d, 2.0 * d);
+    let hi = DVec3::new(0.3 - 2.0 * d, 0.2 - 2.0 * d, 0.3 - 2.0 * d);
+    let phi = packing_fraction(&g, lo, hi);
+    let mut worst: f64 = 0.0;
+    for (i, a) in g.iter().enumerate() {
+        for b in &g[i + 1..] {
+            let overlap = a.radius + b.radius - (a.pos - b.pos).length();
+            worst = worst.max(overlap / a.radius);
+        }
+    }
+    println!(
+        "{} grains, bulk packing fraction {phi:.4} (Visscher–Bolsterli 0.582), deepest overlap {worst:.2e} of a radius",
+        g.len()
+    );
+    assert!((0.57..=0.60).contains(&phi), "bulk packing fraction {phi}");
+    assert!(
+        worst <= TOLERANCE_FRACTION,
+        "overlap of {worst} of a radius"
+    );
+}
+
+/// Leaves `bed` alone for 20 s with sleeping off (every grain integrated, every
+/// contact evaluated) and returns the largest displacement of a grain (m).
+fn largest_move_in_20_s(s: &Scenario, bed: &PreparedBed) -> f64 {
+    let mut s = s.clone();
+    s.sleep.enabled = false;
+    let mut w = World::new(&s, &bed.grains).expect("valid");
+    w.restore_contacts(&bed.contacts).expect("contacts");
+    let start = w.grains.pos.clone();
+    while w.time_s < 20.0 {
+        w.step().expect("stable");
+    }
+    w.grains
+        .pos
+        .iter()
+        .zip(&start)
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0, f64::max)
+}
+
+/// Static equilibrium of a prepared bed (MODEL.md grains, 20 mm): deposited and
+/// settled to 0.01 m/s², it fills the groove to its depth, and left alone for 20 s
+/// with sleeping off, no grain moves by more than 0.1 mm (a bed at rest only by a
+/// mean-speed criterion lets grains creep by millimetres).
+#[test]
+fn prepared_bed_is_at_rest() {
+    let s = small_bed_scenario(0.24, 0.1);
+    let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
+    let top = surface_height(&bed.grains);
+    let moved = largest_move_in_20_s(&s, &bed);
+    println!(
+        "{} grains, surface {top:.4} m, settled in {:.2} s; largest move in 20 s with sleeping off {moved:.3e} m",
+        bed.grains.len(),
+        bed.prep_time_s
+    );
+    assert!(bed.settled, "bed did not settle");
+    assert!(
+        (top - 0.1).abs() < 0.01,
+        "surface at {top} m for a 0.1 m bed"
+    );
+    assert!(moved < 1e-4, "a grain moved {moved} m");
+}
+
+/// The same for the reduced preset's bed (50 mm grains), the bed of the reduced
+/// study and the browser demo.
+#[test]
+fn reduced_bed_is_at_rest() {
+    let mut s = Scenario::preset(Scale::Reduced);
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
+    let moved = largest_move_in_20_s(&s, &bed);
+    println!(
+        "{} grains, settled in {:.2} s; largest move in 20 s with sleeping off {moved:.3e} m",
+        bed.grains.len(),
+        bed.prep_time_s
+    );
+    assert!(bed.settled, "bed did not settle");
+    assert!(moved < 1e-4, "a grain moved {moved} m");
+}
+
+/// Random loose packing, poured (`bed.method = "poured"`): a bed deposited under
+/// 1 m/s² and ramped down to 0.01 m/s² has a bulk packing fraction between 0.55 and
+/// 0.64, is at rest (mean speed < 0.1 mm/s), and stays at rest for the next
+/// simulated second: grains move 0.05 mm on average and none more than a tenth of a
+/// diameter, and the surface stays within 1 mm (it does not spring apart).
+#[test]
+fn poured_bed_packs_and_stays_at_rest() {
+    let mut s = small_bed_scenario(0.3, 0.12);
+    s.bed.method = BedMethod::Poured;
     let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
     let d = 2.0 * s.grains.diameter_m;
     let top = surface_height(&bed.grains);

@@ -73,7 +73,14 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
         contacts_path(&a.out).display(),
         bed.grains.len(),
         bed.mean_speed_m_s,
-        if bed.settled { "" } else { " (NOT settled within bed.max_settle_time_s)" },
+        if bed.settled {
+            String::new()
+        } else {
+            format!(
+                " (NOT settled within bed.max_settle_time_s: {} grains still moving)",
+                bed.awake
+            )
+        },
         bed.prep_time_s,
         bed.deposit_time_s,
         started.elapsed().as_secs_f64()

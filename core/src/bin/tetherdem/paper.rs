@@ -92,6 +92,7 @@ fn parse_ocs(spec: &str) -> CliResult<Vec<u8>> {
 fn bed_key(s: &Scenario) -> String {
     let mut h = StateHasher::new();
     let parts = serde_json::to_string(&(
+        tetherdem::bed::REVISION,
         &s.grains,
         &s.groove,
         &s.bed,
