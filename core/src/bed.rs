@@ -161,20 +161,28 @@ pub fn sequential_deposit(s: &Scenario) -> Vec<GrainRecord> {
     let (lx, lz) = (s.groove.length_x_m, s.groove.width_z_m);
     let volume = lx * lz * (s.bed.depth_m + 3.0 * g.diameter_m);
     let n = (0.6 * volume / v_mean).ceil() as usize;
+    let tries = s.bed.drop_tries as usize;
     let mut radii = Vec::with_capacity(n);
-    let mut spots = Vec::with_capacity(n);
+    let mut spots = Vec::with_capacity(n * tries);
     for _ in 0..n {
         let r = r_mean * (1.0 + g.diameter_spread * (2.0 * uniform(&mut rng) - 1.0));
         let x = r + (lx - 2.0 * r) * uniform(&mut rng);
         let z = r + (lz - 2.0 * r) * uniform(&mut rng);
         radii.push(r);
         spots.push((x, z));
+        // The other spots lie within 1.5 diameters of the first.
+        let span = 1.5 * g.diameter_m;
+        for _ in 1..tries {
+            let dx = span * (2.0 * uniform(&mut rng) - 1.0);
+            let dz = span * (2.0 * uniform(&mut rng) - 1.0);
+            spots.push(((x + dx).clamp(r, lx - r), (z + dz).clamp(r, lz - r)));
+        }
     }
     let c = Container {
         length_x_m: lx,
         width_z_m: lz,
     };
-    deposit(c, &radii, &spots, &|p| below_trim(s, p))
+    deposit(c, &radii, tries, &spots, &|p| below_trim(s, p))
 }
 
 /// Whether a grain centred at `p` lies below the trim: `bed.depth_m` less a mean

@@ -9,8 +9,14 @@
 //! no dynamics has to be stepped to make it. Each grain's path is a projected descent:
 //! a step straight down, then the sphere is pushed out of every overlap along the
 //! contact normals (Gauss–Seidel), repeated while it descends and with the step
-//! halved when it does not, down to a step of [`STOP_FRACTION`] of its radius. The
+//! halved when it does not, down to a step of [`STOP_FRACTION`] of its radius; then
+//! small horizontal nudges check that it did not stall on an apex or a ridge. The
 //! remaining overlaps are below [`TOLERANCE_FRACTION`] of a radius.
+//!
+//! A grain may be tried at several spots and placed from the one where it comes to
+//! rest lowest: this fills the pile's holes and packs denser than the one-spot rule
+//! (0.58 in the bulk with one spot, about 0.60 with four). After the trim to the
+//! bed's depth, grains that leant on a removed grain roll on.
 //!
 //! Only + − × ÷ and sqrt: the result is bit-identical on every platform.
 
@@ -32,6 +38,9 @@ const GATHER_MARGIN_FRACTION: f64 = 0.6;
 /// Two grains closer than this fraction of a radius beyond touching count as in
 /// contact (a descent stops within [`STOP_FRACTION`] of its rest).
 const CONTACT_GAP_FRACTION: f64 = 1e-4;
+/// The rough descents that compare a grain's drop spots stop at this fraction of
+/// its radius.
+const ROUGH_STOP_FRACTION: f64 = 1e-3;
 /// Horizontal nudges tried at the end of a descent, as a fraction of the radius ...
 const NUDGE_FRACTION: f64 = 1e-3;
 /// ... in this many directions, evenly spaced (cos, sin below) ...
@@ -322,9 +331,13 @@ impl Pile {
     }
 }
 
-/// Drops `radii.len()` grains, in order, at the spots `spots` (x, z in m, each within
-/// the container less the grain's radius), keeps those whose rest position passes
-/// `keep` (the trim to the bed's depth), and returns them at rest (velocities zero).
+/// Drops `radii.len()` grains, in order, and returns them at rest (velocities zero),
+/// trimmed. Grain k is dropped at each of its spots `spots[k * tries..(k + 1) * tries]`
+/// (x, z in m, each within the container less the grain's radius), rolled roughly to
+/// rest from each, and placed, fully rolled, from the one that ends lowest: one spot
+/// is Visscher & Bolsterli's rule (a random loose packing of 0.58), and the lowest of
+/// several fills the holes of the pile and packs denser. Grains whose rest position
+/// fails `keep` (the trim to the bed's depth) are then removed.
 ///
 /// A grain near the trim may have leant on a grain above it that the trim removed, so
 /// every kept grain that touched a removed one rolls on from where it is (lowest
@@ -332,16 +345,34 @@ impl Pile {
 pub fn deposit(
     c: Container,
     radii: &[f64],
+    tries: usize,
     spots: &[(f64, f64)],
     keep: &dyn Fn(DVec3) -> bool,
 ) -> Vec<GrainRecord> {
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     let mut pile = Pile::new(c, r_max);
     let mut near = Vec::new();
-    for (&r, &(x, z)) in radii.iter().zip(spots) {
-        let y = pile.drop_height(x, z, r, &mut near);
-        let p = pile.descend(DVec3::new(x, y, z), r, c, &mut near);
-        pile.insert(p, r);
+    let mut active = Vec::new();
+    let tries = tries.max(1);
+    for (&r, spots) in radii.iter().zip(spots.chunks(tries)) {
+        let mut lowest: Option<DVec3> = None;
+        for &(x, z) in spots {
+            let y = pile.drop_height(x, z, r, &mut near);
+            let start = DVec3::new(x, y, z);
+            let p = if tries == 1 {
+                start
+            } else {
+                let (first, rough) = (FIRST_STEP_FRACTION * r, ROUGH_STOP_FRACTION * r);
+                pile.slide(start, first, rough, r, c, &mut near, &mut active)
+            };
+            if lowest.is_none_or(|b| p.y < b.y) {
+                lowest = Some(p);
+            }
+        }
+        if let Some(p) = lowest {
+            let p = pile.descend(p, r, c, &mut near);
+            pile.insert(p, r);
+        }
     }
 
     // The trim, and the grains it exposed.
@@ -424,9 +455,8 @@ mod tests {
     fn a_grain_dropped_on_a_grain_rolls_off_to_the_floor() {
         // The second grain lands just off the first one's apex and must end on the
         // floor beside it, not overlapping it.
-        let g = deposit(BOX, &[0.01, 0.01], &[(0.05, 0.05), (0.0505, 0.05)], &|_| {
-            true
-        });
+        let spots = [(0.05, 0.05), (0.0505, 0.05)];
+        let g = deposit(BOX, &[0.01, 0.01], 1, &spots, &|_| true);
         assert!((g[1].pos.y - 0.01).abs() < 1e-9, "y = {}", g[1].pos.y);
         let d = (g[1].pos - g[0].pos).length();
         assert!(d >= 0.02 * (1.0 - 1e-8), "overlap: centre distance {d}");
@@ -446,7 +476,7 @@ mod tests {
             (cx - 0.5 * h, cz - r),
             (cx + 1e-4, cz + 2e-4),
         ];
-        let g = deposit(BOX, &[r; 4], &spots, &|_| true);
+        let g = deposit(BOX, &[r; 4], 1, &spots, &|_| true);
         let want = r + 2.0 * r * (2.0_f64 / 3.0).sqrt();
         // A descent ends within its last step, STOP_FRACTION × r, of the rest spot.
         assert!(

@@ -151,6 +151,11 @@ pub struct BedParams {
     pub ramp_time_s: f64,
     /// Artificial viscous damping during deposition and ramp (1/s) (default: `4`).
     pub prep_damping_per_s: f64,
+    /// Sequential deposition: each grain is dropped at this many spots near one
+    /// another and placed from the one where it rests lowest (default: `4`; `1` is
+    /// Visscher & Bolsterli's rule, which packs to 0.58; 4 packs the bulk to about
+    /// 0.60 and the whole bed as densely as a poured one; allowed 1–16).
+    pub drop_tries: u32,
     /// Viscous damping while a sequential deposition settles, as long as more than
     /// 1 % of its grains are awake (1/s) (default: `20`, about half the critical
     /// damping of a 0.3 m bed's slowest vertical mode, so the loading wave dies in a
@@ -292,6 +297,7 @@ impl Default for BedParams {
             deposit_time_s: 1.5,
             ramp_time_s: 1.5,
             prep_damping_per_s: 4.0,
+            drop_tries: 4,
             settle_damping_per_s: 20.0,
             prep_friction: 1.0,
             rest_speed_m_s: 1e-4,
@@ -645,6 +651,14 @@ impl Scenario {
             true,
             1e3,
             "0 to 1000 1/s",
+        );
+        v.in_range(
+            "bed.drop_tries",
+            b.drop_tries as f64,
+            1.0,
+            true,
+            16.0,
+            "1 to 16",
         );
         v.in_range(
             "bed.settle_damping_per_s",

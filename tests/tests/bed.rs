@@ -13,15 +13,20 @@ use tetherdem_tests::{bare_scenario, small_bed_scenario, Lcg};
 /// 504, 1972, whose rule this is: each sphere rolls, frictionless, to the lowest
 /// stable spot): grains dropped into a box pack, away from its walls and floor, to
 /// the 0.582 that they and later studies report for monosized spheres (accepted:
-/// 0.57–0.60); no two grains overlap by more than 1e-8 of a radius.
+/// 0.57–0.60); no two grains overlap by more than 1e-8 of a radius. Placing each
+/// grain from the lowest of 4 drop spots (the default) packs denser.
 #[test]
 fn sequential_deposition_packs_as_visscher_bolsterli() {
-    let s = small_bed_scenario(0.3, 0.2);
+    let mut s = small_bed_scenario(0.3, 0.2);
+    s.bed.drop_tries = 1;
     let g = sequential_deposit(&s);
     let d = s.grains.diameter_m;
     let lo = DVec3::new(2.0 * d, 2.0 * d, 2.0 * d);
     let hi = DVec3::new(0.3 - 2.0 * d, 0.2 - 2.0 * d, 0.3 - 2.0 * d);
     let phi = packing_fraction(&g, lo, hi);
+    // The default, lowest of 4 drop spots, fills holes and packs denser.
+    s.bed.drop_tries = 4;
+    let phi4 = packing_fraction(&sequential_deposit(&s), lo, hi);
     let mut worst: f64 = 0.0;
     for (i, a) in g.iter().enumerate() {
         for b in &g[i + 1..] {
@@ -30,10 +35,14 @@ fn sequential_deposition_packs_as_visscher_bolsterli() {
         }
     }
     println!(
-        "{} grains, bulk packing fraction {phi:.4} (Visscher–Bolsterli 0.582), deepest overlap {worst:.2e} of a radius",
+        "{} grains, bulk packing fraction {phi:.4} (Visscher–Bolsterli 0.582), deepest overlap {worst:.2e} of a radius; lowest of 4 spots: {phi4:.4}",
         g.len()
     );
     assert!((0.57..=0.60).contains(&phi), "bulk packing fraction {phi}");
+    assert!(
+        phi4 > phi + 0.005,
+        "lowest of 4 spots packs to {phi4}, one to {phi}"
+    );
     assert!(
         worst <= TOLERANCE_FRACTION,
         "overlap of {worst} of a radius"
