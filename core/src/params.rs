@@ -100,7 +100,8 @@ pub struct TimeStepParams {
     /// (default: `10`).
     pub min_steps_per_contact: f64,
     /// A run stops as unstable when an overlap exceeds this fraction of the smaller
-    /// radius (default: `0.05`; the landings of both presets peak near 0.024).
+    /// radius (default: `0.05`; the landings peak near 0.023 in the reduced preset
+    /// and 0.031 at full scale).
     pub max_overlap_ratio: f64,
 }
 
@@ -362,7 +363,7 @@ pub enum Scale {
     /// The default: at most a few thousand grains, the same materials (see
     /// [`Scenario::preset`]).
     Reduced,
-    /// MODEL.md at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (~170,000).
+    /// MODEL.md at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (about 162,000).
     Full,
 }
 
@@ -430,7 +431,7 @@ impl Scenario {
     ///
     /// `Full` is MODEL.md as written. `Reduced` keeps every material, pair property,
     /// the detectors, the tether, gravity and the 20 s duration, and changes only the
-    /// bed so that it has about 1,700 grains and runs in real time in a browser:
+    /// bed so that it has about 1,600 grains and runs in real time in a browser:
     /// - grain diameter 50 mm instead of 20 mm (2.5×), so the Rayleigh step, and the
     ///   time step with it, is 2.5× longer;
     /// - groove 1.4 m (X) × 1.1 m (Z) instead of 2 m × 2 m: the detectors sit 0.1 m
