@@ -21,7 +21,7 @@ use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario}
 pub enum ScaleArg {
     /// At most a few thousand grains (the default; see the README).
     Reduced,
-    /// MODEL.md at full size, about 170,000 grains.
+    /// MODEL.md at full size, about 162,000 grains.
     Full,
 }
 
