@@ -437,3 +437,115 @@ pub fn packing_fraction(grains: &[GrainRecord], lo: DVec3, hi: DVec3) -> f64 {
     let d = hi - lo;
     vol / (d.x * d.y * d.z)
 }
+
+/// Largest speed of a grain in a loaded bed, per component (m/s): the detectors'
+/// range (`detectors.velocity_m_s`).
+pub const MAX_GRAIN_SPEED_M_S: f64 = 10.0;
+
+/// Checks a bed before anything runs: every grain inside the groove (when its walls
+/// exist) and not below the floor, no two grains overlapping by more than the run's
+/// `time_step.max_overlap_ratio` of the smaller radius, velocities within
+/// ±[`MAX_GRAIN_SPEED_M_S`] per component and spins with a surface speed |ω| r
+/// within the same. The error names the grain by its row in the bed (0-based; in a
+/// bed CSV, line row + 2) and its position.
+pub fn check_grains(s: &Scenario, grains: &[GrainRecord]) -> Result<(), InvalidField> {
+    let limit = s.time_step.max_overlap_ratio;
+    let (lx, lz) = (s.groove.length_x_m, s.groove.width_z_m);
+    let name = |i: usize, g: &GrainRecord| {
+        format!(
+            "row {i} (line {} of a bed CSV): grain at ({:.6}, {:.6}, {:.6}) m, radius {} m",
+            i + 2,
+            g.pos.x,
+            g.pos.y,
+            g.pos.z,
+            g.radius
+        )
+    };
+    let refuse = |i: usize, g: &GrainRecord, allowed: String| InvalidField {
+        field: "bed grains".into(),
+        value: name(i, g),
+        allowed,
+    };
+    for (i, g) in grains.iter().enumerate() {
+        let tol = limit * g.radius;
+        if s.groove.walls {
+            if g.pos.y - g.radius < -tol {
+                return Err(refuse(
+                    i,
+                    g,
+                    format!("above the floor y = 0 (at most {limit} of its radius into it)"),
+                ));
+            }
+            let inside = g.pos.x - g.radius >= -tol
+                && g.pos.x + g.radius <= lx + tol
+                && g.pos.z - g.radius >= -tol
+                && g.pos.z + g.radius <= lz + tol;
+            if !inside {
+                return Err(refuse(
+                    i,
+                    g,
+                    format!(
+                        "inside the groove 0 ≤ x ≤ {lx} m, 0 ≤ z ≤ {lz} m (at most {limit} of its radius into a wall)"
+                    ),
+                ));
+            }
+        }
+        let speed_ok = g.vel.abs().max_element() <= MAX_GRAIN_SPEED_M_S
+            && g.omega.length() * g.radius <= MAX_GRAIN_SPEED_M_S;
+        if !speed_ok {
+            return Err(refuse(
+                i,
+                g,
+                format!(
+                    "velocity components within ±{MAX_GRAIN_SPEED_M_S} m/s and |ω| r ≤ {MAX_GRAIN_SPEED_M_S} m/s (found v = ({}, {}, {}) m/s, |ω| = {} rad/s)",
+                    g.vel.x,
+                    g.vel.y,
+                    g.vel.z,
+                    g.omega.length()
+                ),
+            ));
+        }
+    }
+    // Overlaps, through a grid of cells one largest diameter wide (a BTreeMap keeps
+    // the order, and so the grain reported, the same on every run).
+    let r_max = grains.iter().map(|g| g.radius).fold(0.0, f64::max);
+    let cell = 2.0 * r_max;
+    let key = |p: DVec3| {
+        (
+            libm::floor(p.x / cell) as i64,
+            libm::floor(p.y / cell) as i64,
+            libm::floor(p.z / cell) as i64,
+        )
+    };
+    let mut cells: std::collections::BTreeMap<(i64, i64, i64), Vec<usize>> = Default::default();
+    for (i, g) in grains.iter().enumerate() {
+        cells.entry(key(g.pos)).or_default().push(i);
+    }
+    for (i, a) in grains.iter().enumerate() {
+        let (cx, cy, cz) = key(a.pos);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let Some(list) = cells.get(&(cx + dx, cy + dy, cz + dz)) else {
+                        continue;
+                    };
+                    for &j in list.iter().filter(|&&j| j > i) {
+                        let b = &grains[j];
+                        let overlap = a.radius + b.radius - (a.pos - b.pos).length();
+                        if overlap > limit * a.radius.min(b.radius) {
+                            return Err(refuse(
+                                i,
+                                a,
+                                format!(
+                                    "an overlap with any other grain of at most {limit} of the smaller radius (time_step.max_overlap_ratio); it overlaps row {j} at ({:.6}, {:.6}, {:.6}) m by {overlap:.3e} m",
+                                    b.pos.x, b.pos.y, b.pos.z
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}

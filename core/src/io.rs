@@ -30,7 +30,13 @@ pub enum BedFileError {
     },
 }
 
-/// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional.
+/// The columns of a bed CSV, in order (m, m, m, m, m/s × 3, rad/s × 3).
+const COLUMNS: [&str; 10] = ["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"];
+
+/// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional. Errors
+/// name the line and, for a bad value, the column. Whether the grains fit the
+/// scenario (inside the groove, no deep overlaps, speeds in range) is checked by
+/// [`crate::bed::check_grains`].
 pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
     let p = path.display().to_string();
     let file = std::fs::File::open(path).map_err(|e| BedFileError::Io {
@@ -82,13 +88,17 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| {
                     fmt(format!(
-                        "column {} is not a finite number: {field:?}",
-                        c + 1
+                        "column {} (`{}`) is not a finite number: {field:?}",
+                        c + 1,
+                        COLUMNS[c]
                     ))
                 })?;
         }
         if v[3] <= 0.0 {
-            return Err(fmt(format!("radius must be > 0 m, found {}", v[3])));
+            return Err(fmt(format!(
+                "column 4 (`radius`) must be > 0 m, found {}",
+                v[3]
+            )));
         }
         out.push(GrainRecord {
             pos: DVec3::new(v[0], v[1], v[2]),
@@ -133,7 +143,7 @@ where
 /// Writes a bed CSV with all ten columns, to a temporary file renamed into place (a
 /// crash half-way leaves no partial bed).
 pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
-    let header = ["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"];
+    let header = COLUMNS;
     let rows = grains.iter().map(|g| {
         [
             g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y,

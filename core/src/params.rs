@@ -100,8 +100,9 @@ pub struct TimeStepParams {
     /// (default: `10`).
     pub min_steps_per_contact: f64,
     /// A run stops as unstable when an overlap exceeds this fraction of the smaller
-    /// radius (default: `0.05`; the landings peak near 0.023 in the reduced preset
-    /// and 0.031 at full scale).
+    /// radius (default: `0.1`; the study's landings peak near 0.023 in the reduced
+    /// preset and 0.031 at full scale, the demo's fastest settings near 0.05, and a
+    /// run that blows up passes 0.1 within a step or two).
     pub max_overlap_ratio: f64,
 }
 
@@ -262,7 +263,7 @@ impl Default for TimeStepParams {
             rayleigh_fraction: 0.2,
             max_speed_m_s: None,
             min_steps_per_contact: 10.0,
-            max_overlap_ratio: 0.05,
+            max_overlap_ratio: 0.1,
         }
     }
 }

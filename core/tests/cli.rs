@@ -171,6 +171,42 @@ fn invalid_scenario_is_refused_before_writing() {
         out.stderr
     );
     assert!(!out_dir.exists(), "nothing may be written");
+    // Grains that do not fit the run: below the floor, outside the groove, two in
+    // one place, too fast; and a bad value, named by line and column.
+    let full = d.join("full.toml");
+    std::fs::write(&full, "preset = \"full\"\n").expect("write");
+    let header = "x,y,z,radius,vx,vy,vz,wx,wy,wz\n";
+    let fine = "0.5,0.01,0.5,0.01,0,0,0,0,0,0\n";
+    let cases = [
+        ("0.8,-0.005,0.5,0.01,0,0,0,0,0,0\n", "line 3", "floor"),
+        ("2.5,0.01,0.5,0.01,0,0,0,0,0,0\n", "line 3", "groove"),
+        (
+            "0.5,0.012,0.5,0.01,0,0,0,0,0,0\n",
+            "line 2",
+            "overlaps row 1",
+        ),
+        ("0.8,0.01,0.5,0.01,0,0,-11,0,0,0\n", "line 3", "±10 m/s"),
+        ("0.8,0.01,0.5,0.01,0,zero,0,0,0,0\n", "line 3", "`vy`"),
+    ];
+    for (row, line, what) in cases {
+        let bed = d.join("bad_bed.csv");
+        std::fs::write(&bed, format!("{header}{fine}{row}")).expect("write");
+        let out = tetherdem(&[
+            w("run"),
+            full.as_os_str(),
+            w("--grains"),
+            bed.as_os_str(),
+            w("--out"),
+            out_dir.as_os_str(),
+        ]);
+        let err = &out.stderr;
+        println!("{err}");
+        assert!(
+            !out.ok && err.contains(line) && err.contains(what),
+            "bed row {row:?}: {err}"
+        );
+        assert!(!out_dir.exists(), "nothing may be written");
+    }
 }
 
 /// Blow-up: two grains driven into each other far faster than the step resolves stop
@@ -179,7 +215,7 @@ fn invalid_scenario_is_refused_before_writing() {
 fn blow_up_stops_with_a_message_and_keeps_the_time_series() {
     let d = tmp("cli_blowup");
     let bed = d.join("pair.csv");
-    std::fs::write(&bed, "x,y,z,radius,vx,vy,vz,wx,wy,wz\n0.5,0.5,0.5,0.01,0,0,0,0,0,0\n0.6,0.5,0.5,0.01,-20,0,0,0,0,0\n").expect("write");
+    std::fs::write(&bed, "x,y,z,radius,vx,vy,vz,wx,wy,wz\n0.5,0.5,0.5,0.01,0,0,0,0,0,0\n0.6,0.5,0.5,0.01,-9,0,0,0,0,0\n").expect("write");
     let scen = d.join("s.toml");
     std::fs::write(&scen, "preset = \"full\"\nduration_s = 0.05\noutput_interval_s = 0.001\n[time_step]\nmax_speed_m_s = 0.1\n[groove]\nwalls = false\n[detectors]\nenabled = false\n[tether]\nenabled = false\n").expect("write");
     let run_dir = d.join("run");

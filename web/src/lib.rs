@@ -98,6 +98,7 @@ impl Demo {
             serde_wasm_bindgen::from_value(params).map_err(js_err)?
         };
         params.validate().map_err(js_err)?;
+        tetherdem::bed::check_grains(&params.scenario(), &bed).map_err(js_err)?;
         let run = Run::new(&params.scenario(), &bed).map_err(js_err)?;
         Ok(Demo {
             bed,

@@ -4,7 +4,7 @@ use crate::common::{check_settled, load_scenario, CliResult, Progress};
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
-use tetherdem::bed::{prep_time_bound, prepare_bed};
+use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
 use tetherdem::io::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use tetherdem::run::{Sample, CSV_HEADER};
 use tetherdem::World;
@@ -63,6 +63,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         Some(f) => {
             let p = std::path::Path::new(f);
             let g = read_bed(p).map_err(|e| e.to_string())?;
+            check_grains(&s, &g).map_err(|e| format!("{f}: {e}"))?;
             (
                 g,
                 read_contacts(p)
