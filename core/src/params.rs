@@ -235,6 +235,58 @@ pub struct DetectorParams {
     pub start_from_rear_wall_m: f64,
     /// Constant control force on each detector, world frame (N) (default: `[0, 0, 0]`).
     pub control_force_n: [f64; 3],
+    /// Initial angular velocity of both detectors, world frame (rad/s) (default:
+    /// `[0, 0, 0]`).
+    pub angular_velocity_rad_s: [f64; 3],
+    /// Detector a's own initial state and control force, where it differs from the
+    /// shared keys above (`[detectors.a]`; default: none).
+    pub a: DetectorOwn,
+    /// Detector b's, likewise (`[detectors.b]`).
+    pub b: DetectorOwn,
+}
+
+/// One detector's own initial velocity, spin and control force; each key left out
+/// takes the shared value of `[detectors]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DetectorOwn {
+    /// Initial velocity (m/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_m_s: Option<[f64; 3]>,
+    /// Initial angular velocity, world frame (rad/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angular_velocity_rad_s: Option<[f64; 3]>,
+    /// Constant control force, world frame (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control_force_n: Option<[f64; 3]>,
+}
+
+impl DetectorParams {
+    /// The own keys of detector `k` (0 = a, 1 = b).
+    fn own(&self, k: usize) -> &DetectorOwn {
+        if k == 0 {
+            &self.a
+        } else {
+            &self.b
+        }
+    }
+
+    /// Initial velocity of detector `k` (0 = a, 1 = b) (m/s).
+    pub fn velocity(&self, k: usize) -> [f64; 3] {
+        self.own(k).velocity_m_s.unwrap_or(self.velocity_m_s)
+    }
+
+    /// Initial angular velocity of detector `k`, world frame (rad/s).
+    pub fn angular_velocity(&self, k: usize) -> [f64; 3] {
+        self.own(k)
+            .angular_velocity_rad_s
+            .unwrap_or(self.angular_velocity_rad_s)
+    }
+
+    /// Control force on detector `k`, world frame (N).
+    pub fn control_force(&self, k: usize) -> [f64; 3] {
+        self.own(k).control_force_n.unwrap_or(self.control_force_n)
+    }
 }
 
 /// The tether: a chain of rods joined by ball joints.
@@ -334,6 +386,9 @@ impl Default for DetectorParams {
             start_gap_m: 0.005,
             start_from_rear_wall_m: 0.3,
             control_force_n: [0.0; 3],
+            angular_velocity_rad_s: [0.0; 3],
+            a: DetectorOwn::default(),
+            b: DetectorOwn::default(),
         }
     }
 }
@@ -763,11 +818,29 @@ impl Scenario {
             );
             v.material("detectors.material", &d.material);
             v.inertia("detectors.inertia_kg_m2", &d.inertia_kg_m2);
-            for (k, c) in d.velocity_m_s.iter().enumerate() {
-                v.finite_in(&format!("detectors.velocity_m_s[{k}]"), *c, -10.0, 10.0);
-            }
-            for (k, c) in d.control_force_n.iter().enumerate() {
-                v.finite_in(&format!("detectors.control_force_n[{k}]"), *c, -1e4, 1e4);
+            let own = [
+                (
+                    "",
+                    &DetectorOwn {
+                        velocity_m_s: Some(d.velocity_m_s),
+                        angular_velocity_rad_s: Some(d.angular_velocity_rad_s),
+                        control_force_n: Some(d.control_force_n),
+                    },
+                ),
+                (".a", &d.a),
+                (".b", &d.b),
+            ];
+            for (name, o) in own {
+                let ranges = [
+                    ("velocity_m_s", o.velocity_m_s, 10.0),
+                    ("angular_velocity_rad_s", o.angular_velocity_rad_s, 100.0),
+                    ("control_force_n", o.control_force_n, 1e4),
+                ];
+                for (key, value, bound) in ranges {
+                    for (k, c) in value.iter().flatten().enumerate() {
+                        v.finite_in(&format!("detectors{name}.{key}[{k}]"), *c, -bound, bound);
+                    }
+                }
             }
             v.in_range(
                 "detectors.start_gap_m",

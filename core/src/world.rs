@@ -203,7 +203,6 @@ impl World {
         }
         let half = 0.5 * s.detector_centre_distance();
         let zc = 0.5 * s.groove.width_z_m;
-        let v = DVec3::from_array(d.velocity_m_s);
         let inertia = glam::DMat3::from_cols_array_2d(&d.inertia_kg_m2);
         let x = d.start_from_rear_wall_m;
         // The lowest centre height at which the sphere clears every grain below it,
@@ -217,21 +216,23 @@ impl World {
                 })
                 .fold(d.radius_m, f64::max)
         };
-        let mut bodies: Vec<RigidBody> = [zc - half, zc + half]
+        let bodies: Vec<RigidBody> = [zc - half, zc + half]
             .iter()
-            .map(|&z| {
-                RigidBody::new(
+            .enumerate()
+            .map(|(k, &z)| {
+                let mut b = RigidBody::new(
                     d.mass_kg,
                     inertia,
                     d.radius_m,
                     DVec3::new(x, clear_height(z) + d.start_gap_m, z),
-                    v,
-                )
+                    DVec3::from_array(d.velocity(k)),
+                );
+                // The pose starts unrotated, so body and world frames agree.
+                b.set_body_angular_velocity(DVec3::from_array(d.angular_velocity(k)));
+                b.control_force = DVec3::from_array(d.control_force(k));
+                b
             })
             .collect();
-        for b in &mut bodies {
-            b.control_force = DVec3::from_array(d.control_force_n);
-        }
         let t = &s.tether;
         let tether = t.enabled.then(|| {
             let (pa, pb) = (
@@ -246,9 +247,20 @@ impl World {
                 t.material.youngs_modulus_pa,
                 t.material.density_kg_m3,
                 t.damping_s,
-                v,
+                bodies[0].point_velocity(bodies[0].position() + pa),
                 [Anchor::Body(0, pa), Anchor::Body(1, pb)],
             );
+            // Each node starts with the velocity interpolated along the tether
+            // between its two attachment points (the same everywhere when the
+            // detectors share their initial state).
+            let (va, vb) = (
+                bodies[0].point_velocity(bodies[0].position() + pa),
+                bodies[1].point_velocity(bodies[1].position() + pb),
+            );
+            let last = (te.vel.len() - 1).max(1) as f64;
+            for (k, v) in te.vel.iter_mut().enumerate() {
+                *v = va + (vb - va) * (k as f64 / last);
+            }
             te.substeps = Self::tether_substeps(s, g, c, &te, dt);
             te
         });
@@ -286,7 +298,15 @@ impl World {
     fn max_speed(s: &Scenario, g: &Grains) -> f64 {
         let grain_speed = g.vel.iter().map(|v| v.length()).fold(0.0, f64::max);
         let det_speed = if s.detectors.enabled {
-            DVec3::from_array(s.detectors.velocity_m_s).length()
+            // The fastest material point of either detector: centre speed plus
+            // |ω| r.
+            let d = &s.detectors;
+            (0..2)
+                .map(|k| {
+                    DVec3::from_array(d.velocity(k)).length()
+                        + DVec3::from_array(d.angular_velocity(k)).length() * d.radius_m
+                })
+                .fold(0.0, f64::max)
         } else {
             0.0
         };

@@ -38,3 +38,23 @@ fn unknown_keys_are_refused() {
     let err = scenario_from_toml("preset = \"huge\"\n").expect_err("bad preset");
     assert!(err.contains("preset") && err.contains("reduced"), "{err}");
 }
+
+/// A detector's own keys (`[detectors.a]`, `[detectors.b]`) override the shared ones
+/// for that detector only; keys left out keep the shared values.
+#[test]
+fn per_detector_keys_override_the_shared_ones() {
+    let s = scenario_from_toml(
+        "[detectors]\ncontrol_force_n = [0.0, 1.0, 0.0]\n[detectors.b]\nvelocity_m_s = [0.0, 0.0, -0.5]\nangular_velocity_rad_s = [1.0, 0.0, 0.0]\n",
+    )
+    .expect("parses");
+    let d = &s.detectors;
+    assert_eq!(d.velocity(0), d.velocity_m_s);
+    assert_eq!(d.velocity(1), [0.0, 0.0, -0.5]);
+    assert_eq!(d.angular_velocity(0), [0.0; 3]);
+    assert_eq!(d.angular_velocity(1), [1.0, 0.0, 0.0]);
+    assert_eq!(d.control_force(0), [0.0, 1.0, 0.0]);
+    assert_eq!(d.control_force(1), [0.0, 1.0, 0.0]);
+    let err = scenario_from_toml("[detectors.c]\nvelocity_m_s = [0.0, 0.0, 0.0]\n")
+        .expect_err("no detector c");
+    assert!(err.contains('c'), "{err}");
+}

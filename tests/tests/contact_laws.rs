@@ -324,3 +324,69 @@ fn detector_on_incline_rests_or_rolls() {
         }
     }
 }
+
+/// Hertz with restitution damping between the detectors, set up with their own
+/// initial states (`[detectors.a]`, `[detectors.b]`): two aluminium detectors on a
+/// head-on course along Z, at +0.5 and −0.5 m/s, with no grains, walls or gravity,
+/// separate with a restitution within 1 % of the detector–detector pair's e (0.8)
+/// and of an RK4 integration of the contact ODE, and with their momentum kept. A
+/// spin given to detector a alone is kept through the approach.
+#[test]
+fn head_on_detector_impact_gives_the_pair_restitution() {
+    let mut s = bare_scenario();
+    s.detectors.enabled = true;
+    s.detectors.start_from_rear_wall_m = 1.0;
+    s.detectors.a.velocity_m_s = Some([0.0, 0.0, 0.5]);
+    s.detectors.b.velocity_m_s = Some([0.0, 0.0, -0.5]);
+    s.detectors.a.angular_velocity_rad_s = Some([0.0, 0.0, 2.0]);
+    let mut w = World::new(&s, &[]).expect("valid scenario");
+    let spin = w.detectors[0].angular_velocity();
+    assert!(
+        (spin - DVec3::new(0.0, 0.0, 2.0)).length() < 1e-12
+            && w.detectors[1].angular_velocity() == DVec3::ZERO,
+        "initial spins {spin} and {}",
+        w.detectors[1].angular_velocity()
+    );
+    let rel = |w: &World| w.detectors[1].velocity().z - w.detectors[0].velocity().z;
+    let momentum = |w: &World| w.detectors[0].momentum + w.detectors[1].momentum;
+    let (v0, p0) = (rel(&w), momentum(&w));
+    let r = s.detectors.radius_m;
+    let gap =
+        |w: &World| (w.detectors[1].position() - w.detectors[0].position()).length() - 2.0 * r;
+    let mut touched = false;
+    while w.time_s < 3.0 {
+        w.step().expect("stable");
+        if gap(&w) < 0.0 {
+            touched = true;
+        } else if touched {
+            break;
+        }
+    }
+    assert!(touched, "the detectors never met");
+    let e = -rel(&w) / v0;
+    let c = PairConstants::new(
+        &s.detectors.material,
+        Partner::Body(s.detectors.material),
+        &s.pairs.detector_detector,
+    );
+    let m = s.detectors.mass_kg;
+    let (e_rk4, _, _) = rk4_impact(
+        c.e_star,
+        0.5 * r,
+        0.5 * m,
+        s.pairs.detector_detector.restitution,
+        -v0,
+    );
+    let e_pair = s.pairs.detector_detector.restitution;
+    let dp = (momentum(&w) - p0).length();
+    println!("detector–detector head-on at {:.2} m/s: e = {e:.5} (pair {e_pair}, RK4 {e_rk4:.5}); momentum change {dp:.2e} kg·m/s", -v0);
+    assert!(
+        (e - e_pair).abs() < 0.01 * e_pair,
+        "e = {e}, pair's e = {e_pair}"
+    );
+    assert!(
+        (e - e_rk4).abs() < 0.01 * e_rk4,
+        "e = {e}, RK4 gives {e_rk4}"
+    );
+    assert!(dp < 1e-9, "momentum changed by {dp} kg·m/s");
+}

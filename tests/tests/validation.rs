@@ -67,6 +67,12 @@ fn invalid_fields_are_named() {
         ("detectors.velocity_m_s[0]", "50", |s| {
             s.detectors.velocity_m_s[0] = 50.0
         }),
+        ("detectors.a.velocity_m_s[2]", "-12", |s| {
+            s.detectors.a.velocity_m_s = Some([0.0, 0.0, -12.0])
+        }),
+        ("detectors.b.angular_velocity_rad_s[0]", "500", |s| {
+            s.detectors.b.angular_velocity_rad_s = Some([500.0, 0.0, 0.0])
+        }),
         ("detectors.start_from_rear_wall_m", "0.05", |s| {
             s.detectors.start_from_rear_wall_m = 0.05
         }),
