@@ -100,6 +100,9 @@ pub enum Partner {
     Body(Material),
     /// A rigid wall. It carries the grains' own E and ν, as LAMMPS's granular walls do.
     Wall,
+    /// An infinitely stiff body: E* = E/(1 − ν²) and G* = G/(2 − ν) of the other
+    /// body alone.
+    Rigid,
 }
 
 /// Everything the contact law needs about a pair type, derived once.
@@ -126,14 +129,21 @@ pub struct PairConstants {
 impl PairConstants {
     /// Constants for material `a` (the grain) against `b`, with pair properties `props`.
     pub fn new(a: &Material, b: Partner, props: &PairProps) -> Self {
-        let b = match b {
-            Partner::Body(m) => m,
-            Partner::Wall => *a,
+        let own_e = (1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_pa;
+        let own_g = (2.0 - a.poisson_ratio) / a.shear_modulus();
+        let (inv_e, inv_g) = match b {
+            Partner::Rigid => (own_e, own_g),
+            Partner::Body(_) | Partner::Wall => {
+                let b = match b {
+                    Partner::Body(m) => m,
+                    _ => *a,
+                };
+                (
+                    own_e + (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus_pa,
+                    own_g + (2.0 - b.poisson_ratio) / b.shear_modulus(),
+                )
+            }
         };
-        let inv_e = (1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_pa
-            + (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus_pa;
-        let inv_g = (2.0 - a.poisson_ratio) / a.shear_modulus()
-            + (2.0 - b.poisson_ratio) / b.shear_modulus();
         let (e_star, g_star) = (1.0 / inv_e, 1.0 / inv_g);
         let damping = -2.0 * (5.0f64 / 6.0).sqrt() * props.beta();
         PairConstants {

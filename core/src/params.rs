@@ -116,6 +116,31 @@ pub struct GrooveParams {
     pub width_z_m: f64,
     /// Whether the floor and the four side walls exist (default: `true`).
     pub walls: bool,
+    /// What the floor and walls are made of (default: `"grains"`, the grains' own E
+    /// and ν, as LAMMPS's granular walls; `"rigid"`; or a material table
+    /// `{ density_kg_m3, youngs_modulus_pa, poisson_ratio }`).
+    pub wall_material: WallMaterial,
+}
+
+/// The material of the floor and walls.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum WallMaterial {
+    /// `"grains"` or `"rigid"`.
+    Named(WallKind),
+    /// A material of its own.
+    Material(Material),
+}
+
+/// The named wall materials.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WallKind {
+    /// The grains' own E and ν (each contact partner's own material for a
+    /// detector: the grains').
+    Grains,
+    /// Infinitely stiff: E* and G* come from the body alone.
+    Rigid,
 }
 
 /// The grains.
@@ -208,8 +233,10 @@ pub struct PairTable {
     pub grain_detector: PairProps,
     /// Grain–tether, P–T (default: e = 0.8, μs = 1.2, μr = 0.25).
     pub grain_tether: PairProps,
-    /// Detector–wall and detector–detector (default: as grain–detector, assumed).
+    /// Detector–detector (default: as grain–detector, assumed).
     pub detector_detector: PairProps,
+    /// Detector–wall (default: as grain–detector, assumed).
+    pub detector_wall: PairProps,
 }
 
 /// The two detectors a and b.
@@ -326,6 +353,7 @@ impl Default for GrooveParams {
             length_x_m: 2.0,
             width_z_m: 2.0,
             walls: true,
+            wall_material: WallMaterial::Named(WallKind::Grains),
         }
     }
 }
@@ -370,6 +398,7 @@ impl Default for PairTable {
             grain_detector: PairProps::GRAIN_DETECTOR,
             grain_tether: PairProps::GRAIN_TETHER,
             detector_detector: PairProps::GRAIN_DETECTOR,
+            detector_wall: PairProps::GRAIN_DETECTOR,
         }
     }
 }
@@ -636,6 +665,9 @@ impl Scenario {
             100.0,
             "> 0 and ≤ 100 m",
         );
+        if let WallMaterial::Material(m) = &gr.wall_material {
+            v.material("groove.wall_material", m);
+        }
         let g = &self.grains;
         v.in_range(
             "grains.diameter_m",
@@ -772,6 +804,7 @@ impl Scenario {
             ("pairs.grain_detector", &p.grain_detector),
             ("pairs.grain_tether", &p.grain_tether),
             ("pairs.detector_detector", &p.detector_detector),
+            ("pairs.detector_wall", &p.detector_wall),
         ] {
             v.in_range(
                 &format!("{name}.restitution"),

@@ -1,8 +1,9 @@
 //! Rigid plane walls (the groove floor and its four side walls) and the grain–wall
 //! contact stage.
 //!
-//! A wall has infinite radius and mass (1/R = 1/m = 0) and, for the effective
-//! modulus, the grains' own E and ν (see [`crate::material::Partner::Wall`]).
+//! A wall has infinite radius and mass (1/R = 1/m = 0); its material, for the
+//! effective moduli, is `groove.wall_material` (by default the grains' own E and ν,
+//! as LAMMPS's granular walls; or rigid; or a material of its own).
 
 use crate::contacts::ContactStats;
 use crate::grains::Grains;

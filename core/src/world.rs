@@ -10,7 +10,7 @@ use crate::hash::StateHasher;
 use crate::integrate::{integrate_grains, Quiet};
 use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
-use crate::params::{InvalidField, Scenario};
+use crate::params::{InvalidField, Scenario, WallKind, WallMaterial};
 use crate::rigid_body::RigidBody;
 use crate::rolling_friction::static_rolling;
 use crate::sleep::Sleep;
@@ -84,12 +84,17 @@ impl Constants {
         let gm = s.grains.material;
         let dm = s.detectors.material;
         let tm = s.tether.material;
+        let wall = match s.groove.wall_material {
+            WallMaterial::Named(WallKind::Grains) => Partner::Body(gm),
+            WallMaterial::Named(WallKind::Rigid) => Partner::Rigid,
+            WallMaterial::Material(m) => Partner::Body(m),
+        };
         Constants {
             grain_grain: PairConstants::new(&gm, Partner::Body(gm), &s.pairs.grain_grain),
-            grain_wall: PairConstants::new(&gm, Partner::Wall, &s.pairs.grain_wall),
+            grain_wall: PairConstants::new(&gm, wall, &s.pairs.grain_wall),
             grain_detector: PairConstants::new(&gm, Partner::Body(dm), &s.pairs.grain_detector),
             grain_tether: PairConstants::new(&gm, Partner::Body(tm), &s.pairs.grain_tether),
-            detector_wall: PairConstants::new(&dm, Partner::Body(gm), &s.pairs.detector_detector),
+            detector_wall: PairConstants::new(&dm, wall, &s.pairs.detector_wall),
             detector_detector: PairConstants::new(
                 &dm,
                 Partner::Body(dm),

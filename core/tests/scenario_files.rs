@@ -58,3 +58,28 @@ fn per_detector_keys_override_the_shared_ones() {
         .expect_err("no detector c");
     assert!(err.contains('c'), "{err}");
 }
+
+/// `groove.wall_material` takes "grains", "rigid" or a material table; anything else
+/// is refused, and a table's values are validated with their names.
+#[test]
+fn wall_material_forms() {
+    use tetherdem::params::{WallKind, WallMaterial};
+    let get = |v: &str| scenario_from_toml(&format!("[groove]\nwall_material = {v}\n"));
+    assert_eq!(
+        get("\"rigid\"").expect("rigid").groove.wall_material,
+        WallMaterial::Named(WallKind::Rigid)
+    );
+    let steel = get("{ density_kg_m3 = 7850.0, youngs_modulus_pa = 2e11, poisson_ratio = 0.3 }")
+        .expect("a table");
+    assert!(
+        matches!(steel.groove.wall_material, WallMaterial::Material(m) if m.youngs_modulus_pa == 2e11)
+    );
+    assert!(get("\"glass\"").is_err(), "an unknown name must be refused");
+    let bad = get("{ density_kg_m3 = 7850.0, youngs_modulus_pa = -1.0, poisson_ratio = 0.3 }")
+        .expect("parses");
+    let err = bad.validate().expect_err("negative modulus").to_string();
+    assert!(
+        err.contains("groove.wall_material.youngs_modulus_pa"),
+        "{err}"
+    );
+}

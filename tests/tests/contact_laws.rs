@@ -3,6 +3,7 @@
 //! solution, constant-torque rolling friction against its analytic deceleration.
 
 use tetherdem::material::{Material, PairConstants, PairProps, Partner};
+use tetherdem::params::{WallKind, WallMaterial};
 use tetherdem::{DVec3, World};
 use tetherdem_tests::{bare_scenario, grain};
 
@@ -389,4 +390,82 @@ fn head_on_detector_impact_gives_the_pair_restitution() {
         "e = {e}, RK4 gives {e_rk4}"
     );
     assert!(dp < 1e-9, "momentum changed by {dp} kg·m/s");
+}
+
+/// Hertz against a rigid wall (`groove.wall_material = "rigid"`, `pairs.detector_wall`):
+/// a detector resting on the floor under 9.81 m/s² sinks by the closed-form static
+/// overlap δ = (3 m g / (4 E* √R))^{2/3} with E* = E/(1 − ν²) of aluminium alone,
+/// within 0.1 %; one dropped on it at 0.05 m/s rebounds with the detector–wall pair's
+/// e and the RK4 integration's, within 1 %. With the default wall material (the
+/// grains' E and ν) the static overlap is the closed form's with the mixed E*.
+#[test]
+fn detector_on_a_rigid_wall_follows_hertz() {
+    let setup = |wall: WallMaterial, v: f64, g: f64| {
+        let mut s = bare_scenario();
+        s.detectors.enabled = true;
+        s.groove.walls = true;
+        s.groove.wall_material = wall;
+        s.groove.length_x_m = 10.0;
+        s.groove.width_z_m = 10.0;
+        s.gravity_m_s2 = [0.0, -g, 0.0];
+        s.detectors.start_gap_m = if v > 0.0 { 1e-4 } else { 0.0 };
+        s.detectors.start_from_rear_wall_m = 5.0;
+        s.detectors.velocity_m_s = [0.0, -v, 0.0];
+        s.pairs.detector_wall.restitution = 0.8;
+        // An aluminium sphere on a rigid wall is a short contact: the default step
+        // is refused for it, with this advice.
+        s.time_step.dt_s = Some(2e-5);
+        s
+    };
+    let dm = Material::ALUMINIUM;
+    let (m, r) = (10.0, 0.1);
+    for (wall, e_star) in [
+        (
+            WallMaterial::Named(WallKind::Rigid),
+            dm.youngs_modulus_pa / (1.0 - dm.poisson_ratio.powi(2)),
+        ),
+        (
+            WallMaterial::Named(WallKind::Grains),
+            PairConstants::new(
+                &dm,
+                Partner::Body(Material::GRAIN),
+                &PairProps::GRAIN_DETECTOR,
+            )
+            .e_star,
+        ),
+    ] {
+        let s = setup(wall, 0.0, 9.81);
+        let mut w = World::new(&s, &[]).expect("valid scenario");
+        // Long enough for the soft (grain-material) contact's oscillation to die.
+        for _ in 0..(3.0 / w.dt) as u64 {
+            w.step().expect("stable");
+        }
+        let sunk = r - w.detectors[0].position().y;
+        let want = (3.0 * m * 9.81 / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
+        println!("{wall:?}: static overlap {sunk:.6e} m, closed form {want:.6e} m");
+        assert!(
+            (sunk - want).abs() < 1e-3 * want,
+            "{wall:?}: overlap {sunk} m, Hertz gives {want} m"
+        );
+    }
+    let v0 = 0.05;
+    let s = setup(WallMaterial::Named(WallKind::Rigid), v0, 0.0);
+    let mut w = World::new(&s, &[]).expect("valid scenario");
+    let mut touched = false;
+    while w.time_s < 1.0 {
+        w.step().expect("stable");
+        let overlap = r - w.detectors[0].position().y;
+        if overlap > 0.0 {
+            touched = true;
+        } else if touched {
+            break;
+        }
+    }
+    let e = w.detectors[0].velocity().y / v0;
+    let e_star = dm.youngs_modulus_pa / (1.0 - dm.poisson_ratio.powi(2));
+    let (e_rk4, _, _) = rk4_impact(e_star, r, m, 0.8, v0);
+    println!("detector on a rigid floor at {v0} m/s: e = {e:.5} (pair 0.8, RK4 {e_rk4:.5})");
+    assert!(touched, "never touched");
+    assert!((e - 0.8).abs() < 0.008, "e = {e}");
+    assert!((e - e_rk4).abs() < 0.01 * e_rk4, "e = {e}, RK4 {e_rk4}");
 }
