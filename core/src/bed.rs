@@ -11,7 +11,7 @@
 
 use crate::deposition::{deposit, Container};
 use crate::grains::{ContactRecord, GrainRecord};
-use crate::params::{BedMethod, InvalidField, Scenario};
+use crate::params::{BedMethod, InvalidField, Scenario, WallName};
 use crate::world::{StepError, World};
 use glam::DVec3;
 use rand_core::{RngCore, SeedableRng};
@@ -135,7 +135,9 @@ fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
     let mut p = s.clone();
     p.detectors.enabled = false;
     p.tether.enabled = false;
+    // The bed is made in the closed box; a run may remove walls afterwards.
     p.groove.walls = true;
+    p.groove.removed_walls.clear();
     let b = &s.bed;
     let fall = (2.0 * b.prep_gravity_m_s2 * fill_height).sqrt();
     let terminal = if b.prep_damping_per_s > 0.0 {
@@ -469,17 +471,18 @@ pub fn check_grains(s: &Scenario, grains: &[GrainRecord]) -> Result<(), InvalidF
     for (i, g) in grains.iter().enumerate() {
         let tol = limit * g.radius;
         if s.groove.walls {
-            if g.pos.y - g.radius < -tol {
+            if !s.groove.removed_walls.contains(&WallName::Floor) && g.pos.y - g.radius < -tol {
                 return Err(refuse(
                     i,
                     g,
                     format!("above the floor y = 0 (at most {limit} of its radius into it)"),
                 ));
             }
-            let inside = g.pos.x - g.radius >= -tol
-                && g.pos.x + g.radius <= lx + tol
-                && g.pos.z - g.radius >= -tol
-                && g.pos.z + g.radius <= lz + tol;
+            let has = |w: WallName| !s.groove.removed_walls.contains(&w);
+            let inside = (!has(WallName::Rear) || g.pos.x - g.radius >= -tol)
+                && (!has(WallName::Front) || g.pos.x + g.radius <= lx + tol)
+                && (!has(WallName::Left) || g.pos.z - g.radius >= -tol)
+                && (!has(WallName::Right) || g.pos.z + g.radius <= lz + tol);
             if !inside {
                 return Err(refuse(
                     i,

@@ -120,6 +120,37 @@ pub struct GrooveParams {
     /// and ν, as LAMMPS's granular walls; `"rigid"`; or a material table
     /// `{ density_kg_m3, youngs_modulus_pa, poisson_ratio }`).
     pub wall_material: WallMaterial,
+    /// Walls left out when `walls` is on, by name (default: none; e.g. `["front"]`
+    /// for a groove open at x = L).
+    pub removed_walls: Vec<WallName>,
+}
+
+/// The floor and the four side walls, in the order of
+/// [`crate::walls::groove_planes`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WallName {
+    /// y = 0.
+    Floor = 0,
+    /// x = 0, behind the detectors' start.
+    Rear = 1,
+    /// x = `length_x_m`, ahead of them.
+    Front = 2,
+    /// z = 0.
+    Left = 3,
+    /// z = `width_z_m`.
+    Right = 4,
+}
+
+impl WallName {
+    /// Every wall, in plane order.
+    pub const ALL: [WallName; 5] = [
+        WallName::Floor,
+        WallName::Rear,
+        WallName::Front,
+        WallName::Left,
+        WallName::Right,
+    ];
 }
 
 /// The material of the floor and walls.
@@ -354,6 +385,7 @@ impl Default for GrooveParams {
             width_z_m: 2.0,
             walls: true,
             wall_material: WallMaterial::Named(WallKind::Grains),
+            removed_walls: Vec::new(),
         }
     }
 }

@@ -62,6 +62,10 @@ pub fn groove_planes(length_x: f64, width_z: f64) -> Vec<Plane> {
 pub struct Walls {
     /// The planes.
     pub planes: Vec<Plane>,
+    /// Each plane's wall, as its index in [`groove_planes`] (0 floor, 1 rear x = 0,
+    /// 2 front x = L, 3 left z = 0, 4 right z = W): what a saved contact names, so
+    /// that a bed's histories find their walls whichever of them a run has.
+    pub ids: Vec<u8>,
     /// ξ of grain g against plane w at `g * planes.len() + w` (m).
     pub history: Vec<DVec3>,
     /// Bit w of grain g is set while the grain's history against plane w is live, so
@@ -75,11 +79,13 @@ pub struct Walls {
 
 impl Walls {
     /// Walls from planes, for `grains` grains.
-    pub fn new(planes: Vec<Plane>, grains: usize) -> Self {
+    pub fn new(planes: Vec<Plane>, ids: Vec<u8>, grains: usize) -> Self {
         assert!(planes.len() <= 8, "at most 8 walls");
+        assert_eq!(planes.len(), ids.len(), "one id per plane");
         let history = vec![DVec3::ZERO; planes.len() * grains];
         Walls {
             planes,
+            ids,
             history,
             live: vec![0; grains],
             candidates: (0..grains as u32).collect(),
@@ -145,6 +151,7 @@ impl Walls {
         }
         self.history = history;
         self.planes.remove(w);
+        self.ids.remove(w);
         touching
     }
 }

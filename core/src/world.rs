@@ -10,7 +10,7 @@ use crate::hash::StateHasher;
 use crate::integrate::{integrate_grains, Quiet};
 use crate::material::{PairConstants, Partner};
 use crate::neighbour_grid::NeighbourList;
-use crate::params::{InvalidField, Scenario, WallKind, WallMaterial};
+use crate::params::{InvalidField, Scenario, WallKind, WallMaterial, WallName};
 use crate::rigid_body::RigidBody;
 use crate::rolling_friction::static_rolling;
 use crate::sleep::Sleep;
@@ -149,12 +149,18 @@ impl World {
         scenario.validate()?;
         let gm = scenario.grains.material;
         let grains = Grains::from_records(grains, &gm);
-        let planes = if scenario.groove.walls {
-            groove_planes(scenario.groove.length_x_m, scenario.groove.width_z_m)
+        let (planes, ids): (Vec<_>, Vec<_>) = if scenario.groove.walls {
+            let g = &scenario.groove;
+            groove_planes(g.length_x_m, g.width_z_m)
+                .into_iter()
+                .zip(WallName::ALL)
+                .filter(|(_, name)| !g.removed_walls.contains(name))
+                .map(|(plane, name)| (plane, name as u8))
+                .unzip()
         } else {
-            Vec::new()
+            (Vec::new(), Vec::new())
         };
-        let walls = Walls::new(planes, grains.len());
+        let walls = Walls::new(planes, ids, grains.len());
         let constants = Constants::new(scenario);
         let step_choice = Self::choose_step(scenario, &grains, &constants)?;
         let r_min = if grains.is_empty() {
@@ -712,7 +718,7 @@ impl World {
             if *xi != DVec3::ZERO {
                 out.push(ContactRecord {
                     i: (n / nw) as u32,
-                    j: -1 - (n % nw) as i64,
+                    j: -1 - self.walls.ids[n % nw] as i64,
                     xi: *xi,
                 });
             }
@@ -734,13 +740,19 @@ impl World {
                 ));
             }
             if c.j < 0 {
-                let w = (-1 - c.j) as usize;
-                if w >= nw {
+                let id = -1 - c.j;
+                if id >= WallName::ALL.len() as i64 {
                     return Err(format!(
-                        "contact row {}: wall {w} does not exist ({nw} walls)",
-                        row + 1
+                        "contact row {}: wall {id} does not exist (walls 0–{})",
+                        row + 1,
+                        WallName::ALL.len() - 1
                     ));
                 }
+                // A history against a wall this run does not have is dropped: the
+                // wall is gone.
+                let Some(w) = self.walls.ids.iter().position(|&k| k as i64 == id) else {
+                    continue;
+                };
                 self.walls.history[i * nw + w] = c.xi;
                 self.walls.live[i] |= 1 << w;
                 continue;

@@ -3,8 +3,8 @@
 //! solution, constant-torque rolling friction against its analytic deceleration.
 
 use tetherdem::material::{Material, PairConstants, PairProps, Partner};
-use tetherdem::params::{WallKind, WallMaterial};
-use tetherdem::{DVec3, World};
+use tetherdem::params::{WallKind, WallMaterial, WallName};
+use tetherdem::{ContactRecord, DVec3, World};
 use tetherdem_tests::{bare_scenario, grain};
 
 /// Contact ODE of two spheres along the normal: m* δ'' = −(Fn(δ) + γn(δ) δ'),
@@ -468,4 +468,76 @@ fn detector_on_a_rigid_wall_follows_hertz() {
     assert!(touched, "never touched");
     assert!((e - 0.8).abs() < 0.008, "e = {e}");
     assert!((e - e_rk4).abs() < 0.01 * e_rk4, "e = {e}, RK4 {e_rk4}");
+}
+
+/// Walls switched off one by one (`groove.removed_walls`): a grain sent at the front
+/// wall at 0.1 m/s rebounds from it with the grain–wall pair's e (0.8, within 2 %)
+/// when it is there and passes x = L when it is removed, while the floor still holds it; a saved history against a removed
+/// wall is dropped on restore and one against a kept wall is kept.
+#[test]
+fn walls_switch_off_one_by_one() {
+    let r = 0.01;
+    let run = |removed: Vec<WallName>| {
+        let mut s = bare_scenario();
+        s.groove.walls = true;
+        s.groove.length_x_m = 0.2;
+        s.groove.width_z_m = 0.2;
+        s.groove.removed_walls = removed;
+        s.gravity_m_s2 = [0.0, -9.81, 0.0];
+        s.pairs.grain_wall.friction = 0.0;
+        s.pairs.grain_wall.rolling_friction = 0.0;
+        let mut g = grain(DVec3::new(0.15, r, 0.1), r);
+        g.vel.x = 0.1;
+        let mut w = World::new(&s, &[g]).expect("valid scenario");
+        for _ in 0..(0.8 / w.dt) as u64 {
+            w.step().expect("stable");
+        }
+        (w.grains.pos[0], w.grains.vel[0])
+    };
+    let (p_closed, v_closed) = run(vec![]);
+    let (p_open, _) = run(vec![WallName::Front]);
+    println!(
+        "front wall on: x = {:.4} m, vx = {:+.4} m/s; off: x = {:.4} m, y = {:.5} m",
+        p_closed.x, v_closed.x, p_open.x, p_open.y
+    );
+    assert!(
+        p_closed.x < 0.2 && (v_closed.x + 0.08).abs() < 0.02 * 0.08,
+        "with the front wall: x = {}, vx = {}",
+        p_closed.x,
+        v_closed.x
+    );
+    assert!(
+        p_open.x > 0.2,
+        "without it the grain must leave: x = {}",
+        p_open.x
+    );
+    assert!(
+        (p_open.y - r).abs() < 1e-4,
+        "the floor still holds it: y = {}",
+        p_open.y
+    );
+
+    // Histories name walls, not plane slots.
+    let mut s = bare_scenario();
+    s.groove.walls = true;
+    s.gravity_m_s2 = [0.0, -9.81, 0.0];
+    let g = grain(DVec3::new(s.groove.length_x_m - r, r, 1.0), r);
+    let records = [
+        ContactRecord {
+            i: 0,
+            j: -1,
+            xi: DVec3::new(1e-9, 0.0, 0.0),
+        },
+        ContactRecord {
+            i: 0,
+            j: -3,
+            xi: DVec3::new(0.0, 2e-9, 0.0),
+        },
+    ];
+    s.groove.removed_walls = vec![WallName::Front];
+    let mut w = World::new(&s, &[g]).expect("valid scenario");
+    w.restore_contacts(&records).expect("restores");
+    let kept = w.contact_records();
+    assert_eq!(kept.len(), 1, "only the floor's history stays: {kept:?}");
+    assert_eq!((kept[0].j, kept[0].xi), (-1, records[0].xi), "{kept:?}");
 }
