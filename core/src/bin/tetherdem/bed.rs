@@ -5,6 +5,7 @@ use clap::Args;
 use std::path::PathBuf;
 use tetherdem::bed::{packing_fraction, prep_time_bound, prepare_bed, surface_height};
 use tetherdem::io::{contacts_path, write_bed, write_contacts};
+use tetherdem::params::BedMethod;
 use tetherdem::DVec3;
 
 /// Arguments of `tetherdem bed`.
@@ -68,7 +69,7 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
         DVec3::new(s.groove.length_x_m - d, top, s.groove.width_z_m - d),
     );
     println!(
-        "{} (+ {}): {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated (deposition {:.2} s) in {:.1} s",
+        "{} (+ {}): {} grains, surface at y = {top:.4} m, packing fraction {phi:.3}, mean speed {:.2e} m/s{}, {:.2} s simulated ({}) in {:.1} s",
         a.out.display(),
         contacts_path(&a.out).display(),
         bed.grains.len(),
@@ -82,7 +83,13 @@ pub fn bed(a: BedArgs) -> CliResult<()> {
             )
         },
         bed.prep_time_s,
-        bed.deposit_time_s,
+        match s.bed.method {
+            BedMethod::Sequential => format!(
+                "sequential deposition, {} drop spots per grain",
+                s.bed.drop_tries
+            ),
+            BedMethod::Poured => format!("poured, deposition {:.2} s", bed.deposit_time_s),
+        },
         started.elapsed().as_secs_f64()
     );
     Ok(())
