@@ -30,14 +30,24 @@ pub enum BedFileError {
     },
 }
 
-/// The columns of a bed CSV, in order (m, m, m, m, m/s × 3, rad/s × 3).
-const COLUMNS: [&str; 10] = ["x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz"];
+/// The columns of a bed CSV, in order (m, m, m, m, m/s × 3, rad/s × 3, and an
+/// optional `fixed`, 0 or 1).
+const COLUMNS: [&str; 11] = [
+    "x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz", "fixed",
+];
 
 /// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional. Errors
 /// name the line and, for a bad value, the column. Whether the grains fit the
 /// scenario (inside the groove, no deep overlaps, speeds in range) is checked by
 /// [`crate::bed::check_grains`].
 pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
+    read_bed_with_fixed(path).map(|(grains, _)| grains)
+}
+
+/// Reads a bed CSV as [`read_bed`] does, and also its optional 11th column `fixed`
+/// (0 or 1): returns the grains and the rows of the fixed ones (see
+/// [`crate::World::fix_grains`]).
+pub fn read_bed_with_fixed(path: &Path) -> Result<(Vec<GrainRecord>, Vec<u32>), BedFileError> {
     let p = path.display().to_string();
     let file = std::fs::File::open(path).map_err(|e| BedFileError::Io {
         path: p.clone(),
@@ -59,12 +69,13 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
             path: p,
             line: 1,
             message: format!(
-                "expected the header x,y,z,radius[,vx,vy,vz,wx,wy,wz], found {:?}",
+                "expected the header x,y,z,radius[,vx,vy,vz,wx,wy,wz[,fixed]], found {:?}",
                 names.join(",")
             ),
         });
     }
     let mut out = Vec::new();
+    let mut fixed = Vec::new();
     for (k, rec) in rdr.records().enumerate() {
         let line = k as u64 + 2;
         let fmt = |message: String| BedFileError::Format {
@@ -73,13 +84,13 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
             message,
         };
         let rec = rec.map_err(|e| fmt(e.to_string()))?;
-        if rec.len() != 4 && rec.len() != 10 {
+        if rec.len() != 4 && rec.len() != 10 && rec.len() != 11 {
             return Err(fmt(format!(
-                "expected 4 columns (x,y,z,radius) or 10 (with vx..wz), found {}",
+                "expected 4 columns (x,y,z,radius), 10 (with vx..wz) or 11 (with fixed), found {}",
                 rec.len()
             )));
         }
-        let mut v = [0.0f64; 10];
+        let mut v = [0.0f64; 11];
         for (c, field) in rec.iter().enumerate() {
             v[c] = field
                 .trim()
@@ -100,6 +111,15 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
                 v[3]
             )));
         }
+        if v[10] != 0.0 && v[10] != 1.0 {
+            return Err(fmt(format!(
+                "column 11 (`fixed`) must be 0 or 1, found {}",
+                v[10]
+            )));
+        }
+        if v[10] == 1.0 {
+            fixed.push(out.len() as u32);
+        }
         out.push(GrainRecord {
             pos: DVec3::new(v[0], v[1], v[2]),
             radius: v[3],
@@ -114,7 +134,7 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
             message: "no grains".into(),
         });
     }
-    Ok(out)
+    Ok((out, fixed))
 }
 
 /// Writes a CSV with `header` and `rows` to a temporary file beside `path`, then
@@ -143,15 +163,37 @@ where
 /// Writes a bed CSV with all ten columns, to a temporary file renamed into place (a
 /// crash half-way leaves no partial bed).
 pub fn write_bed(path: &Path, grains: &[GrainRecord]) -> Result<(), BedFileError> {
-    let header = COLUMNS;
-    let rows = grains.iter().map(|g| {
-        [
+    write_bed_with_fixed(path, grains, &[])
+}
+
+/// Writes a bed CSV as [`write_bed`] does; when `fixed` (rows of fixed grains) is
+/// not empty, with the 11th column `fixed`.
+pub fn write_bed_with_fixed(
+    path: &Path,
+    grains: &[GrainRecord],
+    fixed: &[u32],
+) -> Result<(), BedFileError> {
+    let columns = if fixed.is_empty() { 10 } else { 11 };
+    let mut is_fixed = vec![false; if fixed.is_empty() { 0 } else { grains.len() }];
+    for &i in fixed {
+        if let Some(f) = is_fixed.get_mut(i as usize) {
+            *f = true;
+        }
+    }
+    let rows = grains.iter().enumerate().map(|(i, g)| {
+        let mut row: Vec<String> = [
             g.pos.x, g.pos.y, g.pos.z, g.radius, g.vel.x, g.vel.y, g.vel.z, g.omega.x, g.omega.y,
             g.omega.z,
         ]
+        .iter()
         .map(|x| format!("{x:e}"))
+        .collect();
+        if columns == 11 {
+            row.push(if is_fixed[i] { "1" } else { "0" }.to_string());
+        }
+        row
     });
-    write_csv_atomically(path, &header, rows)
+    write_csv_atomically(path, &COLUMNS[..columns], rows)
 }
 
 /// The contact-history file saved beside bed `path`: `NAME.csv` → `NAME.contacts.csv`.

@@ -191,7 +191,7 @@ pub struct GrainParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BedParams {
-    /// A bed CSV (`x,y,z,radius[,vx,vy,vz,wx,wy,wz]`, SI) to load instead of
+    /// A bed CSV (`x,y,z,radius[,vx,vy,vz,wx,wy,wz[,fixed]]`, SI) to load instead of
     /// preparing one (default: absent).
     pub file: Option<String>,
     /// Bed depth (m) (default: `0.3`; reduced preset `0.15`).

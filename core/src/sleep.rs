@@ -53,6 +53,8 @@ use glam::DVec3;
 pub struct Sleep {
     /// Whether sleeping is on (`sleep.enabled`).
     pub enabled: bool,
+    /// 1 for a fixed grain (see [`Sleep::fix`]): asleep for good, whatever pushes it.
+    pub fixed: Vec<u8>,
     /// Speed below which a grain is slow (m/s).
     pub speed_m_s: f64,
     /// Acceleration above which a sleeping grain wakes (m/s²); quiet grains stay
@@ -93,6 +95,7 @@ impl Sleep {
         let steps = libm::ceil(p.time_s / dt).max(1.0) as u32;
         Sleep {
             enabled: p.enabled,
+            fixed: vec![0; n],
             speed_m_s: p.speed_m_s,
             wake_acceleration_m_s2: p.wake_acceleration_m_s2,
             steps_to_sleep: steps,
@@ -180,14 +183,24 @@ impl Sleep {
 
     /// Wakes grain `i` (it is integrated from this step on).
     pub fn wake(&mut self, i: usize) {
-        if self.awake[i] == 0 {
+        if self.awake[i] == 0 && self.fixed[i] == 0 {
             self.awake[i] = 1;
             self.quiet[i] = 0;
             self.woken.push(i as u32);
         }
     }
 
-    /// Wakes every grain.
+    /// Fixes grain `i` in place for good: it leaves the awake list and never wakes,
+    /// so it is neither integrated nor moved, while the grains around it still feel
+    /// its contacts (a rough, glued ground), with sleeping on or off.
+    pub fn fix(&mut self, i: usize) {
+        self.fixed[i] = 1;
+        self.awake[i] = 0;
+        self.quiet[i] = 0;
+        self.awake_list.retain(|&k| k as usize != i);
+    }
+
+    /// Wakes every grain (but the fixed ones).
     pub fn wake_all(&mut self) {
         for i in 0..self.awake.len() {
             self.wake(i);

@@ -726,6 +726,18 @@ impl World {
         out
     }
 
+    /// Fixes the grains `ids` in place for good (the bed CSV's `fixed` column): their
+    /// velocities are zeroed and they are never integrated (see [`Sleep::fix`]).
+    /// Adding or removing grains afterwards resets the sleep state, and with it this.
+    pub fn fix_grains(&mut self, ids: &[u32]) {
+        for &i in ids {
+            let i = i as usize;
+            self.grains.vel[i] = DVec3::ZERO;
+            self.grains.omega[i] = DVec3::ZERO;
+            self.sleep.fix(i);
+        }
+    }
+
     /// Restores saved tangential histories (see [`World::contact_records`]); a record
     /// whose pair is not in contact range is refused with its row.
     pub fn restore_contacts(&mut self, records: &[ContactRecord]) -> Result<(), String> {

@@ -187,6 +187,7 @@ fn invalid_scenario_is_refused_before_writing() {
         ),
         ("0.8,0.01,0.5,0.01,0,0,-11,0,0,0\n", "line 3", "±10 m/s"),
         ("0.8,0.01,0.5,0.01,0,zero,0,0,0,0\n", "line 3", "`vy`"),
+        ("0.8,0.01,0.5,0.01,0,0,0,0,0,0,2\n", "line 3", "`fixed`"),
     ];
     for (row, line, what) in cases {
         let bed = d.join("bad_bed.csv");
@@ -207,6 +208,25 @@ fn invalid_scenario_is_refused_before_writing() {
         );
         assert!(!out_dir.exists(), "nothing may be written");
     }
+}
+
+/// The optional `fixed` column: read as the rows of the fixed grains, and written
+/// back with them.
+#[test]
+fn fixed_column_round_trips() {
+    let d = tmp("cli_fixed");
+    let bed = d.join("fixed.csv");
+    std::fs::write(
+        &bed,
+        "x,y,z,radius,vx,vy,vz,wx,wy,wz,fixed\n0.5,0.01,0.5,0.01,0,0,0,0,0,0,1\n0.6,0.01,0.5,0.01,0,0,0,0,0,0,0\n0.7,0.01,0.5,0.01,0,0,0,0,0,0,1\n",
+    )
+    .expect("write");
+    let (grains, fixed) = tetherdem::io::read_bed_with_fixed(&bed).expect("reads");
+    assert_eq!((grains.len(), fixed.clone()), (3, vec![0, 2]));
+    let again = d.join("again.csv");
+    tetherdem::io::write_bed_with_fixed(&again, &grains, &fixed).expect("writes");
+    let (g2, f2) = tetherdem::io::read_bed_with_fixed(&again).expect("reads back");
+    assert_eq!((g2, f2), (grains, fixed));
 }
 
 /// Blow-up: two grains driven into each other far faster than the step resolves stop

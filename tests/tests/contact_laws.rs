@@ -541,3 +541,43 @@ fn walls_switch_off_one_by_one() {
     assert_eq!(kept.len(), 1, "only the floor's history stays: {kept:?}");
     assert_eq!((kept[0].j, kept[0].xi), (-1, records[0].xi), "{kept:?}");
 }
+
+/// Hertz on a fixed grain (the bed CSV's `fixed` column, `World::fix_grains`): a
+/// grain resting on top of a fixed grain of the same size under 9.81 m/s², with no
+/// floor, sinks into it by the closed-form static overlap
+/// δ = (3 m g / (4 E* √R*))^{2/3}, R* = r/2, within 0.1 %, with sleeping on and
+/// off, and the fixed grain does not move at all.
+#[test]
+fn grain_on_a_fixed_grain_follows_hertz() {
+    let r: f64 = 0.01;
+    let m = Material::GRAIN.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let c = PairConstants::new(
+        &Material::GRAIN,
+        Partner::Body(Material::GRAIN),
+        &PairProps::GRAIN_GRAIN,
+    );
+    let want = (3.0 * m * 9.81 / (4.0 * c.e_star * (0.5 * r).sqrt())).powf(2.0 / 3.0);
+    for sleeping in [true, false] {
+        let mut s = bare_scenario();
+        s.gravity_m_s2 = [0.0, -9.81, 0.0];
+        s.sleep.enabled = sleeping;
+        let base = grain(DVec3::new(0.0, 0.0, 0.0), r);
+        let top = grain(DVec3::new(0.0, 2.0 * r, 0.0), r);
+        let mut w = World::new(&s, &[base, top]).expect("valid scenario");
+        w.fix_grains(&[0]);
+        for _ in 0..(1.0 / w.dt) as u64 {
+            w.step().expect("stable");
+        }
+        let overlap = 2.0 * r - (w.grains.pos[1] - w.grains.pos[0]).length();
+        println!("sleeping {sleeping}: overlap {overlap:.6e} m, closed form {want:.6e} m; fixed grain at {}", w.grains.pos[0]);
+        assert!(
+            w.grains.pos[0] == DVec3::ZERO,
+            "the fixed grain moved to {}",
+            w.grains.pos[0]
+        );
+        assert!(
+            (overlap - want).abs() < 1e-3 * want,
+            "overlap {overlap} m, Hertz gives {want} m"
+        );
+    }
+}

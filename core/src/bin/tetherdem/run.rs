@@ -5,7 +5,9 @@ use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
 use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
-use tetherdem::io::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
+use tetherdem::io::{
+    contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
+};
 use tetherdem::run::{Sample, CSV_HEADER};
 use tetherdem::World;
 
@@ -59,16 +61,17 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         s.sleep.enabled = false;
     }
     s.validate().map_err(|e| e.to_string())?;
-    let (grains, contacts) = match &s.bed.file {
+    let (grains, contacts, fixed) = match &s.bed.file {
         Some(f) => {
             let p = std::path::Path::new(f);
-            let g = read_bed(p).map_err(|e| e.to_string())?;
+            let (g, fixed) = read_bed_with_fixed(p).map_err(|e| e.to_string())?;
             check_grains(&s, &g).map_err(|e| format!("{f}: {e}"))?;
             (
                 g,
                 read_contacts(p)
                     .map_err(|e| e.to_string())?
                     .unwrap_or_default(),
+                fixed,
             )
         }
         None => {
@@ -76,10 +79,11 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             let b = prepare_bed(&s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
             pb.finish();
             check_settled(&b, &s, "run");
-            (b.grains, b.contacts)
+            (b.grains, b.contacts, Vec::new())
         }
     };
     let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
+    w.fix_grains(&fixed);
     w.restore_contacts(&contacts)
         .map_err(|e| format!("bed contacts: {e}"))?;
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
@@ -127,7 +131,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             pb.abandon();
             ts.flush().map_err(io)?;
             let p = a.out.join("grains_last_good.csv");
-            write_bed(&p, &last_good).map_err(|e| e.to_string())?;
+            write_bed_with_fixed(&p, &last_good, &fixed).map_err(|e| e.to_string())?;
             write_det(&det_rows)?;
             return Err(format!(
                 "{e}\n  time series up to t = {last_good_t:.4} s kept in {}; grains at that time in {}",
@@ -149,7 +153,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     pb.finish();
     ts.flush().map_err(io)?;
     let gf = a.out.join("grains_final.csv");
-    write_bed(&gf, &w.grains.records()).map_err(|e| e.to_string())?;
+    write_bed_with_fixed(&gf, &w.grains.records(), &fixed).map_err(|e| e.to_string())?;
     write_contacts(&contacts_path(&gf), &w.contact_records()).map_err(|e| e.to_string())?;
     write_det(&det_rows)?;
     println!(
