@@ -250,6 +250,10 @@ impl World {
                 DVec3::new(0.0, 0.0, d.radius_m),
                 DVec3::new(0.0, 0.0, -d.radius_m),
             );
+            let (va, vb) = (
+                bodies[0].point_velocity(bodies[0].position() + pa),
+                bodies[1].point_velocity(bodies[1].position() + pb),
+            );
             let mut te = Tether::straight(
                 bodies[0].position() + pa,
                 bodies[1].position() + pb,
@@ -258,16 +262,12 @@ impl World {
                 t.material.youngs_modulus_pa,
                 t.material.density_kg_m3,
                 t.damping_s,
-                bodies[0].point_velocity(bodies[0].position() + pa),
+                va,
                 [Anchor::Body(0, pa), Anchor::Body(1, pb)],
             );
             // Each node starts with the velocity interpolated along the tether
             // between its two attachment points (the same everywhere when the
             // detectors share their initial state).
-            let (va, vb) = (
-                bodies[0].point_velocity(bodies[0].position() + pa),
-                bodies[1].point_velocity(bodies[1].position() + pb),
-            );
             let last = (te.vel.len() - 1).max(1) as f64;
             for (k, v) in te.vel.iter_mut().enumerate() {
                 *v = va + (vb - va) * (k as f64 / last);
