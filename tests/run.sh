@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace: native tests of the core and the workspace-level
-# tests, the core library built for wasm32, the web crate's wasm-bindgen tests under
-# Node, and the browser end-to-end test in headless Chromium. Installs what it needs
+# tests, the verification suite (`tetherdem verify`), the core library built for
+# wasm32, the web crate's wasm-bindgen tests under Node, and the browser end-to-end
+# test in headless Chromium. Installs what it needs
 # when missing (wasm target, wasm-bindgen-cli at the Cargo.lock version, Chromium,
 # npm packages).
 set -euo pipefail
@@ -14,6 +15,9 @@ bash web/tools.sh
 
 echo "== native tests"
 cargo test --workspace --exclude tetherdem-web --lib --bins --tests 2>&1 | tee -a "$log"
+
+echo "== verification suite (tetherdem verify)"
+cargo run --release -q -p tetherdem -- verify 2>&1 | tee -a "$log"
 
 echo "== core library for wasm32"
 cargo build -p tetherdem --lib --target wasm32-unknown-unknown --release

@@ -23,6 +23,7 @@ pub mod material;
 pub mod metrics;
 pub mod neighbour_grid;
 pub mod params;
+pub mod reference;
 pub mod rigid_body;
 pub mod rolling_friction;
 pub mod run;

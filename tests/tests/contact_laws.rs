@@ -7,43 +7,12 @@ use tetherdem::params::{WallKind, WallMaterial, WallName};
 use tetherdem::{ContactRecord, DVec3, World};
 use tetherdem_tests::{bare_scenario, grain};
 
-/// Contact ODE of two spheres along the normal: m* δ'' = −(Fn(δ) + γn(δ) δ'),
-/// Fn = 4/3 E* √R* δ^{3/2}, γn = −2√(5/6) β √(Sn m*), Sn = 2E*√(R*δ).
-/// Integrated with classical RK4 at a step far finer than the solver's. Returns
-/// (restitution, peak overlap m, contact duration s).
+/// The RK4 integration of the normal contact ODE in `tetherdem::reference`
+/// (independent of the solver's contact stages): (restitution, peak overlap m,
+/// contact duration s).
 fn rk4_impact(e_star: f64, r_eff: f64, m_eff: f64, restitution: f64, v0: f64) -> (f64, f64, f64) {
-    let ln_e = restitution.ln();
-    let beta = ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt();
-    let acc = |d: f64, v: f64| -> f64 {
-        if d <= 0.0 {
-            return 0.0;
-        }
-        let sn = 2.0 * e_star * (r_eff * d).sqrt();
-        let fn_ = 4.0 / 3.0 * e_star * r_eff.sqrt() * d.powf(1.5);
-        let gamma = -2.0 * (5.0f64 / 6.0).sqrt() * beta * (sn * m_eff).sqrt();
-        -(fn_ + gamma * v) / m_eff
-    };
-    // Rough duration to size the step: 2.87 (m*²/(R* E*² v))^{1/5}.
-    let tc = 2.87 * (m_eff * m_eff / (r_eff * e_star * e_star * v0)).powf(0.2);
-    let h = tc / 200_000.0;
-    let (mut d, mut v, mut t, mut peak) = (0.0f64, v0, 0.0f64, 0.0f64);
-    loop {
-        let (k1d, k1v) = (v, acc(d, v));
-        let (k2d, k2v) = (v + 0.5 * h * k1v, acc(d + 0.5 * h * k1d, v + 0.5 * h * k1v));
-        let (k3d, k3v) = (v + 0.5 * h * k2v, acc(d + 0.5 * h * k2d, v + 0.5 * h * k2v));
-        let (k4d, k4v) = (v + h * k3v, acc(d + h * k3d, v + h * k3v));
-        let dn = d + h / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
-        let vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        t += h;
-        if dn <= 0.0 && t > 10.0 * h {
-            // Interpolate the exit time linearly within the last step.
-            t -= h * dn / (dn - d);
-            return (-vn / v0, peak, t);
-        }
-        d = dn;
-        v = vn;
-        peak = peak.max(d);
-    }
+    let n = tetherdem::reference::normal_impact(e_star, r_eff, m_eff, restitution, v0);
+    (n.restitution, n.peak_overlap_m, n.duration_s)
 }
 
 /// Hertz normal law with restitution damping: for head-on impacts of two grains at

@@ -1,5 +1,5 @@
 //! The `tetherdem` command line: run a scenario, prepare a bed, benchmark the DEM,
-//! and run the study's operating conditions.
+//! run the study's operating conditions, and verify the contact laws.
 
 mod bed;
 mod bench;
@@ -7,6 +7,7 @@ mod common;
 mod paper;
 mod plots;
 mod run;
+mod verify;
 mod vtk;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +31,9 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Run the study's operating conditions and write their comparison, tables and plots.
     Paper(paper::PaperArgs),
+    /// Run the particle-level benchmarks against independent references and print
+    /// measured, reference and error per case.
+    Verify(verify::VerifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +43,7 @@ fn main() -> ExitCode {
         Command::Bed(a) => bed::bed(a),
         Command::Bench(a) => bench::bench(a),
         Command::Paper(a) => paper::paper(a),
+        Command::Verify(a) => verify::verify(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
