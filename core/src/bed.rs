@@ -11,6 +11,7 @@
 
 use crate::deposition::{deposit, Container};
 use crate::grains::{ContactRecord, GrainRecord};
+use crate::neighbour_grid::CellGrid;
 use crate::params::{BedMethod, InvalidField, Scenario, WallName};
 use crate::world::{StepError, World};
 use glam::DVec3;
@@ -226,7 +227,6 @@ fn prepare_sequential(
         Ok(w) => w,
         Err(_) => World::new(&prep_scenario(s, 0.0), &grains)?,
     };
-    w.gravity = s.gravity();
     let settled = settle(
         &mut w,
         s,
@@ -509,45 +509,34 @@ pub fn check_grains(s: &Scenario, grains: &[GrainRecord]) -> Result<(), InvalidF
             ));
         }
     }
-    // Overlaps, through a grid of cells one largest diameter wide (a BTreeMap keeps
-    // the order, and so the grain reported, the same on every run).
+    // Overlaps, through the neighbour search's cell grid (cells one largest
+    // diameter wide, visited in a fixed order).
     let r_max = grains.iter().map(|g| g.radius).fold(0.0, f64::max);
-    let cell = 2.0 * r_max;
-    let key = |p: DVec3| {
-        (
-            libm::floor(p.x / cell) as i64,
-            libm::floor(p.y / cell) as i64,
-            libm::floor(p.z / cell) as i64,
-        )
-    };
-    let mut cells: std::collections::BTreeMap<(i64, i64, i64), Vec<usize>> = Default::default();
-    for (i, g) in grains.iter().enumerate() {
-        cells.entry(key(g.pos)).or_default().push(i);
-    }
+    let pos: Vec<DVec3> = grains.iter().map(|g| g.pos).collect();
+    let mut grid = CellGrid::default();
+    grid.build(&pos, 2.0 * r_max);
     for (i, a) in grains.iter().enumerate() {
-        let (cx, cy, cz) = key(a.pos);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    let Some(list) = cells.get(&(cx + dx, cy + dy, cz + dz)) else {
-                        continue;
-                    };
-                    for &j in list.iter().filter(|&&j| j > i) {
-                        let b = &grains[j];
-                        let overlap = a.radius + b.radius - (a.pos - b.pos).length();
-                        if overlap > limit * a.radius.min(b.radius) {
-                            return Err(refuse(
-                                i,
-                                a,
-                                format!(
-                                    "an overlap with any other grain of at most {limit} of the smaller radius (time_step.max_overlap_ratio); it overlaps row {j} at ({:.6}, {:.6}, {:.6}) m by {overlap:.3e} m",
-                                    b.pos.x, b.pos.y, b.pos.z
-                                ),
-                            ));
-                        }
-                    }
+        let reach = DVec3::splat(a.radius + r_max);
+        let mut offending: Option<(usize, f64)> = None;
+        grid.for_each_in_box(a.pos - reach, a.pos + reach, |j| {
+            if j > i && offending.is_none() {
+                let b = &grains[j];
+                let overlap = a.radius + b.radius - (a.pos - b.pos).length();
+                if overlap > limit * a.radius.min(b.radius) {
+                    offending = Some((j, overlap));
                 }
             }
+        });
+        if let Some((j, overlap)) = offending {
+            let b = &grains[j];
+            return Err(refuse(
+                i,
+                a,
+                format!(
+                    "an overlap with any other grain of at most {limit} of the smaller radius (time_step.max_overlap_ratio); it overlaps row {j} at ({:.6}, {:.6}, {:.6}) m by {overlap:.3e} m",
+                    b.pos.x, b.pos.y, b.pos.z
+                ),
+            ));
         }
     }
     Ok(())

@@ -103,7 +103,7 @@ impl Grains {
 
     /// Appends one grain of material `m`.
     pub fn push(&mut self, r: &GrainRecord, m: &Material) {
-        let mass = m.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * r.radius.powi(3);
+        let mass = m.sphere_mass(r.radius);
         self.pos.push(r.pos);
         self.vel.push(r.vel);
         self.omega.push(r.omega);

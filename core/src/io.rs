@@ -174,7 +174,7 @@ pub fn write_bed_with_fixed(
     fixed: &[u32],
 ) -> Result<(), BedFileError> {
     let columns = if fixed.is_empty() { 10 } else { 11 };
-    let mut is_fixed = vec![false; if fixed.is_empty() { 0 } else { grains.len() }];
+    let mut is_fixed = vec![false; grains.len()];
     for &i in fixed {
         if let Some(f) = is_fixed.get_mut(i as usize) {
             *f = true;

@@ -40,6 +40,11 @@ impl Material {
         poisson_ratio: 0.285,
     };
 
+    /// Mass of a homogeneous sphere of this material with radius `radius_m` (kg).
+    pub fn sphere_mass(&self, radius_m: f64) -> f64 {
+        self.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * radius_m.powi(3)
+    }
+
     /// Shear modulus G = E / (2(1+ν)) (Pa).
     pub fn shear_modulus(&self) -> f64 {
         self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))

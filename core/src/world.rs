@@ -293,10 +293,7 @@ impl World {
     fn smallest_grain(s: &Scenario, g: &Grains) -> (f64, f64) {
         if g.is_empty() {
             let r = 0.5 * s.grains.diameter_m * (1.0 - s.grains.diameter_spread);
-            (
-                r,
-                s.grains.material.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * r * r * r,
-            )
+            (r, s.grains.material.sphere_mass(r))
         } else {
             let i = (0..g.len())
                 .min_by(|&a, &b| g.radius[a].total_cmp(&g.radius[b]))
