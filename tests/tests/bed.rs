@@ -68,27 +68,35 @@ fn largest_move_in_20_s(s: &Scenario, bed: &PreparedBed) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Prepares the bed of `s`, leaves it alone for 20 s with sleeping off, prints
+/// what it measured, and asserts that the bed settled and that no grain moved by
+/// more than 0.1 mm.
+fn assert_prepared_bed_at_rest(s: &Scenario) -> PreparedBed {
+    let bed = prepare_bed(s, &mut |_| {}).expect("bed prepares");
+    let moved = largest_move_in_20_s(s, &bed);
+    println!(
+        "{} grains, surface {:.4} m, settled in {:.2} s; largest move in 20 s with sleeping off {moved:.3e} m",
+        bed.grains.len(),
+        surface_height(&bed.grains),
+        bed.prep_time_s
+    );
+    assert!(bed.settled, "bed did not settle");
+    assert!(moved < 1e-4, "a grain moved {moved} m");
+    bed
+}
+
 /// Static equilibrium of a prepared bed (MODEL.md grains, 20 mm): deposited and
 /// settled to 0.01 m/s², it fills the groove to its depth, and left alone for 20 s
 /// with sleeping off, no grain moves by more than 0.1 mm (a bed at rest only by a
 /// mean-speed criterion lets grains creep by millimetres).
 #[test]
 fn prepared_bed_is_at_rest() {
-    let s = small_bed_scenario(0.24, 0.1);
-    let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
+    let bed = assert_prepared_bed_at_rest(&small_bed_scenario(0.24, 0.1));
     let top = surface_height(&bed.grains);
-    let moved = largest_move_in_20_s(&s, &bed);
-    println!(
-        "{} grains, surface {top:.4} m, settled in {:.2} s; largest move in 20 s with sleeping off {moved:.3e} m",
-        bed.grains.len(),
-        bed.prep_time_s
-    );
-    assert!(bed.settled, "bed did not settle");
     assert!(
         (top - 0.1).abs() < 0.01,
         "surface at {top} m for a 0.1 m bed"
     );
-    assert!(moved < 1e-4, "a grain moved {moved} m");
 }
 
 /// The same for the reduced preset's bed (50 mm grains), the bed of the reduced
@@ -98,15 +106,7 @@ fn reduced_bed_is_at_rest() {
     let mut s = Scenario::preset(Scale::Reduced);
     s.detectors.enabled = false;
     s.tether.enabled = false;
-    let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
-    let moved = largest_move_in_20_s(&s, &bed);
-    println!(
-        "{} grains, settled in {:.2} s; largest move in 20 s with sleeping off {moved:.3e} m",
-        bed.grains.len(),
-        bed.prep_time_s
-    );
-    assert!(bed.settled, "bed did not settle");
-    assert!(moved < 1e-4, "a grain moved {moved} m");
+    assert_prepared_bed_at_rest(&s);
 }
 
 /// Random loose packing, poured (`bed.method = "poured"`): a bed deposited under

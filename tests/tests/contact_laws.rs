@@ -15,18 +15,24 @@ fn rk4_impact(e_star: f64, r_eff: f64, m_eff: f64, restitution: f64, v0: f64) ->
     (n.restitution, n.peak_overlap_m, n.duration_s)
 }
 
+/// The mass (kg) of a MODEL.md grain of radius `r` (m), and the grain–grain pair
+/// constants.
+fn grain_and_pair(r: f64) -> (f64, PairConstants) {
+    let c = PairConstants::new(
+        &Material::GRAIN,
+        Partner::Body(Material::GRAIN),
+        &PairProps::GRAIN_GRAIN,
+    );
+    (Material::GRAIN.sphere_mass(r), c)
+}
+
 /// Hertz normal law with restitution damping: for head-on impacts of two grains at
 /// 0.01–1 m/s, the solver's restitution, peak overlap and contact duration match an
 /// RK4 integration of the contact ODE, and the restitution equals e = 0.8.
 #[test]
 fn head_on_impact_matches_rk4_and_restitution() {
     let r: f64 = 0.01;
-    let m = Material::GRAIN.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-    let c = PairConstants::new(
-        &Material::GRAIN,
-        Partner::Body(Material::GRAIN),
-        &PairProps::GRAIN_GRAIN,
-    );
+    let (m, c) = grain_and_pair(r);
     for v0 in [0.01, 0.1, 0.3, 1.0] {
         let (e_ref, peak_ref, tc_ref) = rk4_impact(c.e_star, 0.5 * r, 0.5 * m, 0.8, v0);
         let mut s = bare_scenario();
@@ -519,12 +525,7 @@ fn walls_switch_off_one_by_one() {
 #[test]
 fn grain_on_a_fixed_grain_follows_hertz() {
     let r: f64 = 0.01;
-    let m = Material::GRAIN.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-    let c = PairConstants::new(
-        &Material::GRAIN,
-        Partner::Body(Material::GRAIN),
-        &PairProps::GRAIN_GRAIN,
-    );
+    let (m, c) = grain_and_pair(r);
     let want = (3.0 * m * 9.81 / (4.0 * c.e_star * (0.5 * r).sqrt())).powf(2.0 / 3.0);
     for sleeping in [true, false] {
         let mut s = bare_scenario();

@@ -7,6 +7,7 @@ use crate::common::CliResult;
 use clap::Args;
 use tetherdem::reference::{
     incline_acceleration, normal_impact, rolling_deceleration, slides_throughout, sliding_rebound,
+    NormalImpact,
 };
 use tetherdem::{DVec3, GrainRecord, Scale, Scenario, World};
 
@@ -95,11 +96,6 @@ impl ContactTimer {
             _ => 0.0,
         }
     }
-}
-
-/// Grain mass (kg).
-fn mass(s: &Scenario) -> f64 {
-    s.grains.material.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * R.powi(3)
 }
 
 /// E* of two bodies of the grains' material (a wall carries it too), Pa.
@@ -198,10 +194,41 @@ fn incline(
     Ok(((w.grains.vel[0].x - v_start) / (w.time_s - t0), v_max))
 }
 
+/// Adds the three cases of a normal impact: measured (restitution, contact duration
+/// s, peak overlap m) against the RK4 reference, each within 1 %.
+fn push_normal(
+    push: &mut impl FnMut(String, &'static str, f64, f64, f64),
+    name: String,
+    measured: [f64; 3],
+    reference: &NormalImpact,
+) {
+    push(
+        name.clone(),
+        "restitution",
+        measured[0],
+        reference.restitution,
+        0.01,
+    );
+    push(
+        name.clone(),
+        "contact duration (s)",
+        measured[1],
+        reference.duration_s,
+        0.01,
+    );
+    push(
+        name,
+        "peak overlap (m)",
+        measured[2],
+        reference.peak_overlap_m,
+        0.01,
+    );
+}
+
 /// Runs every case, prints the table, and fails when a case is out of tolerance.
 pub fn verify(_a: VerifyArgs) -> CliResult<()> {
     let s = scenario();
-    let (m, es) = (mass(&s), e_star(&s));
+    let (m, es) = (s.grains.material.sphere_mass(R), e_star(&s));
     let mut cases = Vec::new();
     let mut push = |name: String, quantity, measured, reference, tolerance| {
         cases.push(Case {
@@ -223,28 +250,12 @@ pub fn verify(_a: VerifyArgs) -> CliResult<()> {
         let dt = wall.duration_s / 500.0;
         let [e_w, tc_w, peak_w, _, _] = wall_impact(&s, v0, 0.0, dt)?;
         let name = format!("1. sphere–wall normal, e = {e}");
-        push(name.clone(), "restitution", e_w, wall.restitution, 0.01);
-        push(
-            name.clone(),
-            "contact duration (s)",
-            tc_w,
-            wall.duration_s,
-            0.01,
-        );
-        push(name, "peak overlap (m)", peak_w, wall.peak_overlap_m, 0.01);
+        push_normal(&mut push, name, [e_w, tc_w, peak_w], &wall);
         let pair = normal_impact(es, 0.5 * R, 0.5 * m, e, v0);
         let dt = pair.duration_s / 500.0;
         let [e_p, tc_p, peak_p] = pair_impact(&s, v0, dt)?;
         let name = format!("2. sphere–sphere normal, e = {e}");
-        push(name.clone(), "restitution", e_p, pair.restitution, 0.01);
-        push(
-            name.clone(),
-            "contact duration (s)",
-            tc_p,
-            pair.duration_s,
-            0.01,
-        );
-        push(name, "peak overlap (m)", peak_p, pair.peak_overlap_m, 0.01);
+        push_normal(&mut push, name, [e_p, tc_p, peak_p], &pair);
     }
     // Tests 6–7 (sliding branch): oblique impacts on a wall at incidences where the
     // contact slides throughout, μ = 0.3, e = 0.8, 0.2 m/s.
