@@ -32,7 +32,7 @@ pub enum BedError {
 
 /// Revision of the preparation algorithm: part of a cached bed's key, so that a bed
 /// cached by an older build is prepared again rather than reused.
-pub const REVISION: u32 = 2;
+pub const REVISION: u32 = 3;
 
 /// Largest speed the settling of a sequential deposition resolves (m/s), ten times
 /// the fastest grain measured while the beds of both presets settle.
@@ -188,6 +188,18 @@ pub fn sequential_deposit(s: &Scenario) -> Vec<GrainRecord> {
     deposit(c, &radii, tries, &spots, &|p| below_trim(s, p))
 }
 
+/// Orders grains by the cell of side `cell` (m) they lie in, in rows along z, then
+/// x, and within a cell bottom to top: neighbours then sit close together in memory.
+/// A deposition drops grains at random spots, so in drop order a grain's neighbours
+/// are anywhere in the arrays; at full scale that order costs 1.27× in the step
+/// (measured with `tetherdem bench` on the full bed, both orders). Ties keep their
+/// order, so the result is deterministic.
+pub fn sort_spatially(grains: &mut [GrainRecord], cell: f64) {
+    let inv = 1.0 / cell;
+    let index = |x: f64| libm::floor(x * inv) as i64;
+    grains.sort_by_key(|g| (index(g.pos.x), index(g.pos.z), index(g.pos.y)));
+}
+
 /// Whether a grain centred at `p` lies below the trim: `bed.depth_m` less a mean
 /// radius, with the optional sinusoidal roughness.
 fn below_trim(s: &Scenario, p: DVec3) -> bool {
@@ -215,7 +227,8 @@ fn prepare_sequential(
     s: &Scenario,
     progress: &mut dyn FnMut(f64),
 ) -> Result<PreparedBed, BedError> {
-    let grains = sequential_deposit(s);
+    let mut grains = sequential_deposit(s);
+    sort_spatially(&mut grains, 2.0 * s.grains.diameter_m);
     // The grains only sink by the compression of their contacts (measured: below
     // 0.1 mm/s), so the step resolves contacts at `SETTLE_SPEED_M_S` and is a larger
     // share of the Rayleigh step than in a run (still below it, and checked as

@@ -25,4 +25,4 @@ pub fn reduced_oc2_hash() -> u64 {
 /// the physics that is intended changes it: run
 /// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
 /// change is wanted, and paste the printed hash here.
-pub const REDUCED_OC2_HASH: &str = "cdeaf3a643ebdb37";
+pub const REDUCED_OC2_HASH: &str = "5f020102ec7ff765";
