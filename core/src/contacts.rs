@@ -11,7 +11,7 @@ use crate::sleep::Sleep;
 use glam::DVec3;
 
 /// Counts and the worst overlap seen in one step's contact stages.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactStats {
     /// Number of contacts evaluated (contacts between sleeping grains are not).
     pub count: usize,

@@ -13,7 +13,7 @@ use crate::walls::Plane;
 use glam::DVec3;
 
 /// Tangential histories of one detector's contacts.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DetectorHistory {
     /// (grain, ξ) of the grains touching the detector, ascending by grain (m).
     pub grains: Vec<(u32, DVec3)>,

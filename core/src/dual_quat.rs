@@ -7,7 +7,7 @@
 use glam::{DQuat, DVec3};
 
 /// A dual quaternion real + ε dual.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DualQuat {
     /// Real part qr (the attitude, for a unit pose).
     pub real: DQuat,

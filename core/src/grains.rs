@@ -4,7 +4,7 @@ use crate::material::Material;
 use glam::DVec3;
 
 /// All grains of the bed. Each quantity is one `Vec`, indexed by grain.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Grains {
     /// Centre positions (m).
     pub pos: Vec<DVec3>,
@@ -30,7 +30,7 @@ pub struct Grains {
 }
 
 /// One grain as read from or written to a bed file.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GrainRecord {
     /// Centre (m).
     pub pos: DVec3,
@@ -45,7 +45,7 @@ pub struct GrainRecord {
 /// The tangential history of one grain contact, as saved with a bed so that a
 /// loaded bed keeps its frictional equilibrium (a bed without them starts with every
 /// tangential spring relaxed, and its grains slide until they find a new one).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactRecord {
     /// The grain (row index in the bed).
     pub i: u32,

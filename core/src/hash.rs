@@ -21,7 +21,12 @@ impl StateHasher {
 
     /// Feeds the bits of one f64.
     pub fn f64(&mut self, x: f64) {
-        for b in x.to_bits().to_le_bytes() {
+        self.bytes(&x.to_bits().to_le_bytes());
+    }
+
+    /// Feeds bytes (text, for keys and scenario hashes).
+    pub fn bytes(&mut self, bytes: &[u8]) {
+        for &b in bytes {
             self.0 ^= b as u64;
             self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
         }

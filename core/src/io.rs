@@ -138,7 +138,8 @@ pub fn read_bed_with_fixed(path: &Path) -> Result<(Vec<GrainRecord>, Vec<u32>), 
 }
 
 /// Writes a CSV with `header` and `rows` to a temporary file beside `path`, then
-/// renames it into place, so a crash half-way never leaves a partial file.
+/// renames it into place, so a crash half-way never leaves a partial file (the data
+/// are synced to disk before the rename).
 fn write_csv_atomically<R, I>(path: &Path, header: &[&str], rows: R) -> Result<(), BedFileError>
 where
     R: IntoIterator<Item = I>,
@@ -155,8 +156,8 @@ where
     for row in rows {
         w.write_record(row).map_err(|e| io(e.into()))?;
     }
-    w.flush().map_err(io)?;
-    drop(w);
+    let f = w.into_inner().map_err(|e| io(e.into_error()))?;
+    f.sync_all().map_err(io)?;
     std::fs::rename(&tmp, path).map_err(io)
 }
 

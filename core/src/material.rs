@@ -111,7 +111,7 @@ pub enum Partner {
 }
 
 /// Everything the contact law needs about a pair type, derived once.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairConstants {
     /// Effective Young's modulus E* (Pa): 1/E* = (1−νi²)/Ei + (1−νj²)/Ej.
     pub e_star: f64,

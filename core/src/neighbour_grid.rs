@@ -9,7 +9,7 @@
 use glam::DVec3;
 
 /// A uniform grid of cubic cells over the grains' bounding box, built by counting sort.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct CellGrid {
     origin: DVec3,
     inv_cell: f64,
@@ -138,7 +138,7 @@ impl CellGrid {
 
 /// Verlet neighbour list in compressed-row form: for grain i, the grains j > i within
 /// ri + rj + skin, ascending, each with its pair's tangential history ξ (m).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct NeighbourList {
     /// Skin distance (m) added to the contact distance.
     pub skin: f64,

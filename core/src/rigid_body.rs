@@ -15,7 +15,7 @@ use crate::rolling_friction::{rolling_decrement, static_rolling, OMEGA_EPS};
 use glam::{DMat3, DVec3};
 
 /// A rigid body: pose, world-frame momenta, mass properties, and this step's loads.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RigidBody {
     /// Pose of the centre of mass.
     pub pose: DualQuat,

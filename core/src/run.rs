@@ -7,7 +7,7 @@ use crate::world::{StepError, World};
 use glam::DVec3;
 
 /// The state of the detectors and the tether at one output time.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sample {
     /// Time (s).
     pub t_s: f64,
@@ -84,8 +84,65 @@ impl Sample {
     }
 }
 
+/// Number of columns of [`CSV_HEADER`].
+const CSV_COLUMNS: usize = 27;
+
+impl Sample {
+    /// Reads the samples of a time series written by [`Run::csv`] (its header is
+    /// checked). The values are those of the text, rounded as written. Errors name
+    /// the line and the column.
+    pub fn parse_csv(text: &str) -> Result<Vec<Sample>, String> {
+        let mut lines = text.lines();
+        match lines.next() {
+            Some(h) if h.trim_end() == CSV_HEADER => {}
+            Some(h) => {
+                return Err(format!(
+                    "line 1: header `{}` is not that of a tetherdem time series (`{CSV_HEADER}`)",
+                    h.chars().take(120).collect::<String>()
+                ))
+            }
+            None => return Err("empty file: no header".into()),
+        }
+        let names: Vec<&str> = CSV_HEADER.split(',').collect();
+        let mut out = Vec::new();
+        for (k, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != CSV_COLUMNS {
+                return Err(format!(
+                    "line {}: {} values, expected {CSV_COLUMNS}",
+                    k + 2,
+                    cells.len()
+                ));
+            }
+            let mut v = [0.0; CSV_COLUMNS];
+            for (c, cell) in cells.iter().enumerate() {
+                v[c] = cell.trim().parse::<f64>().map_err(|_| {
+                    format!(
+                        "line {}, column {}: `{cell}` is not a number",
+                        k + 2,
+                        names[c]
+                    )
+                })?;
+            }
+            let d = |i: usize| DVec3::new(v[i], v[i + 1], v[i + 2]);
+            out.push(Sample {
+                t_s: v[0],
+                pos: [d(1), d(4)],
+                force_n: [v[7], v[8]],
+                vel: [d(9), d(12)],
+                attitude: [[v[15], v[16], v[17], v[18]], [v[19], v[20], v[21], v[22]]],
+                tether_contacts: v[23] as usize,
+                tether_length_m: v[24],
+                kinetic_energy_j: v[25],
+                peak_force_n: v[26],
+            });
+        }
+        Ok(out)
+    }
+}
+
 /// A scenario being run, with its recorded samples.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Run {
     /// The world.
     pub world: World,

@@ -49,7 +49,7 @@ use crate::params::SleepParams;
 use glam::DVec3;
 
 /// Per-grain sleep state and the lists the step works from.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Sleep {
     /// Whether sleeping is on (`sleep.enabled`).
     pub enabled: bool,

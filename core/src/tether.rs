@@ -35,7 +35,7 @@ use crate::sleep::Sleep;
 use glam::DVec3;
 
 /// What holds an end of the tether.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Anchor {
     /// A ball joint at a body-frame point (m) of body `usize`.
     Body(usize, DVec3),
@@ -46,7 +46,7 @@ pub enum Anchor {
 }
 
 /// One grain–rod contact's history.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RodContact {
     /// Grain index.
     pub grain: u32,
@@ -57,7 +57,7 @@ pub struct RodContact {
 }
 
 /// The chain of rods.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tether {
     /// Node positions, N + 1 for N rods (m).
     pub pos: Vec<DVec3>,

@@ -19,7 +19,7 @@ pub struct PairCheck<'a> {
 }
 
 /// The chosen step and what it was checked against.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepChoice {
     /// The time step (s).
     pub dt: f64,

@@ -58,7 +58,7 @@ pub fn groove_planes(length_x: f64, width_z: f64) -> Vec<Plane> {
 }
 
 /// The walls and the grain–wall contact histories (one ξ per grain and wall).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Walls {
     /// The planes.
     pub planes: Vec<Plane>,

@@ -62,7 +62,7 @@ pub enum StepError {
 }
 
 /// Contact constants of every pair type, derived once from the scenario.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Constants {
     /// Grain–grain.
     pub grain_grain: PairConstants,
@@ -105,9 +105,13 @@ impl Constants {
 }
 
 /// Everything that is simulated.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct World {
-    /// The scenario the world was built from.
+    /// The scenario the world was built from. Not part of the serialized state
+    /// (its untagged and optional fields need a self-describing format): a saved
+    /// state carries the scenario beside it and puts it back (see
+    /// [`World::with_scenario`]).
+    #[serde(skip)]
     pub scenario: Scenario,
     /// Simulated time (s).
     pub time_s: f64,
@@ -144,6 +148,14 @@ pub struct World {
 }
 
 impl World {
+    /// A world restored from a serialized state, with the scenario it was built
+    /// from put back (the state leaves it out; see [`World::scenario`]). The caller
+    /// vouches that `scenario` is that one: a checkpoint keeps its hash to check.
+    pub fn with_scenario(mut self, scenario: Scenario) -> World {
+        self.scenario = scenario;
+        self
+    }
+
     /// Builds a world from a validated scenario and its grains.
     pub fn new(scenario: &Scenario, grains: &[GrainRecord]) -> Result<World, InvalidField> {
         scenario.validate()?;

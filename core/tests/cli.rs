@@ -333,9 +333,11 @@ fn paper_writes_every_output() {
     }
     assert!(out.join("vtk").join("oc2_tether_00001.vtk").exists());
     assert!(out.join("vtk").join("oc1_grains_00000.vtk").exists());
+    // (Beside them, the lock file jobs sharing the cache wait on.)
     let mut cached: Vec<PathBuf> = std::fs::read_dir(&cache)
         .expect("cache")
         .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
         .collect();
     cached.sort();
     assert_eq!(

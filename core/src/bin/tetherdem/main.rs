@@ -1,12 +1,18 @@
 //! The `tetherdem` command line: run a scenario, prepare a bed, benchmark the DEM,
-//! run the study's operating conditions, and verify the contact laws.
+//! run the study's operating conditions (as resumable shards) and merge them, and
+//! verify the contact laws.
 
 mod bed;
+mod bed_cache;
 mod bench;
 mod common;
+mod compare;
+mod jobs;
 mod paper;
 mod plots;
 mod run;
+mod shard;
+mod signals;
 mod verify;
 mod vtk;
 
@@ -31,6 +37,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Run the study's operating conditions and write their comparison, tables and plots.
     Paper(paper::PaperArgs),
+    /// Merge finished shards (runs of `paper`) into the comparison, tables and plots.
+    Compare(compare::CompareArgs),
     /// Run the particle-level benchmarks against independent references and print
     /// measured, reference and error per case.
     Verify(verify::VerifyArgs),
@@ -43,6 +51,7 @@ fn main() -> ExitCode {
         Command::Bed(a) => bed::bed(a),
         Command::Bench(a) => bench::bench(a),
         Command::Paper(a) => paper::paper(a),
+        Command::Compare(a) => compare::compare(a),
         Command::Verify(a) => verify::verify(a),
     };
     match result {

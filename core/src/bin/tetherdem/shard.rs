@@ -1,0 +1,538 @@
+//! One run of the study (one operating condition on the bed of one seed) as a
+//! self-contained, resumable job in its own folder: its time series `oc{N}.csv`, a
+//! `manifest.json` saying what it is and how far it got, and while it runs a
+//! `checkpoint.bin` it can be resumed from, byte for byte.
+
+use crate::bed_cache::load_or_prepare;
+use crate::common::{CliResult, Progress};
+use crate::signals::{self, Signal};
+use crate::vtk;
+use indicatif::MultiProgress;
+use serde::{Deserialize, Serialize};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tetherdem::hash::StateHasher;
+use tetherdem::run::Run;
+use tetherdem::{OperatingCondition, Scale, Scenario};
+
+/// The manifest's file name in a shard folder.
+pub const MANIFEST: &str = "manifest.json";
+/// The checkpoint's file name in a shard folder.
+pub const CHECKPOINT: &str = "checkpoint.bin";
+/// First bytes of a checkpoint file.
+const CHECKPOINT_MAGIC: &[u8] = b"tetherdem checkpoint\n";
+/// Version of the manifest and checkpoint layout.
+const FORMAT: u32 = 1;
+/// Environment variable (for tests): pause this many milliseconds between writing
+/// a checkpoint's temporary file and renaming it into place.
+pub const PAUSE_ENV: &str = "TETHERDEM_CHECKPOINT_PAUSE_MS";
+
+/// The build: its version and, when built in a git checkout, its revision. A
+/// checkpoint is resumed only by the build that wrote it.
+pub fn build_id() -> String {
+    match git_revision() {
+        Some(r) => format!("{} ({r})", env!("CARGO_PKG_VERSION")),
+        None => env!("CARGO_PKG_VERSION").to_string(),
+    }
+}
+
+/// The git revision the binary was built from, if known.
+pub fn git_revision() -> Option<String> {
+    Some(env!("TETHERDEM_GIT_REVISION").to_string()).filter(|r| !r.is_empty())
+}
+
+/// A 64-bit hash of a scenario's JSON text, in hex.
+pub fn scenario_hash(s: &Scenario) -> String {
+    let mut h = StateHasher::new();
+    h.bytes(serde_json::to_string(s).unwrap_or_default().as_bytes());
+    format!("{:016x}", h.finish())
+}
+
+/// The hash of what shards of one study share: the scenario with the condition's
+/// speeds, tether, name and bed seed taken out.
+pub fn study_hash(s: &Scenario) -> String {
+    let mut c = s.clone();
+    c.name.clear();
+    c.bed.seed = 0;
+    c.detectors.velocity_m_s = [0.0; 3];
+    c.tether.enabled = false;
+    scenario_hash(&c)
+}
+
+/// The options of a study that every shard of it shares (recorded in manifests, so
+/// that a shard resumes with them).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct StudyOptions {
+    /// Scale of the beds.
+    pub scale: Scale,
+    /// Simulated duration (s), when not the preset's.
+    pub duration_s: Option<f64>,
+    /// Whether sleeping is off.
+    pub no_sleep: bool,
+    /// Simulated time between checkpoints (s); 0 for none.
+    pub checkpoint_every_s: f64,
+    /// Simulated time between ParaView frames (s), for the first seed only.
+    pub vtk_every_s: Option<f64>,
+    /// Folder of prepared beds.
+    pub cache: PathBuf,
+}
+
+impl StudyOptions {
+    /// The scenario of condition `oc` on the bed of `seed`.
+    pub fn scenario(&self, oc: u8, seed: u64) -> CliResult<Scenario> {
+        let mut s = Scenario::preset(self.scale);
+        if let Some(d) = self.duration_s {
+            s.duration_s = d;
+        }
+        if self.no_sleep {
+            s.sleep.enabled = false;
+        }
+        s.bed.seed = seed;
+        s.apply_condition(&OperatingCondition::get(oc).map_err(|e| e.to_string())?);
+        Ok(s)
+    }
+}
+
+/// How far a shard got.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Running now, or killed without a word (SIGKILL, a crash): resume it.
+    Running,
+    /// Finished: its time series is complete.
+    Done,
+    /// Stopped by an error; its time series holds the rows up to the last good one.
+    Failed,
+    /// Stopped by SIGINT or SIGTERM after writing a checkpoint: resume it.
+    Interrupted,
+}
+
+impl Status {
+    /// Its name, as in the manifest.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Running => "running",
+            Status::Done => "done",
+            Status::Failed => "failed",
+            Status::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// The last checkpoint of a shard.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct CheckpointInfo {
+    /// Simulated time it holds (s).
+    pub time_s: f64,
+    /// Steps it holds.
+    pub steps: u64,
+    /// Its size (bytes).
+    pub bytes: u64,
+    /// Wall time to write it (s).
+    pub write_s: f64,
+}
+
+/// `manifest.json`: what a shard is, and how far it got.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Layout version of manifests and checkpoints.
+    pub format: u32,
+    /// tetherdem's version.
+    pub tetherdem_version: String,
+    /// The git revision of the build, if known.
+    pub git_revision: Option<String>,
+    /// Operating condition, 1 to 6.
+    pub oc: u8,
+    /// Bed seed.
+    pub seed: u64,
+    /// Scale of the study.
+    pub scale: Scale,
+    /// Simulated duration (s).
+    pub duration_s: f64,
+    /// How far it got.
+    pub status: Status,
+    /// Simulated time reached (s).
+    pub time_s: f64,
+    /// Steps taken, of `total_steps`.
+    pub steps: u64,
+    /// Steps of the whole duration.
+    pub total_steps: u64,
+    /// Wall time of all its sessions (s).
+    pub wall_s: f64,
+    /// Why it failed.
+    pub error: Option<String>,
+    /// Share of the grains awake over its samples, min / median / max (0–1), when
+    /// grains sleep.
+    pub awake_share: Option<[f64; 3]>,
+    /// Hash of the final state (hex), once done.
+    pub state_hash: Option<String>,
+    /// The last checkpoint written, if any.
+    pub checkpoint: Option<CheckpointInfo>,
+    /// Hash of the scenario (hex).
+    pub scenario_hash: String,
+    /// Hash of what the shards of one study share (hex; see [`study_hash`]).
+    pub study_hash: String,
+    /// The study's options.
+    pub options: StudyOptions,
+    /// Folder of its ParaView frames, if it writes them.
+    pub vtk_dir: Option<PathBuf>,
+    /// The scenario.
+    pub scenario: Scenario,
+}
+
+impl Manifest {
+    /// Reads `dir/manifest.json`.
+    pub fn read(dir: &Path) -> CliResult<Manifest> {
+        let p = dir.join(MANIFEST);
+        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let m: Manifest = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not a tetherdem shard manifest: {e}", p.display()))?;
+        if m.format != FORMAT {
+            return Err(format!(
+                "{}: manifest format {} (this build reads {FORMAT})",
+                p.display(),
+                m.format
+            ));
+        }
+        Ok(m)
+    }
+
+    /// Writes `dir/manifest.json` atomically.
+    pub fn write(&self, dir: &Path) -> CliResult<()> {
+        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
+        write_atomically(&dir.join(MANIFEST), text.as_bytes(), None)
+    }
+
+    /// The time series' file name, `oc{N}.csv`.
+    pub fn csv_name(&self) -> String {
+        format!("oc{}.csv", self.oc)
+    }
+
+    /// "OC2 seed 1".
+    pub fn label(&self) -> String {
+        format!("OC{} seed {}", self.oc, self.seed)
+    }
+}
+
+/// Writes `bytes` to a temporary file beside `path`, syncs it, waits `pause` (for
+/// tests), renames it into place and syncs the folder: a crash at any moment leaves
+/// either the old file or the new one, whole.
+fn write_atomically(path: &Path, bytes: &[u8], pause: Option<u64>) -> CliResult<()> {
+    write_atomically_with(path, pause, |w| w.write_all(bytes))
+}
+
+fn write_atomically_with(
+    path: &Path,
+    pause: Option<u64>,
+    fill: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> CliResult<()> {
+    let err = |e: std::io::Error| format!("{}: {e}", path.display());
+    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let f = std::fs::File::create(&tmp).map_err(err)?;
+    let mut w = BufWriter::with_capacity(1 << 20, f);
+    fill(&mut w).map_err(err)?;
+    let f = w.into_inner().map_err(|e| err(e.into_error()))?;
+    f.sync_all().map_err(err)?;
+    drop(f);
+    if let Some(ms) = pause {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
+    std::fs::rename(&tmp, path).map_err(err)?;
+    if let Some(parent) = path.parent() {
+        if let Ok(d) = std::fs::File::open(parent) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
+}
+
+/// The header of a checkpoint, checked before its state is read.
+#[derive(Debug, Serialize, Deserialize)]
+struct CheckpointHeader {
+    format: u32,
+    build: String,
+    scenario_hash: String,
+    steps: u64,
+    time_s: f64,
+}
+
+/// Writes the complete state of `run` to `dir/checkpoint.bin`: the header, then the
+/// run (world, histories, neighbour lists, samples so far) as postcard. Returns its
+/// size (bytes).
+fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64> {
+    let header = CheckpointHeader {
+        format: FORMAT,
+        build: build_id(),
+        scenario_hash: scenario_hash.into(),
+        steps: run.world.steps,
+        time_s: run.world.time_s,
+    };
+    let head = serde_json::to_string(&header).map_err(|e| e.to_string())?;
+    let pause = std::env::var(PAUSE_ENV).ok().and_then(|v| v.parse().ok());
+    let path = dir.join(CHECKPOINT);
+    let mut body_err = None;
+    write_atomically_with(&path, pause, |w| {
+        w.write_all(CHECKPOINT_MAGIC)?;
+        w.write_all(head.as_bytes())?;
+        w.write_all(b"\n")?;
+        if let Err(e) = postcard::to_io(run, &mut *w) {
+            body_err = Some(e.to_string());
+            return Err(std::io::Error::other("state not serializable"));
+        }
+        Ok(())
+    })
+    .map_err(|e| body_err.map_or(e.clone(), |b| format!("{e}: {b}")))?;
+    Ok(std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0))
+}
+
+/// Reads `dir/checkpoint.bin`, refusing one written by another build or for another
+/// scenario than `m`'s.
+fn read_checkpoint(dir: &Path, m: &Manifest) -> CliResult<Run> {
+    let path = dir.join(CHECKPOINT);
+    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bad = |why: String| format!("{}: {why}", path.display());
+    let rest = bytes
+        .strip_prefix(CHECKPOINT_MAGIC)
+        .ok_or_else(|| bad("not a tetherdem checkpoint".into()))?;
+    let nl = rest
+        .iter()
+        .position(|&b| b == b'\n')
+        .ok_or_else(|| bad("truncated header".into()))?;
+    let header: CheckpointHeader =
+        serde_json::from_slice(&rest[..nl]).map_err(|e| bad(format!("unreadable header: {e}")))?;
+    if header.format != FORMAT || header.build != build_id() {
+        return Err(bad(format!(
+            "written by tetherdem {} (checkpoint format {}); this is tetherdem {} (format {FORMAT}), which cannot resume it: run the shard again without --resume",
+            header.build,
+            header.format,
+            build_id()
+        )));
+    }
+    if header.scenario_hash != m.scenario_hash {
+        return Err(bad(format!(
+            "written for another scenario (hash {}; the shard's is {}): run the shard again without --resume",
+            header.scenario_hash, m.scenario_hash
+        )));
+    }
+    let run: Run =
+        postcard::from_bytes(&rest[nl + 1..]).map_err(|e| bad(format!("unreadable state: {e}")))?;
+    let mut run = run;
+    run.world = run.world.with_scenario(m.scenario.clone());
+    Ok(run)
+}
+
+/// One shard to run: condition `oc` on the bed of `seed`, in `dir`.
+#[derive(Clone, Debug)]
+pub struct Shard {
+    /// Its folder.
+    pub dir: PathBuf,
+    /// Operating condition.
+    pub oc: u8,
+    /// Bed seed.
+    pub seed: u64,
+    /// The study's options.
+    pub options: StudyOptions,
+    /// Folder of its ParaView frames, if it writes them.
+    pub vtk_dir: Option<PathBuf>,
+}
+
+impl Shard {
+    /// "OC2 seed 1".
+    pub fn label(&self) -> String {
+        format!("OC{} seed {}", self.oc, self.seed)
+    }
+}
+
+/// How a shard's session ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Ended {
+    /// It finished (now or before).
+    Done,
+    /// It stopped with this error; its rows up to the last good output are kept.
+    Failed(String),
+    /// A signal stopped it after a checkpoint.
+    Interrupted(Signal),
+}
+
+/// Runs `shard` from its start, or with `resume` from its last checkpoint (from its
+/// start if it has none; nothing if it is done). Its outputs go to its folder only
+/// (and the bed, when prepared, to the shared cache).
+pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> CliResult<Ended> {
+    let dir = &shard.dir;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let label = shard.label();
+    let s = shard.options.scenario(shard.oc, shard.seed)?;
+    let previous = if resume {
+        Manifest::read(dir).ok()
+    } else {
+        None
+    };
+    let mut m = Manifest {
+        format: FORMAT,
+        tetherdem_version: env!("CARGO_PKG_VERSION").into(),
+        git_revision: git_revision(),
+        oc: shard.oc,
+        seed: shard.seed,
+        scale: shard.options.scale,
+        duration_s: s.duration_s,
+        status: Status::Running,
+        time_s: 0.0,
+        steps: 0,
+        total_steps: 0,
+        wall_s: 0.0,
+        error: None,
+        awake_share: None,
+        state_hash: None,
+        checkpoint: None,
+        scenario_hash: scenario_hash(&s),
+        study_hash: study_hash(&s),
+        options: shard.options.clone(),
+        vtk_dir: shard.vtk_dir.clone(),
+        scenario: s.clone(),
+    };
+    if let Some(p) = &previous {
+        if p.scenario_hash != m.scenario_hash {
+            return Err(format!(
+                "{}: the shard there is for another scenario (hash {}, this one {}): run it without --resume, or in another folder",
+                dir.display(),
+                p.scenario_hash,
+                m.scenario_hash
+            ));
+        }
+        if p.status == Status::Done && dir.join(m.csv_name()).exists() {
+            eprintln!("{label}: already done in {}", dir.display());
+            return Ok(Ended::Done);
+        }
+        m.wall_s = p.wall_s;
+        m.checkpoint = p.checkpoint.clone();
+    }
+    let started = Instant::now();
+    let wall_before = m.wall_s;
+    let wall = || wall_before + started.elapsed().as_secs_f64();
+    let checkpoint_path = dir.join(CHECKPOINT);
+    let mut run = if resume && checkpoint_path.exists() {
+        let r = read_checkpoint(dir, &m)?;
+        eprintln!(
+            "{label}: resuming from the checkpoint at t = {:.3} s (step {})",
+            r.world.time_s, r.world.steps
+        );
+        r
+    } else {
+        let _ = std::fs::remove_file(&checkpoint_path);
+        m.checkpoint = None;
+        let (grains, contacts) = load_or_prepare(
+            &shard.options.cache,
+            &s,
+            mp,
+            &format!("bed seed {}", shard.seed),
+        )?;
+        match Run::with_contacts(&s, &grains, &contacts) {
+            Ok(r) => r,
+            Err(e) => {
+                m.status = Status::Failed;
+                m.error = Some(e.to_string());
+                m.wall_s = wall();
+                m.write(dir)?;
+                return Ok(Ended::Failed(e.to_string()));
+            }
+        }
+    };
+    m.total_steps = run.total_steps;
+    let sync = |m: &mut Manifest, run: &Run| {
+        m.time_s = run.world.time_s;
+        m.steps = run.world.steps;
+        m.awake_share = run.world.sleep.enabled.then(|| run.awake_summary());
+    };
+    sync(&mut m, &run);
+    m.write(dir)?;
+
+    let every = |t: Option<f64>| {
+        t.filter(|t| *t > 0.0)
+            .map(|t| ((t / run.world.dt).round() as u64).max(1))
+    };
+    let checkpoint_steps = every(Some(shard.options.checkpoint_every_s));
+    let vtk_steps = every(
+        shard
+            .options
+            .vtk_every_s
+            .filter(|_| shard.vtk_dir.is_some()),
+    );
+    let mut pb = Progress::new(mp, s.duration_s, &label);
+    let csv_path = dir.join(m.csv_name());
+    let write_csv = |run: &Run| write_atomically(&csv_path, run.csv().as_bytes(), None);
+    let mut error = None;
+    while !run.finished() {
+        if let (Some(n), Some(vdir)) = (vtk_steps, &shard.vtk_dir) {
+            if run.world.steps % n == 0 {
+                let frame = (run.world.steps / n) as usize;
+                if let Err(e) =
+                    vtk::write_frame(vdir, &format!("oc{}", shard.oc), frame, &run.world)
+                {
+                    error = Some(format!("{}: {e}", vdir.display()));
+                    break;
+                }
+            }
+        }
+        if let Err(e) = run.step() {
+            error = Some(e.to_string());
+            break;
+        }
+        if run.world.steps % 200 == 0 {
+            let w = &run.world;
+            pb.set(w.time_s, w.sleep.enabled.then(|| w.awake_fraction()));
+        }
+        let stop = signals::requested();
+        let due = checkpoint_steps.is_some_and(|n| run.world.steps % n == 0);
+        if (due || stop.is_some()) && !run.finished() {
+            let t0 = Instant::now();
+            let bytes = write_checkpoint(dir, &run, &m.scenario_hash)?;
+            m.checkpoint = Some(CheckpointInfo {
+                time_s: run.world.time_s,
+                steps: run.world.steps,
+                bytes,
+                write_s: t0.elapsed().as_secs_f64(),
+            });
+            write_csv(&run)?;
+            sync(&mut m, &run);
+            m.wall_s = wall();
+            m.write(dir)?;
+        }
+        if let Some(sig) = stop {
+            if !run.finished() {
+                pb.abandon();
+                m.status = Status::Interrupted;
+                m.write(dir)?;
+                eprintln!(
+                    "{label}: stopped by {} at t = {:.3} s; checkpoint and rows so far in {}; resume with: tetherdem paper --resume {}",
+                    sig.name(),
+                    run.world.time_s,
+                    dir.display(),
+                    dir.display()
+                );
+                return Ok(Ended::Interrupted(sig));
+            }
+        }
+    }
+    pb.finish();
+    write_csv(&run)?;
+    sync(&mut m, &run);
+    m.wall_s = wall();
+    match error {
+        Some(e) => {
+            m.status = Status::Failed;
+            m.error = Some(format!("{e} (rows up to the last good output kept)"));
+            m.write(dir)?;
+            Ok(Ended::Failed(e))
+        }
+        None => {
+            m.status = Status::Done;
+            m.state_hash = Some(format!("{:016x}", run.world.state_hash()));
+            m.write(dir)?;
+            let _ = std::fs::remove_file(&checkpoint_path);
+            Ok(Ended::Done)
+        }
+    }
+}

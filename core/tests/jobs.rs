@@ -1,0 +1,415 @@
+//! Runs as jobs: shards merge into the same outputs as one `paper` run, runs killed
+//! at any moment (SIGKILL, also during a checkpoint write) resume to byte-identical
+//! outputs and final state, SIGTERM and SIGINT stop with a checkpoint and exit 143 or
+//! 130, checkpoints of another build are refused, and jobs share a bed cache safely.
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tetherdem"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("tmp dir");
+    d
+}
+
+/// The bed cache all tests here share (jobs may use one cache at once).
+fn cache() -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("jobs_bed_cache")
+}
+
+fn args(words: &[&str], paths: &[(&str, &Path)]) -> Vec<OsString> {
+    let mut v: Vec<OsString> = words.iter().map(OsString::from).collect();
+    for (flag, p) in paths {
+        v.push(flag.into());
+        v.push(p.as_os_str().to_owned());
+    }
+    v.push("--cache".into());
+    v.push(cache().into_os_string());
+    v
+}
+
+/// Runs `tetherdem` to the end: (exit code, stdout, stderr).
+fn run(a: &[OsString]) -> (i32, String, String) {
+    let out = bin().args(a).output().expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn spawn(a: &[OsString], env: &[(&str, &str)]) -> Child {
+    let mut c = bin();
+    c.args(a).stdout(Stdio::null()).stderr(Stdio::piped());
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.spawn().expect("spawns")
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// The manifest of shard `dir` as JSON, if it is there and whole.
+fn manifest(dir: &Path) -> Option<serde_json::Value> {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).ok()?).ok()
+}
+
+/// Waits (up to 120 s) until `cond` holds, checking every 2 ms.
+fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !cond() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "timed out waiting for {what}"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+fn signal(child: &Child, sig: i32) {
+    // SAFETY: kill(2) on the PID of a child we spawned and have not reaped.
+    let r = unsafe { libc::kill(child.id() as i32, sig) };
+    assert_eq!(r, 0, "kill failed");
+}
+
+/// Steps in the last checkpoint the manifest of `dir` records.
+fn checkpoint_steps(dir: &Path) -> u64 {
+    manifest(dir)
+        .and_then(|m| m["checkpoint"]["steps"].as_u64())
+        .unwrap_or(0)
+}
+
+/// A shard of the reduced OC 2 over `DURATION` s with a checkpoint every 0.1 s.
+const DURATION: &str = "1.0";
+
+fn shard_args(dir: &Path) -> Vec<OsString> {
+    args(
+        &[
+            "paper",
+            "--oc",
+            "2",
+            "--seed",
+            "1",
+            "--duration",
+            DURATION,
+            "--checkpoint-every",
+            "0.1",
+        ],
+        &[("--out", dir)],
+    )
+}
+
+/// The uninterrupted reference shard: its time series and final state hash.
+fn reference(name: &str) -> (String, String) {
+    let dir = tmp(name);
+    let (code, _, err) = run(&shard_args(&dir));
+    assert_eq!(code, 0, "reference shard: {err}");
+    let m = manifest(&dir).expect("manifest");
+    assert_eq!(m["status"], "done", "{m}");
+    assert!(
+        !dir.join("checkpoint.bin").exists(),
+        "a done shard keeps no checkpoint"
+    );
+    (
+        read(&dir.join("oc2.csv")),
+        m["state_hash"].as_str().expect("hash").to_string(),
+    )
+}
+
+/// Resumes `dir` to the end and checks its outputs against the reference.
+fn resume_and_check(dir: &Path, reference: &(String, String), case: &str) {
+    let (code, _, err) = run(&args(&["paper"], &[("--resume", dir)]));
+    assert_eq!(code, 0, "{case}: resume failed: {err}");
+    let m = manifest(dir).expect("manifest");
+    assert_eq!(m["status"], "done", "{case}: {m}");
+    let csv = read(&dir.join("oc2.csv"));
+    assert!(
+        csv == reference.0,
+        "{case}: the resumed time series differs from the uninterrupted one ({} vs {} bytes)",
+        csv.len(),
+        reference.0.len()
+    );
+    assert_eq!(
+        m["state_hash"].as_str(),
+        Some(reference.1.as_str()),
+        "{case}: final state hash"
+    );
+}
+
+/// SIGKILL before the first checkpoint, after some checkpoints, and in the middle of
+/// a checkpoint write (held open by the test pause): each resumes to the same bytes
+/// and final state hash as the uninterrupted run; so does a run killed twice.
+#[test]
+fn killed_runs_resume_byte_identical() {
+    let reference = reference("jobs_kill_reference");
+
+    // Before any checkpoint: as soon as the manifest says it is running.
+    let dir = tmp("jobs_kill_early");
+    let mut c = spawn(&shard_args(&dir), &[]);
+    wait_for("the manifest", || manifest(&dir).is_some());
+    c.kill().expect("kill");
+    let _ = c.wait();
+    resume_and_check(&dir, &reference, "killed before a checkpoint");
+
+    // After three checkpoints, then again after six (resumed in between).
+    let dir = tmp("jobs_kill_twice");
+    let mut c = spawn(&shard_args(&dir), &[]);
+    wait_for("three checkpoints", || {
+        checkpoint_steps(&dir) > 0 && {
+            let m = manifest(&dir).expect("manifest");
+            m["checkpoint"]["time_s"].as_f64().unwrap_or(0.0) > 0.25
+        }
+    });
+    c.kill().expect("kill");
+    let _ = c.wait();
+    let first = checkpoint_steps(&dir);
+    let mut c = spawn(&args(&["paper"], &[("--resume", &dir)]), &[]);
+    wait_for("a later checkpoint", || {
+        checkpoint_steps(&dir) > first + 500
+    });
+    c.kill().expect("kill");
+    let _ = c.wait();
+    resume_and_check(&dir, &reference, "killed twice");
+
+    // During a checkpoint write: the temporary file is there, not yet renamed.
+    let dir = tmp("jobs_kill_writing");
+    let mut c = spawn(
+        &shard_args(&dir),
+        &[("TETHERDEM_CHECKPOINT_PAUSE_MS", "400")],
+    );
+    wait_for("a checkpoint written once", || checkpoint_steps(&dir) > 0);
+    wait_for("the next checkpoint being written", || {
+        dir.join("checkpoint.bin.tmp").exists()
+    });
+    c.kill().expect("kill");
+    let _ = c.wait();
+    assert!(dir.join("checkpoint.bin").exists(), "the last checkpoint");
+    resume_and_check(&dir, &reference, "killed during a checkpoint write");
+}
+
+/// SIGTERM stops a run after its step with a checkpoint, marks it interrupted and
+/// exits with 143; SIGINT gives 130; two SIGINTs in a row exit at once (during the
+/// checkpoint write) and leave the last checkpoint intact. Each resumes to the
+/// uninterrupted result.
+#[test]
+fn signals_stop_runs_with_a_checkpoint() {
+    let reference = reference("jobs_signal_reference");
+    for (sig, code, name) in [
+        (libc::SIGTERM, 143, "SIGTERM"),
+        (libc::SIGINT, 130, "SIGINT"),
+    ] {
+        let dir = tmp(&format!("jobs_signal_{name}"));
+        let c = spawn(&shard_args(&dir), &[]);
+        wait_for("a checkpoint", || checkpoint_steps(&dir) > 0);
+        signal(&c, sig);
+        let out = c.wait_with_output().expect("waits");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{name}: {err}");
+        assert!(
+            err.contains(&format!("stopped by {name}")) && err.contains("--resume"),
+            "{name}: says how to resume: {err}"
+        );
+        let m = manifest(&dir).expect("manifest");
+        assert_eq!(m["status"], "interrupted", "{name}: {m}");
+        assert!(
+            read(&dir.join("oc2.csv")).lines().count() > 2,
+            "{name}: rows so far"
+        );
+        resume_and_check(&dir, &reference, name);
+    }
+
+    let dir = tmp("jobs_signal_twice");
+    let c = spawn(
+        &shard_args(&dir),
+        &[("TETHERDEM_CHECKPOINT_PAUSE_MS", "600")],
+    );
+    wait_for("a checkpoint", || checkpoint_steps(&dir) > 0);
+    signal(&c, libc::SIGINT);
+    wait_for("the interrupt's checkpoint being written", || {
+        dir.join("checkpoint.bin.tmp").exists()
+    });
+    signal(&c, libc::SIGINT);
+    let out = c.wait_with_output().expect("waits");
+    assert_eq!(out.status.code(), Some(130), "second SIGINT");
+    // It exited at once: the checkpoint it was writing was never renamed into
+    // place, and the one before it is whole (the resume below reads it).
+    assert!(
+        dir.join("checkpoint.bin.tmp").exists(),
+        "the second SIGINT exits during the write, not after it"
+    );
+    assert!(dir.join("checkpoint.bin").exists(), "the last checkpoint");
+    resume_and_check(&dir, &reference, "two SIGINTs");
+}
+
+/// A checkpoint written by another build, or for another scenario, is refused with
+/// a message saying so.
+#[test]
+fn foreign_checkpoints_are_refused() {
+    let dir = tmp("jobs_foreign");
+    let mut c = spawn(&shard_args(&dir), &[]);
+    wait_for("a checkpoint", || checkpoint_steps(&dir) > 0);
+    c.kill().expect("kill");
+    let _ = c.wait();
+    let path = dir.join("checkpoint.bin");
+    let bytes = std::fs::read(&path).expect("checkpoint");
+    let text = String::from_utf8_lossy(&bytes[..300.min(bytes.len())]).into_owned();
+    let build = text
+        .split("\"build\":\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .expect("a build in the header")
+        .to_string();
+    let swap = |from: &str, to: &str| {
+        let pos = bytes
+            .windows(from.len())
+            .position(|w| w == from.as_bytes())
+            .expect("field in header");
+        let mut b = bytes[..pos].to_vec();
+        b.extend_from_slice(to.as_bytes());
+        b.extend_from_slice(&bytes[pos + from.len()..]);
+        std::fs::write(&path, b).expect("write");
+    };
+    swap(&build, "0.0.1 (0000000)");
+    let (code, _, err) = run(&args(&["paper"], &[("--resume", &dir)]));
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("written by tetherdem 0.0.1") && err.contains("cannot resume it"),
+        "{err}"
+    );
+    let hash = manifest(&dir).expect("manifest")["scenario_hash"]
+        .as_str()
+        .expect("hash")
+        .to_string();
+    std::fs::write(&path, &bytes).expect("restore");
+    swap(&hash, "0123456789abcdef");
+    let (code, _, err) = run(&args(&["paper"], &[("--resume", &dir)]));
+    assert_ne!(code, 0);
+    assert!(err.contains("written for another scenario"), "{err}");
+}
+
+/// Four shards (two conditions × two seeds) run as separate jobs, two of them at
+/// once on a fresh cache (one waits for the other's bed), then merged, give the same
+/// bytes as one `paper` run; shards that do not belong together are refused, naming
+/// the shard; a missing one is listed.
+#[test]
+fn shards_merge_to_the_outputs_of_one_paper_run() {
+    let d = tmp("jobs_merge");
+    let fresh_cache = d.join("cache");
+    let with_cache = |mut a: Vec<OsString>, c: &Path| {
+        let n = a.len();
+        a[n - 1] = c.as_os_str().to_owned();
+        a
+    };
+    let dur = "0.4";
+    let paper = d.join("paper");
+    let (code, _, err) = run(&args(
+        &["paper", "--oc", "1,2", "--seeds", "2", "--duration", dur],
+        &[("--out", &paper)],
+    ));
+    assert_eq!(code, 0, "paper: {err}");
+
+    let shard = |oc: &str, seed: &str| -> (PathBuf, Vec<OsString>) {
+        let dir = d.join("shards").join(format!("oc{oc}-seed{seed}"));
+        let a = args(
+            &["paper", "--oc", oc, "--seed", seed, "--duration", dur],
+            &[("--out", &dir)],
+        );
+        (dir, a)
+    };
+    // Two jobs at once on a fresh cache: both need the bed of seed 2.
+    let (_, a1) = shard("1", "2");
+    let (_, a2) = shard("2", "2");
+    let c1 = spawn(&with_cache(a1, &fresh_cache), &[]);
+    let c2 = spawn(&with_cache(a2, &fresh_cache), &[]);
+    for c in [c1, c2] {
+        let out = c.wait_with_output().expect("waits");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let beds: Vec<_> = std::fs::read_dir(&fresh_cache)
+        .expect("cache")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".csv"))
+        .collect();
+    assert_eq!(beds.len(), 2, "one bed and its contacts: {beds:?}");
+    for (oc, seed) in [("1", "1"), ("2", "1")] {
+        let (_, a) = shard(oc, seed);
+        let (code, _, err) = run(&a);
+        assert_eq!(code, 0, "shard OC{oc} seed {seed}: {err}");
+    }
+    let shards = d.join("shards");
+    let merged = d.join("merged");
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        "--out".into(),
+        merged.as_os_str().to_owned(),
+    ]);
+    assert_eq!(code, 0, "compare: {err}");
+    let mut files = vec![
+        "comparison.json".to_string(),
+        "comparison.md".into(),
+        "oc1.csv".into(),
+        "oc2.csv".into(),
+        "seed1/oc1.csv".into(),
+        "seed2/oc2.csv".into(),
+    ];
+    for kind in ["top_view", "displacement", "difference", "connection_force"] {
+        files.push(format!("plots/comparison1_{kind}.svg"));
+    }
+    for f in &files {
+        assert!(
+            read(&paper.join(f)) == read(&merged.join(f)),
+            "{f} differs between paper and the merged shards"
+        );
+    }
+
+    // A shard of another duration does not belong.
+    let odd = d.join("odd");
+    let (code, _, err) = run(&args(
+        &["paper", "--oc", "3", "--seed", "1", "--duration", "0.2"],
+        &[("--out", &odd)],
+    ));
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        odd.as_os_str().to_owned(),
+        "--out".into(),
+        d.join("bad").into_os_string(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("odd") && err.contains("OC3 seed 1") && err.contains("duration 0.2 s"),
+        "{err}"
+    );
+
+    // A missing shard is listed, and the merge says so in its exit status.
+    std::fs::remove_dir_all(shards.join("oc2-seed2")).expect("remove");
+    let part = d.join("part");
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        "--out".into(),
+        part.as_os_str().to_owned(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("OC2 seed 2: missing"), "{err}");
+    assert!(
+        read(&part.join("comparison.md")).contains("OC2 seed 2: missing"),
+        "listed in comparison.md"
+    );
+}
