@@ -2,9 +2,9 @@
 # Runs every test of the workspace: native tests of the core and the workspace-level
 # tests, the verification suite (`tetherdem verify`), the core library built for
 # wasm32, the web crate's wasm-bindgen tests under Node, and the browser end-to-end
-# test in headless Chromium. Installs what it needs
-# when missing (wasm target, wasm-bindgen-cli at the Cargo.lock version, Chromium,
-# npm packages).
+# test in headless Chromium, and the Slurm scripts on a real single-node cluster.
+# Installs what it needs when missing (wasm target, wasm-bindgen-cli at the
+# Cargo.lock version, Chromium, npm packages, Slurm and munge).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,6 +27,9 @@ cargo test --target wasm32-unknown-unknown -p tetherdem-web --tests 2>&1 | tee -
 
 echo "== browser end to end (headless Chromium)"
 bash tests/browser/run.sh 2>&1 | tee -a "$log"
+
+echo "== Slurm job array on a single-node cluster on localhost"
+bash tests/slurm/run.sh 2>&1 | tee -a "$log"
 
 passed=$(grep -Eo '[0-9]+ passed' "$log" | awk '{s+=$1} END {print s+0}')
 failed=$(grep -Eo '[0-9]+ failed' "$log" | awk '{s+=$1} END {print s+0}')
