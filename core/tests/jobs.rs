@@ -413,3 +413,54 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
         "listed in comparison.md"
     );
 }
+
+/// A study of several runs in threads, stopped by SIGINT: every running shard writes
+/// its checkpoint and the study exits with 130; `--resume` on the study folder
+/// finishes it with the same bytes as a study that was never stopped.
+#[test]
+fn an_interrupted_study_resumes_to_the_same_outputs() {
+    let d = tmp("jobs_study");
+    let words = [
+        "paper",
+        "--oc",
+        "1,2",
+        "--duration",
+        "1.0",
+        "--jobs",
+        "2",
+        "--checkpoint-every",
+        "0.1",
+    ];
+    let whole = d.join("whole");
+    let (code, _, err) = run(&args(&words, &[("--out", &whole)]));
+    assert_eq!(code, 0, "{err}");
+    let stopped = d.join("stopped");
+    let c = spawn(&args(&words, &[("--out", &stopped)]), &[]);
+    let shard = |oc: u8| stopped.join("runs").join(format!("oc{oc}-seed1"));
+    wait_for("a checkpoint in both runs", || {
+        checkpoint_steps(&shard(1)) > 0 && checkpoint_steps(&shard(2)) > 0
+    });
+    signal(&c, libc::SIGINT);
+    let out = c.wait_with_output().expect("waits");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    for oc in [1, 2] {
+        let m = manifest(&shard(oc)).expect("manifest");
+        assert!(
+            m["status"] == "interrupted" || m["status"] == "done",
+            "OC{oc}: {m}"
+        );
+    }
+    assert!(
+        err.contains(&format!("--resume {}", stopped.display())),
+        "{err}"
+    );
+    let (code, _, err) = run(&args(&["paper"], &[("--resume", &stopped)]));
+    assert_eq!(code, 0, "resume: {err}");
+    for f in ["comparison.json", "comparison.md", "oc1.csv", "oc2.csv"] {
+        assert!(
+            read(&whole.join(f)) == read(&stopped.join(f)),
+            "{f} differs after the resume"
+        );
+    }
+}
