@@ -6,8 +6,8 @@
 use crate::common::CliResult;
 use clap::Args;
 use tetherdem::reference::{
-    incline_acceleration, normal_impact, rolling_deceleration, slides_throughout, sliding_rebound,
-    NormalImpact,
+    incline_acceleration, normal_impact, planar_impact, rolling_deceleration, slides_throughout,
+    sliding_rebound, NormalImpact, PlanarBodies, PlanarLaw, PlanarRebound,
 };
 use tetherdem::{DVec3, GrainRecord, Scale, Scenario, World};
 
@@ -23,11 +23,16 @@ struct Case {
     reference: f64,
     /// Allowed relative error (or absolute, when the reference is zero).
     tolerance: f64,
+    /// The error is |measured − reference| over this, when given (for quantities
+    /// that pass through zero: the incoming speed or spin they come from).
+    scale: Option<f64>,
 }
 
 impl Case {
     fn error(&self) -> f64 {
-        if self.reference == 0.0 {
+        if let Some(s) = self.scale {
+            (self.measured - self.reference).abs() / s
+        } else if self.reference == 0.0 {
             self.measured.abs()
         } else {
             (self.measured - self.reference).abs() / self.reference.abs()
@@ -225,11 +230,221 @@ fn push_normal(
     );
 }
 
+/// G* of two bodies of the grains' material (a wall carries it too), Pa:
+/// G / (2 (2 − ν)) with G = E / (2 (1 + ν)).
+fn g_star(s: &Scenario) -> f64 {
+    let m = &s.grains.material;
+    let g = m.youngs_modulus_pa / (2.0 * (1.0 + m.poisson_ratio));
+    g / (2.0 * (2.0 - m.poisson_ratio))
+}
+
+/// The gap (m) the bodies of a planar case start apart along the normal.
+const PLANAR_GAP: f64 = 1e-5;
+
+/// One planar impact in the solver: grain i (radius `ri`) strikes the floor
+/// (`rj` None) or a grain j of radius `rj` at rest, closing at `vn0` with relative
+/// tangential velocity `ut0` and spins `spin0` (about +z). Returns what
+/// [`planar_impact`] returns, measured after the contact.
+fn planar_measure(
+    s: &Scenario,
+    ri: f64,
+    rj: Option<f64>,
+    vn0: f64,
+    ut0: f64,
+    spin0: [f64; 2],
+    dt: f64,
+) -> Result<PlanarRebound, String> {
+    let mut s = s.clone();
+    s.time_step.dt_s = Some(dt);
+    s.time_step.max_speed_m_s = Some((vn0 * vn0 + ut0 * ut0).sqrt().max(0.05));
+    let gap = PLANAR_GAP;
+    let (yi, others) = match rj {
+        None => (ri + gap, Vec::new()),
+        Some(rj) => {
+            s.groove.walls = false;
+            let j = grain(
+                DVec3::new(5.0, 1.0, 5.0),
+                DVec3::ZERO,
+                DVec3::Z * spin0[1],
+                rj,
+            );
+            (1.0 + ri + rj + gap, vec![j])
+        }
+    };
+    let i = grain(
+        DVec3::new(5.0, yi, 5.0),
+        DVec3::new(ut0, -vn0, 0.0),
+        DVec3::Z * spin0[0],
+        ri,
+    );
+    let mut grains = vec![i];
+    grains.extend(others);
+    let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
+    let mut c = ContactTimer::default();
+    for _ in 0..2_000_000 {
+        w.step().map_err(|e| e.to_string())?;
+        let overlap = match rj {
+            None => ri - w.grains.pos[0].y,
+            Some(rj) => ri + rj - (w.grains.pos[0] - w.grains.pos[1]).length(),
+        };
+        if c.sample(w.time_s, overlap) {
+            break;
+        }
+    }
+    let g = &w.grains;
+    let (vj, wj) = match rj {
+        None => (DVec3::ZERO, 0.0),
+        Some(_) => (g.vel[1], g.omega[1].z),
+    };
+    Ok(PlanarRebound {
+        restitution: (g.vel[0].y - vj.y) / vn0,
+        tangential_m_s: g.vel[0].x - vj.x,
+        spin_rad_s: [g.omega[0].z, wj],
+        duration_s: c.duration(),
+    })
+}
+
+/// The planar cases: each compares the rebound's tangential velocity and spins with
+/// [`planar_impact`], the errors taken relative to the incoming tangential speed
+/// of the contact points (or the incoming normal speed, when that is zero), within
+/// 1 %.
+fn planar_cases(s: &Scenario, out: &mut Vec<Case>) -> CliResult<()> {
+    let mu = 0.3;
+    let mut s = s.clone();
+    for p in [&mut s.pairs.grain_wall, &mut s.pairs.grain_grain] {
+        p.friction = mu;
+        p.restitution = 0.8;
+        p.rolling_friction = 0.0;
+    }
+    let law = PlanarLaw {
+        e_star: e_star(&s),
+        g_star: g_star(&s),
+        restitution: 0.8,
+        friction: mu,
+    };
+    let body = |r: f64| {
+        let m = s.grains.material.sphere_mass(r);
+        (1.0 / m, 1.0 / (0.4 * m * r * r))
+    };
+    // (name, ri, rj, vn0, ut0, spins)
+    let mut runs: Vec<(String, f64, Option<f64>, f64, f64, [f64; 2])> = Vec::new();
+    let v = 0.2;
+    for deg in [10.0f64, 20.0, 30.0, 45.0] {
+        let a = deg.to_radians();
+        runs.push((
+            format!("oblique on a wall, {deg}° (|v| = {v} m/s), μ = {mu}"),
+            R,
+            None,
+            v * libm::cos(a),
+            v * libm::sin(a),
+            [0.0; 2],
+        ));
+    }
+    for spin_speed in [0.05, 0.2] {
+        runs.push((
+            format!("normal impact with spin on a wall, ω r = {spin_speed} m/s, μ = {mu}"),
+            R,
+            None,
+            v,
+            0.0,
+            [spin_speed / R, 0.0],
+        ));
+    }
+    runs.push((
+        format!("oblique with backspin on a wall, vt = 0.1 m/s, ω r = −0.1 m/s, μ = {mu}"),
+        R,
+        None,
+        v,
+        0.1,
+        [0.1 / R, 0.0],
+    ));
+    for ut in [0.05, 0.2, 0.6] {
+        runs.push((
+            format!("sphere–sphere oblique, vt = {ut} m/s, μ = {mu}"),
+            R,
+            Some(R),
+            v,
+            ut,
+            [0.0; 2],
+        ));
+    }
+    runs.push((
+        format!("spheres of 10 and 20 mm, vt = 0.1 m/s, μ = {mu}"),
+        0.5 * R,
+        Some(R),
+        v,
+        0.1,
+        [0.0; 2],
+    ));
+    for (name, ri, rj, vn0, ut0, spin0) in runs {
+        let (mi, ii) = body(ri);
+        let (mj, ij) = rj.map_or((0.0, 0.0), body);
+        let b = PlanarBodies {
+            radius_i: ri,
+            radius_j: rj.unwrap_or(0.0),
+            inv_mass: [mi, mj],
+            inv_inertia: [ii, ij],
+        };
+        let reference = planar_impact(b, law, PLANAR_GAP, vn0, ut0, spin0);
+        // 2,000 steps per contact: in the sticking regime the tangential spring
+        // rings within the contact, and the step's first-order error (measured:
+        // 1.07 % of the 10° case's spin at 500 steps, 0.63 % at 1,000, 0.30 % at
+        // 2,000, 0.13 % at 4,000) is then well inside the tolerance.
+        let dt = reference.duration_s / 2000.0;
+        let m = planar_measure(&s, ri, rj, vn0, ut0, spin0, dt)?;
+        let vt_in = (ut0 + ri * spin0[0] + rj.map_or(0.0, |r| r * spin0[1])).abs();
+        let scale = if vt_in > 0.0 { vt_in } else { vn0 };
+        let mut add = |quantity, measured: f64, reference: f64, scale: f64| {
+            out.push(Case {
+                name: name.clone(),
+                quantity,
+                measured,
+                reference,
+                tolerance: 0.01,
+                scale: Some(scale),
+            })
+        };
+        add(
+            "normal restitution",
+            m.restitution,
+            reference.restitution,
+            reference.restitution,
+        );
+        add(
+            "tangential velocity after (m/s)",
+            m.tangential_m_s,
+            reference.tangential_m_s,
+            scale,
+        );
+        add(
+            "spin of i after (rad/s)",
+            m.spin_rad_s[0],
+            reference.spin_rad_s[0],
+            scale / ri,
+        );
+        if let Some(rj) = rj {
+            add(
+                "spin of j after (rad/s)",
+                m.spin_rad_s[1],
+                reference.spin_rad_s[1],
+                scale / rj,
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Runs every case, prints the table, and fails when a case is out of tolerance.
 pub fn verify(_a: VerifyArgs) -> CliResult<()> {
     let s = scenario();
     let (m, es) = (s.grains.material.sphere_mass(R), e_star(&s));
     let mut cases = Vec::new();
+    // Oblique impacts over the incidence range (sticking, micro-slip and sliding),
+    // impacts with spin, and oblique impacts between spheres of equal and of
+    // different sizes, against a fine RK4 integration of the whole planar contact
+    // ODE (tangential spring, damping and Coulomb cap included).
+    let mut planar = Vec::new();
+    planar_cases(&s, &mut planar)?;
     let mut push = |name: String, quantity, measured, reference, tolerance| {
         cases.push(Case {
             name,
@@ -237,6 +452,7 @@ pub fn verify(_a: VerifyArgs) -> CliResult<()> {
             measured,
             reference,
             tolerance,
+            scale: None,
         })
     };
     // Tests 1–3: normal impacts on a wall (R* = r, m* = m) and between two grains
@@ -310,6 +526,7 @@ pub fn verify(_a: VerifyArgs) -> CliResult<()> {
         }
     }
 
+    cases.extend(planar);
     println!("| case | quantity | measured | reference | error | tolerance | |");
     println!("|---|---|---|---|---|---|---|");
     for c in &cases {
