@@ -326,8 +326,9 @@ fn planar_cases(s: &Scenario, out: &mut Vec<Case>) -> CliResult<()> {
         let m = s.grains.material.sphere_mass(r);
         (1.0 / m, 1.0 / (0.4 * m * r * r))
     };
-    // (name, ri, rj, vn0, ut0, spins)
-    let mut runs: Vec<(String, f64, Option<f64>, f64, f64, [f64; 2])> = Vec::new();
+    // (name, radius of i, of j (None: the floor), vn0, ut0, spins)
+    type PlanarRun = (String, f64, Option<f64>, f64, f64, [f64; 2]);
+    let mut runs: Vec<PlanarRun> = Vec::new();
     let v = 0.2;
     for deg in [10.0f64, 20.0, 30.0, 45.0] {
         let a = deg.to_radians();
