@@ -15,9 +15,11 @@
 //! **Substeps.** A grain meeting a node of a few grams makes a contact far shorter
 //! than grain–grain ones. The tether alone is therefore advanced in `substeps` steps
 //! per world step (sized so that a grain–tether contact at the largest speed spans
-//! the required number of substeps); grains and detectors move kinematically within
-//! the step and receive the time-averaged contact forces (an impulse / multiple
-//! time-step scheme), so the world keeps the grains' step.
+//! the required number of substeps). The grains touching the tether are advanced
+//! within the substeps too (with the contact impulses so far and the step's other
+//! forces), so both sides of a grain–rod impact are resolved; they and the detectors
+//! receive the time-averaged contact forces (a multiple time-step scheme), so the
+//! world keeps the grains' step and ends it with the same grain velocities.
 //!
 //! **Soil contact.** Each rod is a capsule of the tether's radius; where it meets a
 //! grain it acts as the transition layer (1/R = 0) of the Hertz–Mindlin law with the
@@ -94,6 +96,33 @@ pub struct Tether {
     dirs: Vec<DVec3>,
     attach: [DVec3; 2],
     attach_vel: [DVec3; 2],
+    /// The grains touching the tether this step, advanced within its substeps.
+    local: Vec<LocalGrain>,
+    /// For each contact, its grain's entry in `local`.
+    local_of: Vec<u32>,
+}
+
+/// A grain touching the tether, integrated within the tether's substeps so that its
+/// side of a grain–rod impact is resolved as finely as the rod's: it moves with the
+/// contact impulses so far and the step's other forces, while the world receives the
+/// time-averaged contact force (and so ends the step with the same velocity).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct LocalGrain {
+    /// Grain index.
+    grain: u32,
+    /// Position within the step (m).
+    pos: DVec3,
+    /// Velocity within the step (m/s).
+    vel: DVec3,
+    /// Angular velocity within the step (rad/s).
+    omega: DVec3,
+    /// Acceleration from the step's other forces and gravity (m/s²).
+    acc: DVec3,
+    /// Velocity and spin changes from the rod contacts of the current substep.
+    dv: DVec3,
+    dw: DVec3,
+    /// Whether it touched a rod in this step.
+    touched: bool,
 }
 
 /// Closest point of segment [a, b] to p: (parameter s in [0, 1], point).
@@ -170,6 +199,8 @@ impl Tether {
             dirs: vec![DVec3::ZERO; rods],
             attach: [start, end],
             attach_vel: [velocity; 2],
+            local: Vec::new(),
+            local_of: Vec::new(),
         }
     }
 
@@ -290,13 +321,34 @@ impl Tether {
             }
         }
         self.find_candidates(g, grid, slack);
+        self.local.clear();
+        self.local_of.clear();
+        for pc in &self.contacts {
+            let i = pc.grain as usize;
+            let k = match self.local.iter().position(|l| l.grain == pc.grain) {
+                Some(k) => k,
+                None => {
+                    self.local.push(LocalGrain {
+                        grain: pc.grain,
+                        pos: g.pos[i],
+                        vel: g.vel[i],
+                        omega: g.omega[i],
+                        acc: g.force[i] * g.inv_mass[i] + gravity,
+                        dv: DVec3::ZERO,
+                        dw: DVec3::ZERO,
+                        touched: false,
+                    });
+                    self.local.len() - 1
+                }
+            };
+            self.local_of.push(k as u32);
+        }
         let h = dt / self.substeps as f64;
         let share = h / dt;
         let mut joint = [DVec3::ZERO; 2];
         let (k, cdamp) = (self.stiffness, self.damping);
         let gamma = 1.0 / (h * (k * h + cdamp));
-        for s in 0..self.substeps {
-            let t_sub = s as f64 * h;
+        for _ in 0..self.substeps {
             self.node_acc.iter_mut().for_each(|a| *a = DVec3::ZERO);
             // Grain–rod contacts, grains moving kinematically within the step.
             let mut touching = 0;
@@ -313,9 +365,10 @@ impl Tether {
                     end_w[1]
                 }
             };
-            for pc in self.contacts.iter_mut() {
+            for (pc, &k) in self.contacts.iter_mut().zip(&self.local_of) {
                 let (i, r) = (pc.grain as usize, pc.rod as usize);
-                let p = g.pos[i] + t_sub * g.vel[i];
+                let lg = &mut self.local[k as usize];
+                let p = lg.pos;
                 let (sig, q) = closest_on_segment(self.pos[r], self.pos[r + 1], p);
                 let d = p - q;
                 let ri = g.radius[i];
@@ -341,11 +394,15 @@ impl Tether {
                     normal: nrm,
                     r_eff: ri,
                     m_eff: 1.0 / (g.inv_mass[i] + inv_mq),
-                    v_rel: g.vel[i] - v_q - ci * g.omega[i].cross(nrm),
+                    v_rel: lg.vel - v_q - ci * lg.omega.cross(nrm),
                 };
                 let f = contact_force(c, &contact, &mut pc.xi, h);
+                let torque = -ci * nrm.cross(f.tangential);
+                lg.touched = true;
+                lg.dv += h * g.inv_mass[i] * f.force;
+                lg.dw += h * g.inv_inertia[i] * torque;
                 g.force[i] += share * f.force;
-                g.torque[i] -= share * ci * nrm.cross(f.tangential);
+                g.torque[i] += share * torque;
                 g.roll[i] += share * c.rolling_friction * f.normal_elastic * ci;
                 self.node_acc[r] -= (1.0 - sig) * f.force;
                 self.node_acc[r + 1] -= sig * f.force;
@@ -353,6 +410,15 @@ impl Tether {
                 sleep.touch(i);
             }
             self.touching = touching;
+            // The touching grains: kick by the other forces and this substep's
+            // contacts, then drift.
+            for lg in &mut self.local {
+                lg.vel += h * lg.acc + lg.dv;
+                lg.omega += lg.dw;
+                lg.pos += h * lg.vel;
+                lg.dv = DVec3::ZERO;
+                lg.dw = DVec3::ZERO;
+            }
             // Free nodes: v* = v + h (g + f/m). Anchored ends pass contact forces on.
             for j in 0..=n {
                 let f = self.node_acc[j] + self.node_force[j];
@@ -379,6 +445,18 @@ impl Tether {
             }
         }
         self.connection_force = [joint[0] / dt, joint[1] / dt];
+    }
+
+    /// Moves each awake grain that touched the tether in the last step to where the
+    /// substeps took it: the world's integration gave it the same velocity, from the
+    /// time-averaged force, but would move it by its end-of-step velocity alone.
+    pub fn place_touching_grains(&self, g: &mut Grains, sleep: &Sleep) {
+        for lg in &self.local {
+            let i = lg.grain as usize;
+            if lg.touched && sleep.is_awake(i) {
+                g.pos[i] = lg.pos;
+            }
+        }
     }
 
     /// Inverse mass of an anchored node along no particular direction (1/kg): the

@@ -148,6 +148,14 @@ pub struct World {
 }
 
 impl World {
+    /// Puts tether `t` into the world (replacing any), with its substeps chosen as
+    /// [`World::new`] chooses them for this world's grains and step.
+    pub fn set_tether(&mut self, mut t: Tether) {
+        t.substeps =
+            Self::tether_substeps(&self.scenario, &self.grains, &self.constants, &t, self.dt);
+        self.tether = Some(t);
+    }
+
     /// A world restored from a serialized state, with the scenario it was built
     /// from put back (the state leaves it out; see [`World::scenario`]). The caller
     /// vouches that `scenario` is that one: a checkpoint keeps its hash to check.
@@ -625,6 +633,11 @@ impl World {
                 y: p.y,
                 z: p.z,
             });
+        }
+        // The grains that touched the tether end the step where its substeps took
+        // them (with the same velocity the world gave them).
+        if let Some(t) = &self.tether {
+            t.place_touching_grains(&mut self.grains, &self.sleep);
         }
         Ok(())
     }

@@ -129,3 +129,96 @@ fn drifting_detectors_keep_the_tether_length_and_gain_no_energy() {
         "the detectors must not drift apart: centre gap {gap} m"
     );
 }
+
+/// A grain striking the middle of a free rod head on, at the step and grain size of
+/// preset `scale`: (measured e, measured energy loss fraction, pair e, the two-body
+/// impact theory's loss (1 − e²) m_rod / (m_grain + m_rod)).
+fn grain_on_free_rod(scale: tetherdem::Scale, v0: f64) -> (f64, f64, f64, f64) {
+    let mut s = tetherdem::Scenario::preset(scale);
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    s.groove.walls = false;
+    s.gravity_m_s2 = [0.0; 3];
+    s.sleep.enabled = false;
+    let r = 0.5 * s.grains.diameter_m;
+    let te = &s.tether;
+    let rod = te.length_m / te.segments as f64;
+    let rt = 0.5 * te.diameter_m;
+    let gap = 1e-5;
+    let g = tetherdem::GrainRecord {
+        pos: DVec3::new(0.0, r + rt + gap, 0.0),
+        radius: r,
+        vel: DVec3::new(0.0, -v0, 0.0),
+        omega: DVec3::ZERO,
+    };
+    let mut w = World::new(&s, &[g]).expect("valid");
+    let t = Tether::straight(
+        DVec3::new(-0.5 * rod, 0.0, 0.0),
+        DVec3::new(0.5 * rod, 0.0, 0.0),
+        1,
+        te.diameter_m,
+        te.material.youngs_modulus_pa,
+        te.material.density_kg_m3,
+        te.damping_s,
+        DVec3::ZERO,
+        [Anchor::Free, Anchor::Free],
+    );
+    // The rod's mass, in its two end nodes.
+    let m_rod: f64 = t.inv_mass.iter().map(|w| 1.0 / w).sum();
+    w.set_tether(t);
+    let m_g = s.grains.material.sphere_mass(r);
+    let ke0 = 0.5 * m_g * v0 * v0;
+    let mut touched = false;
+    for _ in 0..100_000 {
+        w.step().expect("stable");
+        let t = w.tether.as_ref().expect("tether");
+        let d = w.grains.pos[0].y - 0.5 * (t.pos[0].y + t.pos[1].y);
+        if d < r + rt {
+            touched = true;
+        } else if touched {
+            break;
+        }
+    }
+    let t = w.tether.as_ref().expect("tether");
+    let v_rod = 0.5 * (t.vel[0].y + t.vel[1].y);
+    let vg = w.grains.vel[0].y;
+    let e = (vg - v_rod) / v0;
+    let ke1 = 0.5 * m_g * w.grains.vel[0].length_squared() + t.kinetic_energy();
+    let e_pair = s.pairs.grain_tether.restitution;
+    let expected = (1.0 - e_pair * e_pair) * m_rod / (m_g + m_rod);
+    (e, (ke0 - ke1) / ke0, e_pair, expected)
+}
+
+/// Two-body impact theory for a grain striking a free rod (the grain–tether
+/// contact resolved in the tether's substeps, grains included): the relative normal
+/// velocity reverses with the P–T pair's e within 1 %, and the energy lost is
+/// (1 − e²) m_rod / (m_grain + m_rod) of the grain's: within 0.5 % with the measured
+/// e (momentum and energy are accounted for), and within 4 % with the pair's (what
+/// 1 % in e allows: d ln(1 − e²) = 2e²/(1 − e²) d ln e ≈ 3.6 d ln e), at both
+/// presets' steps and grain sizes.
+#[test]
+fn grain_on_a_free_rod_rebounds_with_the_pair_restitution() {
+    for scale in [tetherdem::Scale::Full, tetherdem::Scale::Reduced] {
+        for v0 in [0.1, 0.4] {
+            let (e, loss, e_pair, expected) = grain_on_free_rod(scale, v0);
+            let mass_share = expected / (1.0 - e_pair * e_pair);
+            let with_e = (1.0 - e * e) * mass_share;
+            let name = format!("{} scale, {v0} m/s", scale.name());
+            println!(
+                "{name}: e = {e:.4} (pair {e_pair}), energy loss {loss:.4} (theory {expected:.4} with the pair's e, {with_e:.4} with the measured e)"
+            );
+            assert!(
+                (e - e_pair).abs() < 0.01 * e_pair,
+                "{name}: e = {e} against the pair's {e_pair}"
+            );
+            assert!(
+                (loss - with_e).abs() < 0.005 * with_e,
+                "{name}: energy loss {loss} against {with_e} for the measured e"
+            );
+            assert!(
+                (loss - expected).abs() < 0.04 * expected,
+                "{name}: energy loss {loss} against {expected}"
+            );
+        }
+    }
+}
