@@ -19,6 +19,8 @@ pub struct DetectorHistory {
     pub grains: Vec<(u32, DVec3)>,
     /// ξ against each wall (m).
     pub walls: Vec<DVec3>,
+    /// Force of each wall on the detector in the last step (N; zero when apart).
+    pub wall_force: Vec<DVec3>,
     next: Vec<(u32, DVec3)>,
     touching: Vec<u32>,
 }
@@ -101,10 +103,16 @@ pub fn detector_wall_contacts(
     dt: f64,
 ) {
     hist.walls.resize(planes.len(), DVec3::ZERO);
+    hist.wall_force.resize(planes.len(), DVec3::ZERO);
     let p = d.position();
     let (v, w) = (d.velocity(), d.angular_velocity());
-    for (plane, xi) in planes.iter().zip(hist.walls.iter_mut()) {
+    for ((plane, xi), wf) in planes
+        .iter()
+        .zip(hist.walls.iter_mut())
+        .zip(hist.wall_force.iter_mut())
+    {
         let overlap = d.radius - plane.distance(p);
+        *wf = DVec3::ZERO;
         if overlap <= 0.0 {
             *xi = DVec3::ZERO;
             continue;
@@ -119,6 +127,7 @@ pub fn detector_wall_contacts(
             v_rel: v - cd * w.cross(n),
         };
         let f = contact_force(c, &contact, xi, dt);
+        *wf = f.force;
         d.force += f.force;
         d.torque -= cd * n.cross(f.tangential);
         d.roll += c.rolling_friction * f.normal_elastic * cd;

@@ -156,9 +156,11 @@ impl Grains {
         1.0 / self.inv_mass[i]
     }
 
-    /// Translational plus rotational kinetic energy of all grains (J).
+    /// Translational plus rotational kinetic energy of all grains (J); fixed grains
+    /// (infinite mass, at rest) have none.
     pub fn kinetic_energy(&self) -> f64 {
         (0..self.len())
+            .filter(|&i| self.inv_mass[i] > 0.0)
             .map(|i| {
                 0.5 * self.vel[i].length_squared() / self.inv_mass[i]
                     + 0.5 * self.omega[i].length_squared() / self.inv_inertia[i]

@@ -12,6 +12,7 @@ pub mod contacts;
 pub mod deposition;
 pub mod detector_contacts;
 pub mod dual_quat;
+pub mod events;
 pub mod golden;
 pub mod grains;
 pub mod hash;

@@ -143,6 +143,17 @@ pub enum WallName {
 }
 
 impl WallName {
+    /// Its name, as in scenario files: "floor", "rear", "front", "left", "right".
+    pub fn name(self) -> &'static str {
+        match self {
+            WallName::Floor => "floor",
+            WallName::Rear => "rear",
+            WallName::Front => "front",
+            WallName::Left => "left",
+            WallName::Right => "right",
+        }
+    }
+
     /// Every wall, in plane order.
     pub const ALL: [WallName; 5] = [
         WallName::Floor,

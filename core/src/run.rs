@@ -1,6 +1,7 @@
 //! One run of a scenario with detectors: steps the world and records a [`Sample`]
 //! every output interval (the rows of `oc{N}.csv`).
 
+use crate::events::Events;
 use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{InvalidField, Scenario};
 use crate::world::{StepError, World};
@@ -154,6 +155,8 @@ pub struct Run {
     pub total_steps: u64,
     /// Share of the grains awake (0–1) at each sample.
     pub awake_share: Vec<f64>,
+    /// The detectors' impacts on the bed and wall contacts so far.
+    pub events: Events,
     /// Square of the largest connection force (N²) over the steps since the last sample.
     peak_sq_since_sample: f64,
 }
@@ -181,6 +184,7 @@ impl Run {
         let total_steps = (scenario.duration_s / world.dt).round() as u64;
         let samples = vec![Sample::of(&world)];
         Ok(Run {
+            events: Events::new(&world),
             awake_share: vec![world.awake_fraction()],
             world,
             samples,
@@ -199,6 +203,7 @@ impl Run {
     /// up to the last good output are kept.
     pub fn step(&mut self) -> Result<(), StepError> {
         self.world.step()?;
+        self.events.record(&self.world);
         if let Some(t) = &self.world.tether {
             let [fa, fb] = t.connection_force;
             self.peak_sq_since_sample = self

@@ -333,7 +333,12 @@ impl Tether {
                         pos: g.pos[i],
                         vel: g.vel[i],
                         omega: g.omega[i],
-                        acc: g.force[i] * g.inv_mass[i] + gravity,
+                        // A fixed grain (infinite mass) stays where it is.
+                        acc: if g.inv_mass[i] > 0.0 {
+                            g.force[i] * g.inv_mass[i] + gravity
+                        } else {
+                            DVec3::ZERO
+                        },
                         dv: DVec3::ZERO,
                         dw: DVec3::ZERO,
                         touched: false,

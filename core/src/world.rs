@@ -318,7 +318,7 @@ impl World {
             let i = (0..g.len())
                 .min_by(|&a, &b| g.radius[a].total_cmp(&g.radius[b]))
                 .unwrap_or(0);
-            (g.radius[i], g.mass(i))
+            (g.radius[i], s.grains.material.sphere_mass(g.radius[i]))
         }
     }
 
@@ -528,6 +528,14 @@ impl World {
         let a2 = a * a;
         for &k in &boundary {
             let k = k as usize;
+            if self.sleep.fixed[k] != 0 {
+                // Fixed grains never wake: drop what they gathered.
+                let g = &mut self.grains;
+                g.force[k] = DVec3::ZERO;
+                g.torque[k] = DVec3::ZERO;
+                g.roll[k] = 0.0;
+                continue;
+            }
             let g = &self.grains;
             let (f1, t1, r1) = frozen_grain_load(
                 g,
@@ -756,6 +764,9 @@ impl World {
             let i = i as usize;
             self.grains.vel[i] = DVec3::ZERO;
             self.grains.omega[i] = DVec3::ZERO;
+            // Glued in place: an infinite mass to every contact, as a wall has.
+            self.grains.inv_mass[i] = 0.0;
+            self.grains.inv_inertia[i] = 0.0;
             self.sleep.fix(i);
         }
     }

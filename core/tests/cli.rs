@@ -300,6 +300,19 @@ fn paper_writes_every_output() {
             text.lines().count()
         );
     }
+    // Each run's bounce and wall events, with their SI header.
+    for oc in 1..=6 {
+        let ev = std::fs::read_to_string(out.join(format!("oc{oc}_events.csv"))).expect("events");
+        assert!(
+            ev.starts_with("detector,event,wall,t_start_s,t_end_s,duration_s,v_in_x_m_s"),
+            "oc{oc}: {}",
+            &ev[..60.min(ev.len())]
+        );
+        assert!(
+            ev.contains(",bed,"),
+            "oc{oc}: the landing is an event: {ev}"
+        );
+    }
     let json = std::fs::read_to_string(out.join("comparison.json")).expect("json");
     let v: serde_json::Value = serde_json::from_str(&json).expect("valid json");
     assert_eq!(v["scale"], "reduced");
@@ -316,10 +329,19 @@ fn paper_writes_every_output() {
             "{c}"
         );
         assert!(c["max_dev_mm"]["z"].is_number(), "{c}");
+        assert!(c["max_dev_mm_before_wall"]["z"].is_number(), "{c}");
+        assert!(c["seeds_with_wall_contact"].is_number(), "{c}");
     }
-    assert!(std::fs::read_to_string(out.join("comparison.md"))
-        .expect("md")
-        .contains("| 1 | OC1 vs OC2 |"));
+    let md = std::fs::read_to_string(out.join("comparison.md")).expect("md");
+    assert!(md.contains("| 1 | OC1 vs OC2 |"), "{md}");
+    assert!(md.contains("first impact: normal restitution"), "{md}");
+    let runs = v["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 6);
+    assert!(
+        runs[0]["detectors"][0]["first_restitution"].is_number(),
+        "{}",
+        runs[0]
+    );
     for id in 1..=3 {
         for kind in ["top_view", "displacement", "difference", "connection_force"] {
             let p = out.join("plots").join(format!("comparison{id}_{kind}.svg"));

@@ -366,6 +366,8 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
         "oc2.csv".into(),
         "seed1/oc1.csv".into(),
         "seed2/oc2.csv".into(),
+        "oc1_events.csv".into(),
+        "seed2/oc2_events.csv".into(),
     ];
     for kind in ["top_view", "displacement", "difference", "connection_force"] {
         files.push(format!("plots/comparison1_{kind}.svg"));

@@ -5,7 +5,7 @@
 
 use crate::common::CliResult;
 use crate::plots;
-use crate::shard::{Manifest, Status, MANIFEST};
+use crate::shard::{Manifest, Status, EVENTS, MANIFEST};
 use clap::Args;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -96,7 +96,28 @@ impl MergeReport {
 struct Loaded {
     m: Manifest,
     csv: String,
+    events_csv: Option<String>,
     samples: Vec<Sample>,
+}
+
+impl Loaded {
+    /// When a detector of this run first touched a wall other than the floor (s).
+    fn first_wall_s(&self) -> Option<f64> {
+        self.m
+            .events
+            .iter()
+            .flatten()
+            .filter_map(|d| d.first_wall_s)
+            .min_by(f64::total_cmp)
+    }
+}
+
+/// The first wall contact of either of two runs (s).
+fn first_wall(u: &Loaded, t: &Loaded) -> Option<f64> {
+    [u.first_wall_s(), t.first_wall_s()]
+        .into_iter()
+        .flatten()
+        .min_by(f64::total_cmp)
 }
 
 /// Reads the shards in `dirs`, checks that they belong to one study, and writes the
@@ -188,6 +209,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
                     runs.push(Loaded {
                         m: m.clone(),
                         csv,
+                        events_csv: std::fs::read_to_string(d.join(EVENTS)).ok(),
                         samples,
                     });
                 }
@@ -217,6 +239,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
             let p = d.join(r.m.csv_name());
             std::fs::write(&p, &r.csv).map_err(|e| format!("{}: {e}", p.display()))?;
+            if let Some(ev) = &r.events_csv {
+                let p = d.join(format!("oc{}_events.csv", r.m.oc));
+                std::fs::write(&p, ev).map_err(|e| format!("{}: {e}", p.display()))?;
+            }
         }
     }
 
@@ -228,17 +254,40 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     let several = seeds.len() > 1;
     let mut comparisons = Vec::new();
     let mut table = String::new();
+    let mut before_table = String::new();
     for (id, (u_oc, t_oc)) in COMPARISONS {
         if !(ocs.contains(&u_oc) && ocs.contains(&t_oc)) {
             continue;
         }
-        let per_seed: Vec<Metrics> = seeds
-            .iter()
-            .filter_map(|&sd| Metrics::compare(&find(u_oc, sd)?.samples, &find(t_oc, sd)?.samples))
-            .collect();
+        // Per seed: the metrics over the whole run, the first wall contact of
+        // either run, and the metrics up to it.
+        let mut per_seed = Vec::new();
+        let mut before_wall = Vec::new();
+        let mut walls = Vec::new();
+        for &sd in &seeds {
+            let (Some(u), Some(t)) = (find(u_oc, sd), find(t_oc, sd)) else {
+                continue;
+            };
+            let Some(m) = Metrics::compare(&u.samples, &t.samples) else {
+                continue;
+            };
+            let wall = first_wall(u, t);
+            let cut = |s: &[Sample]| -> Vec<Sample> {
+                s.iter()
+                    .filter(|p| wall.is_none_or(|w| p.t_s <= w))
+                    .copied()
+                    .collect()
+            };
+            if let Some(b) = Metrics::compare(&cut(&u.samples), &cut(&t.samples)) {
+                before_wall.push(b);
+            }
+            per_seed.push(m);
+            walls.push(wall);
+        }
         if per_seed.is_empty() {
             continue;
         }
+        let touched: Vec<f64> = walls.iter().flatten().copied().collect();
         let (mean, sd) = Metrics::mean_sd(&per_seed);
         let cond = OperatingCondition::get(u_oc).map_err(|e| e.to_string())?;
         let mut entry = json!({
@@ -259,8 +308,31 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
                     e.insert(format!("{k}_sd"), v);
                 }
             }
+            // Up to the first wall contact of either run (the whole run where none).
+            if !before_wall.is_empty() {
+                let (bm, bs) = Metrics::mean_sd(&before_wall);
+                let bm = serde_json::to_value(bm).map_err(|e| e.to_string())?;
+                let bs = serde_json::to_value(bs).map_err(|e| e.to_string())?;
+                if let (Value::Object(bm), Value::Object(bs)) = (bm, bs) {
+                    for (k, v) in bm {
+                        e.insert(format!("{k}_before_wall"), v);
+                    }
+                    if several {
+                        for (k, v) in bs {
+                            e.insert(format!("{k}_before_wall_sd"), v);
+                        }
+                    }
+                }
+            }
+            e.insert("seeds_with_wall_contact".into(), json!(touched.len()));
+            e.insert("first_wall_contact_s".into(), json!(walls));
         }
         comparisons.push(entry);
+        let wall_cell = match (several, touched.len()) {
+            (_, 0) => "none".to_string(),
+            (false, _) => format!("⚠ {:.2} s", touched[0]),
+            (true, k) => format!("⚠ {k} of {}", walls.len()),
+        };
         let pm = |v: f64, s: f64| {
             if several {
                 format!("{v:.3} ± {s:.3}")
@@ -268,8 +340,22 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
                 format!("{v:.3}")
             }
         };
+        if !before_wall.is_empty() {
+            let (bm, bs) = Metrics::mean_sd(&before_wall);
+            before_table.push_str(&format!(
+                "| {id} | OC{u_oc} vs OC{t_oc} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                pm(bm.max_dev_mm.x, bs.max_dev_mm.x),
+                pm(bm.max_dev_mm.y, bs.max_dev_mm.y),
+                pm(bm.max_dev_mm.z, bs.max_dev_mm.z),
+                pm(bm.final_dx_pct.a, bs.final_dx_pct.a),
+                pm(bm.final_dx_pct.b, bs.final_dx_pct.b),
+                pm(bm.z_spread_ratio.a, bs.z_spread_ratio.a),
+                pm(bm.z_spread_ratio.b, bs.z_spread_ratio.b),
+                pm(bm.peak_connection_force_n, bs.peak_connection_force_n),
+            ));
+        }
         table.push_str(&format!(
-            "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {wall_cell} |\n",
             cond.vx_m_s * 1000.0,
             cond.vy_m_s * 1000.0,
             pm(mean.max_dev_mm.x, sd.max_dev_mm.x),
@@ -282,7 +368,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             pm(mean.peak_connection_force_n, sd.peak_connection_force_n),
         ));
         if let (Some(u), Some(t)) = (find(u_oc, seeds[0]), find(t_oc, seeds[0])) {
-            plots::comparison_plots(&out.join("plots"), id, (u_oc, t_oc), &u.samples, &t.samples)?;
+            plots::comparison_plots(
+                &out.join("plots"),
+                id,
+                (u_oc, t_oc),
+                &u.samples,
+                &t.samples,
+                first_wall(u, t),
+            )?;
         }
     }
     let doc = json!({
@@ -291,6 +384,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         "seed_list": seeds,
         "duration_s": duration,
         "comparisons": comparisons,
+        "runs": runs.iter().map(|r| json!({
+            "oc": r.m.oc,
+            "seed": r.m.seed,
+            "status": r.m.status.name(),
+            "detectors": r.m.events,
+        })).collect::<Vec<_>>(),
         "not_compared": problems,
     });
     let jp = out.join("comparison.json");
@@ -315,6 +414,29 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         })
         .collect::<Vec<_>>()
         .join(", ");
+    let f3 = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{v:.3}"));
+    let bounces: String = runs
+        .iter()
+        .filter(|r| r.m.seed == seeds[0])
+        .flat_map(|r| {
+            let ev = r.m.events.unwrap_or_default();
+            (0..2).map(move |k| {
+                let d = ev[k];
+                let wall = match (d.first_wall_s, d.first_wall) {
+                    (Some(t), Some(w)) => format!("{} at {t:.2} s", w.name()),
+                    _ => "none".into(),
+                };
+                format!(
+                    "| OC{} | {} | {} | {} | {} | {wall} |\n",
+                    r.m.oc,
+                    ["a", "b"][k],
+                    f3(d.first_restitution),
+                    f3(d.first_speed_kept),
+                    d.hops
+                )
+            })
+        })
+        .collect();
     let missing = if problems.is_empty() {
         String::new()
     } else {
@@ -323,8 +445,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     let md = format!(
         "# tetherdem comparison ({} scale, {} seed{}, {duration} s)\n\n\
          Metrics as in MODEL.md; with several seeds, mean ± standard deviation over beds.\n\n\
-         | comparison | conditions | Vx (mm/s) | Vy (mm/s) | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|\n{table}\n\
+         | comparison | conditions | Vx (mm/s) | Vy (mm/s) | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) | wall contact before T |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n{table}\n\
+         ⚠: a detector of the pair touched a side, front or rear wall before the end \
+         (when, or in how many seeds); the metrics then compare positions after a wall \
+         bounce. The same metrics up to the first wall contact of either run:\n\n\
+         | comparison | conditions | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n{before_table}\n\
+         Bounces and walls (first seed; each run's events are in `oc{{N}}_events.csv`):\n\n\
+         | run | detector | first impact: normal restitution | horizontal speed kept | hops | first wall contact |\n\
+         |---|---|---|---|---|---|\n{bounces}\n\
          Runs: {run_list}\n{missing}",
         scale.name(),
         seeds.len(),

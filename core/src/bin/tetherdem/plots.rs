@@ -155,12 +155,17 @@ pub fn comparison_plots(
     ocs: (u8, u8),
     untethered: &[Sample],
     tethered: &[Sample],
+    first_wall_s: Option<f64>,
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let n = untethered.len().min(tethered.len());
     let (u, t) = (&untethered[..n], &tethered[..n]);
+    // A run that touched a side or front wall is flagged in every title.
+    let wall = first_wall_s.map_or(String::new(), |w| {
+        format!(" [a detector touches a wall at {w:.2} s]")
+    });
     let title = format!(
-        "comparison {id}: OC{} (untethered, dashed) vs OC{} (tethered, solid)",
+        "comparison {id}: OC{} (untethered, dashed) vs OC{} (tethered, solid){wall}",
         ocs.0, ocs.1
     );
     let runs = [(t, false, "tethered"), (u, true, "untethered")];

@@ -1,6 +1,6 @@
 //! One run of the study (one operating condition on the bed of one seed) as a
-//! self-contained, resumable job in its own folder: its time series `oc{N}.csv`, a
-//! `manifest.json` saying what it is and how far it got, and while it runs a
+//! self-contained, resumable job in its own folder: its time series `oc{N}.csv`, its
+//! bounce and wall events `events.csv`, a `manifest.json` saying what it is and how far it got, and while it runs a
 //! `checkpoint.bin` it can be resumed from, byte for byte.
 
 use crate::bed_cache::load_or_prepare;
@@ -12,10 +12,13 @@ use serde::{Deserialize, Serialize};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use tetherdem::events::DetectorEvents;
 use tetherdem::hash::StateHasher;
 use tetherdem::run::Run;
 use tetherdem::{OperatingCondition, Scale, Scenario};
 
+/// The events' file name in a shard folder.
+pub const EVENTS: &str = "events.csv";
 /// The manifest's file name in a shard folder.
 pub const MANIFEST: &str = "manifest.json";
 /// The checkpoint's file name in a shard folder.
@@ -167,6 +170,9 @@ pub struct Manifest {
     pub awake_share: Option<[f64; 3]>,
     /// Hash of the final state (hex), once done.
     pub state_hash: Option<String>,
+    /// Each detector's bounces and wall contacts in brief (see `events.csv`).
+    #[serde(default)]
+    pub events: Option<[DetectorEvents; 2]>,
     /// The last checkpoint written, if any.
     pub checkpoint: Option<CheckpointInfo>,
     /// Hash of the scenario (hex).
@@ -386,6 +392,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         error: None,
         awake_share: None,
         state_hash: None,
+        events: None,
         checkpoint: None,
         scenario_hash: scenario_hash(&s),
         study_hash: study_hash(&s),
@@ -445,6 +452,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         m.time_s = run.world.time_s;
         m.steps = run.world.steps;
         m.awake_share = run.world.sleep.enabled.then(|| run.awake_summary());
+        m.events = Some([run.events.summary(0), run.events.summary(1)]);
     };
     sync(&mut m, &run);
     m.write(dir)?;
@@ -462,7 +470,11 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     );
     let mut pb = Progress::new(mp, s.duration_s, &label);
     let csv_path = dir.join(m.csv_name());
-    let write_csv = |run: &Run| write_atomically(&csv_path, run.csv().as_bytes(), None);
+    let events_path = dir.join(EVENTS);
+    let write_csv = |run: &Run| {
+        write_atomically(&csv_path, run.csv().as_bytes(), None)?;
+        write_atomically(&events_path, run.events.csv().as_bytes(), None)
+    };
     let mut error = None;
     while !run.finished() {
         if let (Some(n), Some(vdir)) = (vtk_steps, &shard.vtk_dir) {
