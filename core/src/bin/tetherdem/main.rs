@@ -13,6 +13,7 @@ mod plots;
 mod run;
 mod shard;
 mod signals;
+mod sweep;
 mod verify;
 mod vtk;
 
@@ -39,6 +40,8 @@ enum Command {
     Paper(paper::PaperArgs),
     /// Merge finished shards (runs of `paper`) into the comparison, tables and plots.
     Compare(compare::CompareArgs),
+    /// Run the study over a grid of scenario values and tabulate and plot the metrics.
+    Sweep(sweep::SweepArgs),
     /// Run the particle-level benchmarks against independent references and print
     /// measured, reference and error per case.
     Verify(verify::VerifyArgs),
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::bench(a),
         Command::Paper(a) => paper::paper(a),
         Command::Compare(a) => compare::compare(a),
+        Command::Sweep(a) => sweep::sweep(a),
         Command::Verify(a) => verify::verify(a),
     };
     match result {

@@ -70,17 +70,21 @@ pub struct PaperArgs {
 }
 
 /// The study file of a `paper` output folder: what to run, for `--resume`.
-const STUDY_FILE: &str = "paper.json";
+pub const STUDY_FILE: &str = "paper.json";
 
 /// `paper.json`: the options, conditions and seeds of a study.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-struct Study {
-    options: StudyOptions,
-    ocs: Vec<u8>,
-    seeds: Vec<u64>,
+pub struct Study {
+    /// The options every run shares.
+    pub options: StudyOptions,
+    /// Operating conditions.
+    pub ocs: Vec<u8>,
+    /// Bed seeds.
+    pub seeds: Vec<u64>,
 }
 
-fn parse_ocs(spec: &str) -> CliResult<Vec<u8>> {
+/// The conditions of `--oc`: numbers 1 to 6 as a list (1,2) or range (1-6).
+pub fn parse_ocs(spec: &str) -> CliResult<Vec<u8>> {
     let mut out = Vec::new();
     for part in spec.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let bad = || {
@@ -154,6 +158,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         checkpoint_every_s,
         vtk_every_s: a.vtk_every,
         cache: absolute(&a.cache),
+        overrides: Vec::new(),
     };
     // Validate every condition before anything is written.
     for &oc in &ocs {
@@ -177,16 +182,21 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         ocs,
         seeds,
     };
-    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
-    let sp = a.out.join(STUDY_FILE);
-    let text = serde_json::to_string_pretty(&study).map_err(|e| e.to_string())?;
-    std::fs::write(&sp, text).map_err(|e| format!("{}: {e}", sp.display()))?;
+    write_study(&a.out, &study)?;
     run_study(&a.out, &study, workers, false)
+}
+
+/// Writes `out/paper.json`, what `--resume out` runs.
+pub fn write_study(out: &Path, study: &Study) -> CliResult<()> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let sp = out.join(STUDY_FILE);
+    let text = serde_json::to_string_pretty(study).map_err(|e| e.to_string())?;
+    std::fs::write(&sp, text).map_err(|e| format!("{}: {e}", sp.display()))
 }
 
 /// `path` made absolute against the working folder (manifests record it, and a
 /// resumed job may start elsewhere).
-fn absolute(path: &Path) -> PathBuf {
+pub fn absolute(path: &Path) -> PathBuf {
     std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
@@ -243,7 +253,7 @@ fn shard_job(shard: &Shard, resume: bool) -> CliResult<()> {
 
 /// Runs (or with `resume`, continues) every shard of `study` in `out/runs/`, then
 /// merges them into `out`.
-fn run_study(out: &Path, study: &Study, workers: usize, resume: bool) -> CliResult<()> {
+pub fn run_study(out: &Path, study: &Study, workers: usize, resume: bool) -> CliResult<()> {
     let started = std::time::Instant::now();
     let mp = MultiProgress::new();
     let first_seed = study.seeds[0];

@@ -1,0 +1,481 @@
+//! `tetherdem sweep`: the study over a grid of scenario values. Each grid point is a
+//! study of its own (`points/p{i}/`, resumable, its shards in `runs/`, as
+//! `tetherdem paper` writes it); the sweep gathers their comparisons into
+//! `sweep.csv`, `sweep.md` and one SVG per swept key of every metric against it.
+
+use crate::common::CliResult;
+use crate::paper::{absolute, parse_ocs, run_study, write_study, ScaleArg, Study};
+use crate::shard::StudyOptions;
+use clap::Args;
+use plotters::prelude::*;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use tetherdem::{OperatingCondition, Scale};
+
+/// Arguments of `tetherdem sweep`.
+#[derive(Args)]
+pub struct SweepArgs {
+    /// A scenario key and its values, KEY=V1,V2,... (KEY a dotted path of the
+    /// scenario file, e.g. tether.diameter_m=0.002,0.004,0.008); repeat for a grid.
+    #[arg(long = "set", value_name = "KEY=V1,V2,...", required = true)]
+    sets: Vec<String>,
+    /// Scale of the beds.
+    #[arg(long, value_enum, default_value = "reduced")]
+    scale: ScaleArg,
+    /// Operating conditions to run at every point, e.g. 1,2 or 1-6.
+    #[arg(long, default_value = "1-6")]
+    oc: String,
+    /// Number of beds (seeds 1..=K) at every point.
+    #[arg(long, default_value_t = 1)]
+    seeds: u64,
+    /// Simulated duration (s), overriding the preset's 20 s.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// Folder of prepared beds.
+    #[arg(long, default_value = "out/bed-cache")]
+    cache: PathBuf,
+    /// Parallel runs (default: the machine's cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Integrate every grain in every step.
+    #[arg(long)]
+    no_sleep: bool,
+    /// Simulated seconds between checkpoints, 0 for none (default: as `paper`).
+    #[arg(long)]
+    checkpoint_every: Option<f64>,
+    /// Continue a sweep stopped part-way in --out (same options): runs done are
+    /// kept, the others resume from their checkpoints.
+    #[arg(long)]
+    resume: bool,
+}
+
+/// One swept key and its values.
+struct Axis {
+    key: String,
+    values: Vec<Value>,
+}
+
+/// A value as typed: a number, true/false, or else text.
+fn parse_value(text: &str) -> Value {
+    let t = text.trim();
+    serde_json::from_str::<Value>(t)
+        .ok()
+        .filter(|v| v.is_number() || v.is_boolean())
+        .unwrap_or_else(|| Value::String(t.to_string()))
+}
+
+fn parse_set(spec: &str) -> CliResult<Axis> {
+    let (key, vals) = spec.split_once('=').ok_or_else(|| {
+        format!(
+            "invalid --set `{spec}`: allowed: KEY=V1,V2,... (e.g. tether.diameter_m=0.002,0.004)"
+        )
+    })?;
+    let values: Vec<Value> = vals
+        .split(',')
+        .filter(|v| !v.trim().is_empty())
+        .map(parse_value)
+        .collect();
+    if key.trim().is_empty() || values.is_empty() {
+        return Err(format!(
+            "invalid --set `{spec}`: allowed: KEY=V1,V2,... with at least one value"
+        ));
+    }
+    Ok(Axis {
+        key: key.trim().to_string(),
+        values,
+    })
+}
+
+/// The grid: every combination of the axes' values, the first axis slowest.
+fn grid(axes: &[Axis]) -> Vec<Vec<(String, Value)>> {
+    let mut points = vec![Vec::new()];
+    for a in axes {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                a.values.iter().map(move |v| {
+                    let mut q = p.clone();
+                    q.push((a.key.clone(), v.clone()));
+                    q
+                })
+            })
+            .collect();
+    }
+    points
+}
+
+/// The metrics of a comparison entry of `comparison.json`, flattened:
+/// (column name, mean, sd).
+const METRICS: [(&str, &str, &str); 8] = [
+    ("max_dev_x_mm", "max_dev_mm", "x"),
+    ("max_dev_y_mm", "max_dev_mm", "y"),
+    ("max_dev_z_mm", "max_dev_mm", "z"),
+    ("final_dx_a_pct", "final_dx_pct", "a"),
+    ("final_dx_b_pct", "final_dx_pct", "b"),
+    ("z_spread_a", "z_spread_ratio", "a"),
+    ("z_spread_b", "z_spread_ratio", "b"),
+    ("peak_connection_force_n", "peak_connection_force_n", ""),
+];
+
+fn metric(entry: &Value, group: &str, part: &str, suffix: &str) -> f64 {
+    let v = &entry[format!("{group}{suffix}")];
+    let v = if part.is_empty() { v } else { &v[part] };
+    v.as_f64().unwrap_or(0.0)
+}
+
+/// Runs the sweep and writes its outputs.
+pub fn sweep(a: SweepArgs) -> CliResult<()> {
+    crate::signals::install()?;
+    let axes: Vec<Axis> = a
+        .sets
+        .iter()
+        .map(|s| parse_set(s))
+        .collect::<CliResult<_>>()?;
+    let scale = match a.scale {
+        ScaleArg::Reduced => Scale::Reduced,
+        ScaleArg::Full => Scale::Full,
+    };
+    let ocs = parse_ocs(&a.oc)?;
+    if a.seeds == 0 || a.seeds > 100 {
+        return Err(format!("invalid --seeds {}: allowed: 1 to 100", a.seeds));
+    }
+    let checkpoint_every_s = a.checkpoint_every.unwrap_or(match scale {
+        Scale::Full => 0.5,
+        Scale::Reduced => 5.0,
+    });
+    let points = grid(&axes);
+    let base = StudyOptions {
+        scale,
+        duration_s: a.duration,
+        no_sleep: a.no_sleep,
+        checkpoint_every_s,
+        vtk_every_s: None,
+        cache: absolute(&a.cache),
+        overrides: Vec::new(),
+    };
+    // Every point and condition is checked before anything runs or is written.
+    for p in &points {
+        let opts = StudyOptions {
+            overrides: p.clone(),
+            ..base.clone()
+        };
+        for &oc in &ocs {
+            let s = opts.scenario(oc, 1)?;
+            s.validate().map_err(|e| {
+                let at = p
+                    .iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                format!("at {at}: {e}")
+            })?;
+        }
+    }
+    let workers = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let started = std::time::Instant::now();
+    let mut failures = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let dir = a.out.join("points").join(format!("p{i}"));
+        let study = Study {
+            options: StudyOptions {
+                overrides: p.clone(),
+                ..base.clone()
+            },
+            ocs: ocs.clone(),
+            seeds: (1..=a.seeds).collect(),
+        };
+        let resume = a.resume && dir.join(crate::paper::STUDY_FILE).exists();
+        if !resume {
+            write_study(&dir, &study)?;
+        }
+        eprintln!("sweep point {} of {}: {}", i + 1, points.len(), describe(p));
+        if let Err(e) = run_study(&dir, &study, workers, resume) {
+            failures.push(format!("point p{i} ({}): {e}", describe(p)));
+        }
+    }
+    write_outputs(&a.out, &axes, &points)?;
+    println!(
+        "{} points × {} conditions × {} seeds in {:.1} s wall; outputs in {}: sweep.csv, sweep.md, sweep_*.svg, points/",
+        points.len(),
+        ocs.len(),
+        a.seeds,
+        started.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures.join("\n"))
+    }
+}
+
+fn describe(p: &[(String, Value)]) -> String {
+    p.iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// One row of `sweep.csv`: a grid point and one of its comparisons.
+struct Row {
+    point: usize,
+    values: Vec<Value>,
+    comparison: u64,
+    seeds: u64,
+    means: Vec<f64>,
+    sds: Vec<f64>,
+    first_restitution: f64,
+    hops: f64,
+    wall_seeds: u64,
+}
+
+/// Reads every point's `comparison.json` and writes the sweep's tables and plots.
+fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> CliResult<()> {
+    let mut rows = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let jp = out
+            .join("points")
+            .join(format!("p{i}"))
+            .join("comparison.json");
+        let Ok(text) = std::fs::read_to_string(&jp) else {
+            continue;
+        };
+        let doc: Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", jp.display()))?;
+        for c in doc["comparisons"].as_array().into_iter().flatten() {
+            let ocs: Vec<u64> = c["ocs"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(Value::as_u64)
+                .collect();
+            // The bounce summary over both runs of the comparison, every seed and
+            // both detectors.
+            let (mut e_sum, mut e_n, mut hops, mut hop_n) = (0.0, 0.0, 0.0, 0.0);
+            for r in doc["runs"].as_array().into_iter().flatten() {
+                if !ocs.contains(&r["oc"].as_u64().unwrap_or(0)) {
+                    continue;
+                }
+                for d in r["detectors"].as_array().into_iter().flatten() {
+                    if let Some(e) = d["first_restitution"].as_f64() {
+                        e_sum += e;
+                        e_n += 1.0;
+                    }
+                    hops += d["hops"].as_f64().unwrap_or(0.0);
+                    hop_n += 1.0;
+                }
+            }
+            let several = c.get("max_dev_mm_sd").is_some();
+            rows.push(Row {
+                point: i,
+                values: p.iter().map(|(_, v)| v.clone()).collect(),
+                comparison: c["id"].as_u64().unwrap_or(0),
+                seeds: c["seeds_compared"].as_u64().unwrap_or(0),
+                means: METRICS
+                    .iter()
+                    .map(|(_, g, k)| metric(c, g, k, ""))
+                    .collect(),
+                sds: METRICS
+                    .iter()
+                    .map(|(_, g, k)| if several { metric(c, g, k, "_sd") } else { 0.0 })
+                    .collect(),
+                first_restitution: if e_n > 0.0 { e_sum / e_n } else { f64::NAN },
+                hops: if hop_n > 0.0 { hops / hop_n } else { f64::NAN },
+                wall_seeds: c["seeds_with_wall_contact"].as_u64().unwrap_or(0),
+            });
+        }
+    }
+
+    // sweep.csv
+    let mut header: Vec<String> = vec!["point".into()];
+    header.extend(axes.iter().map(|a| a.key.clone()));
+    header.extend(["comparison".into(), "seeds".into()]);
+    for (name, _, _) in METRICS {
+        header.push(name.into());
+        header.push(format!("{name}_sd"));
+    }
+    header.extend([
+        "first_impact_restitution".into(),
+        "hops_per_detector".into(),
+        "seeds_with_wall_contact".into(),
+    ]);
+    let cell = |v: &Value| match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    };
+    let mut csv = header.join(",");
+    csv.push('\n');
+    let mut md = format!(
+        "# tetherdem sweep\n\nEach row: one grid point and one comparison of MODEL.md (mean ± standard deviation over the seeds; first-impact restitution and hops averaged over both runs' detectors). The grid points' studies are in `points/p{{i}}/`.\n\n| point | {} | comparison | seeds | {} | first-impact e | hops | seeds with wall contact |\n|{}\n",
+        axes.iter().map(|a| a.key.as_str()).collect::<Vec<_>>().join(" | "),
+        METRICS.iter().map(|m| m.0).collect::<Vec<_>>().join(" | "),
+        "---|".repeat(axes.len() + METRICS.len() + 6)
+    );
+    for r in &rows {
+        let mut c: Vec<String> = vec![format!("p{}", r.point)];
+        c.extend(r.values.iter().map(cell));
+        c.extend([r.comparison.to_string(), r.seeds.to_string()]);
+        for (m, s) in r.means.iter().zip(&r.sds) {
+            c.push(format!("{m:.6e}"));
+            c.push(format!("{s:.6e}"));
+        }
+        c.extend([
+            format!("{:.6}", r.first_restitution),
+            format!("{:.3}", r.hops),
+            r.wall_seeds.to_string(),
+        ]);
+        csv.push_str(&c.join(","));
+        csv.push('\n');
+        md.push_str(&format!(
+            "| p{} | {} | {} | {} | {} | {:.3} | {:.2} | {} |\n",
+            r.point,
+            r.values.iter().map(cell).collect::<Vec<_>>().join(" | "),
+            r.comparison,
+            r.seeds,
+            r.means
+                .iter()
+                .zip(&r.sds)
+                .map(|(m, s)| if r.seeds > 1 {
+                    format!("{m:.3} ± {s:.3}")
+                } else {
+                    format!("{m:.3}")
+                })
+                .collect::<Vec<_>>()
+                .join(" | "),
+            r.first_restitution,
+            r.hops,
+            r.wall_seeds
+        ));
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let p = out.join("sweep.csv");
+    std::fs::write(&p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
+    let p = out.join("sweep.md");
+    std::fs::write(&p, md).map_err(|e| format!("{}: {e}", p.display()))?;
+
+    // One figure per numeric key: every metric against it, one line per
+    // comparison (and per value of the other keys), with ± sd error bars.
+    for (k, axis) in axes.iter().enumerate() {
+        if !axis.values.iter().all(Value::is_number) {
+            continue;
+        }
+        plot_axis(out, axes, k, &rows)?;
+    }
+    Ok(())
+}
+
+fn plot_err(e: impl std::fmt::Display) -> String {
+    format!("plot: {e}")
+}
+
+/// `sweep_{key}.svg`: the metrics against axis `k`.
+fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()> {
+    let key = &axes[k].key;
+    let path = out.join(format!("sweep_{}.svg", key.replace('.', "_")));
+    let root = SVGBackend::new(&path, (1200, 960)).into_drawing_area();
+    root.fill(&WHITE).map_err(plot_err)?;
+    let (head, body) = root.split_vertically(30);
+    head.titled(
+        &format!("metrics against {key} (mean ± sd over seeds)"),
+        ("sans-serif", 16),
+    )
+    .map_err(plot_err)?;
+    // Lines: comparison and the other keys' values.
+    let label = |r: &Row| {
+        let others: Vec<String> = axes
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != k)
+            .map(|(j, a)| format!("{} = {}", a.key, r.values[j]))
+            .collect();
+        let cond = OperatingCondition::get((2 * r.comparison - 1) as u8)
+            .map(|c| format!(" (Vx {:.0} mm/s)", c.vx_m_s * 1000.0))
+            .unwrap_or_default();
+        if others.is_empty() {
+            format!("comparison {}{cond}", r.comparison)
+        } else {
+            format!("comparison {}{cond}, {}", r.comparison, others.join(", "))
+        }
+    };
+    // (label, points (x, mean, sd)).
+    type Series = (String, Vec<(f64, f64, f64)>);
+    let mut lines: Vec<Series> = Vec::new();
+    for (m, area) in body
+        .split_evenly((3, 3))
+        .iter()
+        .enumerate()
+        .take(METRICS.len())
+    {
+        lines.clear();
+        for r in rows {
+            let x = r.values[k].as_f64().unwrap_or(0.0);
+            let l = label(r);
+            let pt = (x, r.means[m], r.sds[m]);
+            match lines.iter_mut().find(|(n, _)| *n == l) {
+                Some((_, v)) => v.push(pt),
+                None => lines.push((l, vec![pt])),
+            }
+        }
+        for (_, v) in &mut lines {
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let all = lines.iter().flat_map(|(_, v)| v.iter());
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for &(x, y, s) in all {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y - s);
+            y1 = y1.max(y + s);
+        }
+        if !x0.is_finite() || !y0.is_finite() {
+            continue;
+        }
+        let px = ((x1 - x0) * 0.08).max(x0.abs() * 0.05).max(1e-12);
+        let py = ((y1 - y0) * 0.08).max(y0.abs() * 0.05).max(1e-12);
+        let mut c = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))
+            .map_err(plot_err)?;
+        c.configure_mesh()
+            .x_desc(key.as_str())
+            .y_desc(METRICS[m].0)
+            .draw()
+            .map_err(plot_err)?;
+        for (n, (l, v)) in lines.iter().enumerate() {
+            let col = Palette99::pick(n).to_rgba();
+            c.draw_series(LineSeries::new(
+                v.iter().map(|p| (p.0, p.1)),
+                col.stroke_width(2),
+            ))
+            .map_err(plot_err)?
+            .label(l.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+            c.draw_series(
+                v.iter().map(|p| {
+                    ErrorBar::new_vertical(p.0, p.1 - p.2, p.1, p.1 + p.2, col.filled(), 6)
+                }),
+            )
+            .map_err(plot_err)?;
+        }
+        if m == 0 {
+            c.configure_series_labels()
+                .border_style(BLACK)
+                .background_style(WHITE.mix(0.85))
+                .draw()
+                .map_err(plot_err)?;
+        }
+    }
+    root.present().map_err(plot_err)
+}
