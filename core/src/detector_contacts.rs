@@ -86,7 +86,12 @@ pub fn grain_detector_contacts(
         g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
         d.force -= f.force;
         d.torque -= cd * arm;
-        d.roll += c.rolling_friction * f.normal_elastic * cd;
+        let lever = if c.effective_rolling_lever {
+            contact.r_eff
+        } else {
+            cd
+        };
+        d.roll += c.rolling_friction * f.normal_elastic * lever;
         stats.record(overlap, ri.min(rd), i);
         sleep.touch(i);
         hist.next.push((i as u32, xi));
@@ -199,8 +204,13 @@ pub fn detector_detector_contact(
             impulse += f.force * h;
             ang_a -= ca * arm * h;
             ang_b -= cb * arm * h;
-            roll_a += c.rolling_friction * f.normal_elastic * ca * h;
-            roll_b += c.rolling_friction * f.normal_elastic * cb * h;
+            let (la, lb) = if c.effective_rolling_lever {
+                (r_eff, r_eff)
+            } else {
+                (ca, cb)
+            };
+            roll_a += c.rolling_friction * f.normal_elastic * la * h;
+            roll_b += c.rolling_friction * f.normal_elastic * lb * h;
         } else {
             *xi = DVec3::ZERO;
         }

@@ -62,7 +62,8 @@ pub fn contact_force(c: &PairConstants, k: &Contact, xi: &mut DVec3, dt: f64) ->
 
     let vn_mag = v_rel.dot(n);
     let vt = v_rel - vn_mag * n;
-    let normal = (fn_elastic - gamma_n * vn_mag) * n;
+    let fn_total = fn_elastic - gamma_n * vn_mag;
+    let normal = fn_total * n;
 
     // Rotate the history into the tangent plane, keeping its length, then add vt·dt.
     let off = xi.dot(n);
@@ -85,13 +86,24 @@ pub fn contact_force(c: &PairConstants, k: &Contact, xi: &mut DVec3, dt: f64) ->
     *xi += vt * dt;
 
     let mut ft = -st * *xi - gamma_t * vt;
-    let limit = c.friction * fn_elastic;
+    // The cap: μs on the elastic normal force (MODEL.md), or on the total one.
+    let limit = c.friction
+        * if c.cap_on_total {
+            fn_total.abs()
+        } else {
+            fn_elastic
+        };
     let ft2 = ft.length_squared();
     if ft2 > limit * limit {
-        // Sliding: the spring alone gives the limit force, damping is dropped.
+        // Sliding: the spring alone gives the limit force, damping is dropped (or,
+        // by `conventions.sliding_history`, spring and damping together give it).
         let dir = ft / ft2.sqrt();
         ft = limit * dir;
-        *xi = -ft / st;
+        *xi = if c.history_with_damping {
+            -(ft + gamma_t * vt) / st
+        } else {
+            -ft / st
+        };
     }
     ContactForce {
         force: normal + ft,
@@ -173,6 +185,46 @@ mod tests {
             (xi.length() * st - limit).abs() < 1e-9 * limit,
             "|ξ| = {}",
             xi.length()
+        );
+    }
+
+    /// The conventions of LAMMPS: the cap on |elastic + damping normal force|, and a
+    /// sliding history from which spring and damping together give the limit.
+    #[test]
+    fn lammps_conventions_cap_on_the_total_force_and_keep_damping_in_the_history() {
+        use crate::params::{Conventions, CoulombCap, SlidingHistory};
+        let conv = Conventions {
+            coulomb_cap: CoulombCap::Total,
+            sliding_history: SlidingHistory::SpringAndDamping,
+            ..Conventions::default()
+        };
+        let c = grains().with_conventions(&conv);
+        let (d, r, dt) = (1e-4, 0.005, 1e-6);
+        // Approaching at 0.1 m/s and sliding at 1 m/s, far beyond the cap.
+        let k = Contact {
+            v_rel: DVec3::new(1.0, -0.1, 0.0),
+            ..at_rest(d, r)
+        };
+        let mut xi = DVec3::new(-1e-3, 0.0, 0.0);
+        let f = contact_force(&c, &k, &mut xi, dt);
+        let fn_total = f.force.y;
+        let limit = c.friction * fn_total.abs();
+        assert!(
+            fn_total > f.normal_elastic,
+            "damping adds while approaching"
+        );
+        assert!(
+            (f.tangential.length() - limit).abs() < 1e-12 * limit,
+            "|Ft| = {} against μ |Fn,total| = {limit}",
+            f.tangential.length()
+        );
+        let a = (r * d).sqrt();
+        let (st, gamma_t) = (8.0 * c.g_star * a, c.damping_t * (a * k.m_eff).sqrt());
+        let back = -st * xi - gamma_t * DVec3::X;
+        assert!(
+            (back - f.tangential).length() < 1e-9 * limit,
+            "spring + damping of the kept history give {back}, the force is {}",
+            f.tangential
         );
     }
 

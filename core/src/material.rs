@@ -5,6 +5,7 @@
 //! restitution coefficient, and the friction coefficients. [`PairConstants::new`]
 //! computes them from two [`Material`]s and a [`PairProps`] and nothing else does.
 
+use crate::params::{Conventions, CoulombCap, RollingLever, SlidingHistory};
 use serde::{Deserialize, Serialize};
 
 /// An isotropic elastic material.
@@ -129,6 +130,15 @@ pub struct PairConstants {
     pub damping_n: f64,
     /// Tangential damping per √(a m*): damping × √(8G*).
     pub damping_t: f64,
+    /// Whether the Coulomb cap is on the total normal force (elastic + damping)
+    /// rather than the elastic one (`conventions.coulomb_cap`).
+    pub cap_on_total: bool,
+    /// Whether a sliding contact's history keeps the damping part
+    /// (`conventions.sliding_history`).
+    pub history_with_damping: bool,
+    /// Whether a detector's rolling lever is the contact's effective radius rather
+    /// than its own (`conventions.detector_rolling_lever`).
+    pub effective_rolling_lever: bool,
 }
 
 impl PairConstants {
@@ -159,7 +169,19 @@ impl PairConstants {
             rolling_friction: props.rolling_friction,
             damping_n: damping * (2.0 * e_star).sqrt(),
             damping_t: damping * (8.0 * g_star).sqrt(),
+            cap_on_total: false,
+            history_with_damping: false,
+            effective_rolling_lever: false,
         }
+    }
+
+    /// These constants under the contact-law conventions `c` (the defaults leave
+    /// them as [`PairConstants::new`] makes them).
+    pub fn with_conventions(mut self, c: &Conventions) -> Self {
+        self.cap_on_total = c.coulomb_cap == CoulombCap::Total;
+        self.history_with_damping = c.sliding_history == SlidingHistory::SpringAndDamping;
+        self.effective_rolling_lever = c.detector_rolling_lever == RollingLever::EffectiveRadius;
+        self
     }
 
     /// Duration (s) of a binary Hertz impact at normal speed `speed_m_s` between bodies

@@ -49,6 +49,56 @@ pub struct Scenario {
     pub tether: TetherParams,
     /// Sleeping of grains at rest (see [`crate::sleep`]).
     pub sleep: SleepParams,
+    /// Contact-law conventions where published codes differ (defaults: MODEL.md).
+    pub conventions: Conventions,
+}
+
+/// Contact-law conventions where published DEM codes differ; the defaults are
+/// MODEL.md's, the alternatives those of LAMMPS's GRANULAR package (for
+/// cross-checks) or of the literature (see `core/PHYSICS.md`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Conventions {
+    /// What caps the tangential force (default: `"elastic"`).
+    pub coulomb_cap: CoulombCap,
+    /// What a sliding contact keeps as its tangential history (default: `"spring"`).
+    pub sliding_history: SlidingHistory,
+    /// Lever arm of a detector's rolling friction (default: `"own_radius"`).
+    pub detector_rolling_lever: RollingLever,
+}
+
+/// What caps the tangential force of a contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoulombCap {
+    /// μs |Fn,elastic| (MODEL.md).
+    #[default]
+    Elastic,
+    /// μs |Fn,elastic + Fn,damping| (LAMMPS).
+    Total,
+}
+
+/// The tangential history a sliding contact keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SlidingHistory {
+    /// ξ such that the spring alone gives the limit force; the damping is dropped
+    /// (MODEL.md).
+    #[default]
+    Spring,
+    /// ξ such that spring and damping together give it (LAMMPS).
+    SpringAndDamping,
+}
+
+/// The lever arm of a detector's rolling-friction torque, μr |Fn| × lever.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RollingLever {
+    /// The detector's own radius to the contact point, R − δ/2 (MODEL.md).
+    #[default]
+    OwnRadius,
+    /// The contact's effective radius R* (as for two grains in LIGGGHTS).
+    EffectiveRadius,
 }
 
 /// Sleeping grains: grains at rest are neither integrated nor evaluated against each
@@ -584,6 +634,7 @@ impl Scenario {
             detectors: DetectorParams::default(),
             tether: TetherParams::default(),
             sleep: SleepParams::default(),
+            conventions: Conventions::default(),
         };
         if scale == Scale::Reduced {
             s.grains.diameter_m = 0.05;

@@ -8,7 +8,7 @@ use crate::detector_contacts::{
 use crate::grains::{ContactRecord, GrainRecord, Grains};
 use crate::hash::StateHasher;
 use crate::integrate::{integrate_grains, Quiet};
-use crate::material::{PairConstants, Partner};
+use crate::material::{Material, PairConstants, PairProps, Partner};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario, WallKind, WallMaterial, WallName};
 use crate::rigid_body::RigidBody;
@@ -89,17 +89,17 @@ impl Constants {
             WallMaterial::Named(WallKind::Rigid) => Partner::Rigid,
             WallMaterial::Material(m) => Partner::Body(m),
         };
+        let conv = &s.conventions;
+        let pair = |a: &Material, b: Partner, p: &PairProps| {
+            PairConstants::new(a, b, p).with_conventions(conv)
+        };
         Constants {
-            grain_grain: PairConstants::new(&gm, Partner::Body(gm), &s.pairs.grain_grain),
-            grain_wall: PairConstants::new(&gm, wall, &s.pairs.grain_wall),
-            grain_detector: PairConstants::new(&gm, Partner::Body(dm), &s.pairs.grain_detector),
-            grain_tether: PairConstants::new(&gm, Partner::Body(tm), &s.pairs.grain_tether),
-            detector_wall: PairConstants::new(&dm, wall, &s.pairs.detector_wall),
-            detector_detector: PairConstants::new(
-                &dm,
-                Partner::Body(dm),
-                &s.pairs.detector_detector,
-            ),
+            grain_grain: pair(&gm, Partner::Body(gm), &s.pairs.grain_grain),
+            grain_wall: pair(&gm, wall, &s.pairs.grain_wall),
+            grain_detector: pair(&gm, Partner::Body(dm), &s.pairs.grain_detector),
+            grain_tether: pair(&gm, Partner::Body(tm), &s.pairs.grain_tether),
+            detector_wall: pair(&dm, wall, &s.pairs.detector_wall),
+            detector_detector: pair(&dm, Partner::Body(dm), &s.pairs.detector_detector),
         }
     }
 }

@@ -110,3 +110,62 @@ fn detector_collision_rebounds_with_the_restitution_coefficient() {
         assert!(dp < 1e-12, "momentum changed by {dp:e} kg·m/s");
     }
 }
+
+/// Rolling friction of a detector (EDEM type A), and the lever-arm convention: a
+/// detector resting on one fixed grain under gravity, twisting about the vertical
+/// (so the contact does not slip), slows its spin at μr |Fn| lever / I, with
+/// |Fn| = m g and the lever its own radius to the contact, R − δ/2 (MODEL.md), or
+/// the contact's effective radius R* (`conventions.detector_rolling_lever`). Within
+/// 2 % of each.
+#[test]
+fn a_twisting_detector_slows_at_the_rolling_torque_of_its_lever() {
+    use tetherdem::params::RollingLever;
+    for lever in [RollingLever::OwnRadius, RollingLever::EffectiveRadius] {
+        let mut s = tetherdem::Scenario::preset(tetherdem::Scale::Full);
+        s.tether.enabled = false;
+        s.sleep.enabled = false;
+        s.conventions.detector_rolling_lever = lever;
+        s.detectors.velocity_m_s = [0.0; 3];
+        s.detectors.start_gap_m = 1e-6;
+        s.detectors.angular_velocity_rad_s = [0.0, 0.5, 0.0];
+        let r = 0.5 * s.grains.diameter_m;
+        let half = 0.5 * s.detector_centre_distance();
+        let g = tetherdem::GrainRecord {
+            pos: DVec3::new(
+                s.detectors.start_from_rear_wall_m,
+                r,
+                0.5 * s.groove.width_z_m - half,
+            ),
+            radius: r,
+            vel: DVec3::ZERO,
+            omega: DVec3::ZERO,
+        };
+        let mut w = World::new(&s, &[g]).unwrap_or_else(|e| panic!("{e}"));
+        w.fix_grains(&[0]);
+        let spin_at = |w: &mut World, t: f64| {
+            while w.time_s < t {
+                w.step().expect("stable");
+            }
+            (w.time_s, w.detectors[0].angular_velocity().y)
+        };
+        // It settles onto the grain within a few tenths of a second.
+        let (t1, w1) = spin_at(&mut w, 0.5);
+        let (t2, w2) = spin_at(&mut w, 1.5);
+        let measured = (w1 - w2) / (t2 - t1);
+        let d = &s.detectors;
+        let fn_ = d.mass_kg * 0.01;
+        let overlap = d.radius_m + r - (w.detectors[0].position() - w.grains.pos[0]).length();
+        let arm = match lever {
+            RollingLever::OwnRadius => d.radius_m - 0.5 * overlap,
+            RollingLever::EffectiveRadius => d.radius_m * r / (d.radius_m + r),
+        };
+        let expected = s.pairs.grain_detector.rolling_friction * fn_ * arm / d.inertia_kg_m2[1][1];
+        println!(
+            "{lever:?}: spin slows at {measured:.5e} rad/s² (μr m g lever / I = {expected:.5e})"
+        );
+        assert!(
+            (measured - expected).abs() < 0.02 * expected,
+            "{lever:?}: {measured} against {expected}"
+        );
+    }
+}

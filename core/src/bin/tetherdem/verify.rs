@@ -501,6 +501,24 @@ pub fn verify(_a: VerifyArgs) -> CliResult<()> {
             0.01,
         );
         push(name, "spin after (rad/s)", om_m, om_ref, 0.01);
+        // The same with the Coulomb cap on the total normal force (LAMMPS's
+        // convention): friction then takes μ times the whole normal impulse,
+        // m (1 + e) vn, as in rigid-body impact theory.
+        let mut st = s.clone();
+        st.conventions.coulomb_cap = tetherdem::params::CoulombCap::Total;
+        let j_total = m * (1.0 + n.restitution) * vn;
+        let (vt_ref, om_ref) = sliding_rebound(m, R, 0.3, j_total, vt);
+        let [_, _, _, vt_m, om_m] = wall_impact(&st, vn, vt, n.duration_s / 500.0)?;
+        let name =
+            format!("6. oblique on a wall, {angle_deg}°, μ = 0.3, cap on the total normal force");
+        push(
+            name.clone(),
+            "tangential speed after (m/s)",
+            vt_m,
+            vt_ref,
+            0.01,
+        );
+        push(name, "spin after (rad/s)", om_m, om_ref, 0.01);
     }
     // Rolling: on the level, and on inclines gentler and steeper than μr.
     let mu_r = s.pairs.grain_wall.rolling_friction;
