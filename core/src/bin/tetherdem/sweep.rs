@@ -405,17 +405,16 @@ fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()>
     // (label, points (x, mean, sd)).
     type Series = (String, Vec<(f64, f64, f64)>);
     let mut lines: Vec<Series> = Vec::new();
-    for (m, area) in body
-        .split_evenly((3, 3))
-        .iter()
-        .enumerate()
-        .take(METRICS.len())
-    {
+    for (m, area) in body.split_evenly((3, 3)).iter().enumerate() {
+        // The eight metrics, then the first-impact restitution (no sd).
         lines.clear();
         for r in rows {
             let x = r.values[k].as_f64().unwrap_or(0.0);
             let l = label(r);
-            let pt = (x, r.means[m], r.sds[m]);
+            let pt = match m {
+                m if m < METRICS.len() => (x, r.means[m], r.sds[m]),
+                _ => (x, r.first_restitution, 0.0),
+            };
             match lines.iter_mut().find(|(n, _)| *n == l) {
                 Some((_, v)) => v.push(pt),
                 None => lines.push((l, vec![pt])),
@@ -450,7 +449,7 @@ fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()>
             .map_err(plot_err)?;
         c.configure_mesh()
             .x_desc(key.as_str())
-            .y_desc(METRICS[m].0)
+            .y_desc(METRICS.get(m).map_or("first_impact_restitution", |x| x.0))
             .draw()
             .map_err(plot_err)?;
         for (n, (l, v)) in lines.iter().enumerate() {
