@@ -101,3 +101,32 @@ fn bad_keys_and_values_are_refused_before_anything_runs() {
         assert!(!out.exists(), "{args:?}: nothing is written");
     }
 }
+
+/// A point whose runs cannot start (a grain modulus so low that the preset's step
+/// no longer resolves a grain–detector contact) fails with the reason, and the
+/// sweep still writes its table and lists the failure.
+#[test]
+fn a_point_that_cannot_run_is_reported_not_lost() {
+    let d = tmp("sweep_fail");
+    let out = d.join("sweep");
+    let (ok, err) = sweep(
+        &[
+            "--set",
+            "grains.material.youngs_modulus_pa=2.6e6,2.6e7",
+            "--oc",
+            "1,2",
+            "--duration",
+            "0.1",
+        ],
+        &out,
+    );
+    assert!(!ok, "the failing point makes the sweep fail");
+    assert!(
+        err.contains("point p0") && err.contains("must span ≥ 10 steps"),
+        "{err}"
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).expect("sweep.csv");
+    assert!(csv.lines().any(|l| l.starts_with("p1,26000000")), "{csv}");
+    let md = std::fs::read_to_string(out.join("points/p0/comparison.md")).expect("md");
+    assert!(md.contains("OC1 seed 1: failed"), "{md}");
+}

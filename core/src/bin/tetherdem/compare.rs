@@ -194,11 +194,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             };
             match m.status {
                 Status::Done | Status::Failed => {
-                    let p = d.join(m.csv_name());
-                    let csv =
-                        std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-                    let samples =
-                        Sample::parse_csv(&csv).map_err(|e| format!("{}: {e}", p.display()))?;
                     if m.status == Status::Failed {
                         problems.push(format!(
                             "{}: failed: {}",
@@ -206,6 +201,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
                             m.error.as_deref().unwrap_or("?")
                         ));
                     }
+                    let p = d.join(m.csv_name());
+                    // A run that failed before its first step has no rows.
+                    if m.status == Status::Failed && !p.exists() {
+                        continue;
+                    }
+                    let csv =
+                        std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                    let samples =
+                        Sample::parse_csv(&csv).map_err(|e| format!("{}: {e}", p.display()))?;
                     runs.push(Loaded {
                         m: m.clone(),
                         csv,
