@@ -112,6 +112,29 @@ impl Loaded {
     }
 }
 
+/// The eight metric cells of a `comparison.md` row, " | "-separated: the mean, with
+/// ± the standard deviation when there are `several` seeds.
+fn metric_cells(mean: &Metrics, sd: &Metrics, several: bool) -> String {
+    let pm = |v: f64, s: f64| {
+        if several {
+            format!("{v:.3} ± {s:.3}")
+        } else {
+            format!("{v:.3}")
+        }
+    };
+    [
+        pm(mean.max_dev_mm.x, sd.max_dev_mm.x),
+        pm(mean.max_dev_mm.y, sd.max_dev_mm.y),
+        pm(mean.max_dev_mm.z, sd.max_dev_mm.z),
+        pm(mean.final_dx_pct.a, sd.final_dx_pct.a),
+        pm(mean.final_dx_pct.b, sd.final_dx_pct.b),
+        pm(mean.z_spread_ratio.a, sd.z_spread_ratio.a),
+        pm(mean.z_spread_ratio.b, sd.z_spread_ratio.b),
+        pm(mean.peak_connection_force_n, sd.peak_connection_force_n),
+    ]
+    .join(" | ")
+}
+
 /// The first wall contact of either of two runs (s).
 fn first_wall(u: &Loaded, t: &Loaded) -> Option<f64> {
     [u.first_wall_s(), t.first_wall_s()]
@@ -337,39 +360,18 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             (false, _) => format!("⚠ {:.2} s", touched[0]),
             (true, k) => format!("⚠ {k} of {}", walls.len()),
         };
-        let pm = |v: f64, s: f64| {
-            if several {
-                format!("{v:.3} ± {s:.3}")
-            } else {
-                format!("{v:.3}")
-            }
-        };
         if !before_wall.is_empty() {
             let (bm, bs) = Metrics::mean_sd(&before_wall);
             before_table.push_str(&format!(
-                "| {id} | OC{u_oc} vs OC{t_oc} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                pm(bm.max_dev_mm.x, bs.max_dev_mm.x),
-                pm(bm.max_dev_mm.y, bs.max_dev_mm.y),
-                pm(bm.max_dev_mm.z, bs.max_dev_mm.z),
-                pm(bm.final_dx_pct.a, bs.final_dx_pct.a),
-                pm(bm.final_dx_pct.b, bs.final_dx_pct.b),
-                pm(bm.z_spread_ratio.a, bs.z_spread_ratio.a),
-                pm(bm.z_spread_ratio.b, bs.z_spread_ratio.b),
-                pm(bm.peak_connection_force_n, bs.peak_connection_force_n),
+                "| {id} | OC{u_oc} vs OC{t_oc} | {} |\n",
+                metric_cells(&bm, &bs, several)
             ));
         }
         table.push_str(&format!(
-            "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {wall_cell} |\n",
+            "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {wall_cell} |\n",
             cond.vx_m_s * 1000.0,
             cond.vy_m_s * 1000.0,
-            pm(mean.max_dev_mm.x, sd.max_dev_mm.x),
-            pm(mean.max_dev_mm.y, sd.max_dev_mm.y),
-            pm(mean.max_dev_mm.z, sd.max_dev_mm.z),
-            pm(mean.final_dx_pct.a, sd.final_dx_pct.a),
-            pm(mean.final_dx_pct.b, sd.final_dx_pct.b),
-            pm(mean.z_spread_ratio.a, sd.z_spread_ratio.a),
-            pm(mean.z_spread_ratio.b, sd.z_spread_ratio.b),
-            pm(mean.peak_connection_force_n, sd.peak_connection_force_n),
+            metric_cells(&mean, &sd, several)
         ));
         if let (Some(u), Some(t)) = (find(u_oc, seeds[0]), find(t_oc, seeds[0])) {
             plots::comparison_plots(

@@ -24,6 +24,38 @@ pub enum ScaleArg {
     Full,
 }
 
+impl From<ScaleArg> for Scale {
+    fn from(s: ScaleArg) -> Scale {
+        match s {
+            ScaleArg::Reduced => Scale::Reduced,
+            ScaleArg::Full => Scale::Full,
+        }
+    }
+}
+
+/// Checks `--seeds K` (1 to 100).
+pub fn check_seeds(k: u64) -> CliResult<()> {
+    if k == 0 || k > 100 {
+        return Err(format!("invalid --seeds {k}: allowed: 1 to 100"));
+    }
+    Ok(())
+}
+
+/// The simulated time between checkpoints: `--checkpoint-every` if given (checked),
+/// else 0.5 s at full scale and 5 s at the reduced scale.
+pub fn checkpoint_every(scale: Scale, given: Option<f64>) -> CliResult<f64> {
+    let t = given.unwrap_or(match scale {
+        Scale::Full => 0.5,
+        Scale::Reduced => 5.0,
+    });
+    if !(t.is_finite() && t >= 0.0) {
+        return Err(format!(
+            "invalid --checkpoint-every {t}: allowed: 0 (none) or more simulated seconds"
+        ));
+    }
+    Ok(t)
+}
+
 /// Arguments of `tetherdem paper`.
 #[derive(Args)]
 pub struct PaperArgs {
@@ -124,14 +156,9 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
     if let Some(dir) = &a.resume {
         return resume(dir, workers);
     }
-    let scale = match a.scale {
-        ScaleArg::Reduced => Scale::Reduced,
-        ScaleArg::Full => Scale::Full,
-    };
+    let scale = Scale::from(a.scale);
     let ocs = parse_ocs(&a.oc)?;
-    if a.seeds == 0 || a.seeds > 100 {
-        return Err(format!("invalid --seeds {}: allowed: 1 to 100", a.seeds));
-    }
+    check_seeds(a.seeds)?;
     let seeds: Vec<u64> = match a.seed {
         Some(0) => return Err("invalid --seed 0: allowed: 1 or more".into()),
         Some(k) => vec![k],
@@ -142,15 +169,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
             return Err(format!("invalid --vtk-every {t}: allowed: > 0 s"));
         }
     }
-    let checkpoint_every_s = a.checkpoint_every.unwrap_or(match scale {
-        Scale::Full => 0.5,
-        Scale::Reduced => 5.0,
-    });
-    if !(checkpoint_every_s.is_finite() && checkpoint_every_s >= 0.0) {
-        return Err(format!(
-            "invalid --checkpoint-every {checkpoint_every_s}: allowed: 0 (none) or more simulated seconds"
-        ));
-    }
+    let checkpoint_every_s = checkpoint_every(scale, a.checkpoint_every)?;
     let options = StudyOptions {
         scale,
         duration_s: a.duration,

@@ -4,7 +4,9 @@
 //! `sweep.csv`, `sweep.md` and one SVG per swept key of every metric against it.
 
 use crate::common::CliResult;
-use crate::paper::{absolute, parse_ocs, run_study, write_study, ScaleArg, Study};
+use crate::paper::{
+    absolute, check_seeds, checkpoint_every, parse_ocs, run_study, write_study, ScaleArg, Study,
+};
 use crate::shard::StudyOptions;
 use clap::Args;
 use plotters::prelude::*;
@@ -134,18 +136,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         .iter()
         .map(|s| parse_set(s))
         .collect::<CliResult<_>>()?;
-    let scale = match a.scale {
-        ScaleArg::Reduced => Scale::Reduced,
-        ScaleArg::Full => Scale::Full,
-    };
+    let scale = Scale::from(a.scale);
     let ocs = parse_ocs(&a.oc)?;
-    if a.seeds == 0 || a.seeds > 100 {
-        return Err(format!("invalid --seeds {}: allowed: 1 to 100", a.seeds));
-    }
-    let checkpoint_every_s = a.checkpoint_every.unwrap_or(match scale {
-        Scale::Full => 0.5,
-        Scale::Reduced => 5.0,
-    });
+    check_seeds(a.seeds)?;
+    let checkpoint_every_s = checkpoint_every(scale, a.checkpoint_every)?;
     let points = grid(&axes);
     let base = StudyOptions {
         scale,

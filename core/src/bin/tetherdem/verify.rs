@@ -493,14 +493,17 @@ pub fn verify(_a: VerifyArgs) -> CliResult<()> {
         let [e_m, _, _, vt_m, om_m] = wall_impact(&s, vn, vt, n.duration_s / 500.0)?;
         let name = format!("6. oblique on a wall, {angle_deg}°, μ = 0.3");
         push(name.clone(), "normal restitution", e_m, n.restitution, 0.01);
-        push(
-            name.clone(),
-            "tangential speed after (m/s)",
-            vt_m,
-            vt_ref,
-            0.01,
-        );
-        push(name, "spin after (rad/s)", om_m, om_ref, 0.01);
+        let mut push_rebound = |name: String, vt_m, vt_ref, om_m, om_ref| {
+            push(
+                name.clone(),
+                "tangential speed after (m/s)",
+                vt_m,
+                vt_ref,
+                0.01,
+            );
+            push(name, "spin after (rad/s)", om_m, om_ref, 0.01);
+        };
+        push_rebound(name, vt_m, vt_ref, om_m, om_ref);
         // The same with the Coulomb cap on the total normal force (LAMMPS's
         // convention): friction then takes μ times the whole normal impulse,
         // m (1 + e) vn, as in rigid-body impact theory.
@@ -511,14 +514,7 @@ pub fn verify(_a: VerifyArgs) -> CliResult<()> {
         let [_, _, _, vt_m, om_m] = wall_impact(&st, vn, vt, n.duration_s / 500.0)?;
         let name =
             format!("6. oblique on a wall, {angle_deg}°, μ = 0.3, cap on the total normal force");
-        push(
-            name.clone(),
-            "tangential speed after (m/s)",
-            vt_m,
-            vt_ref,
-            0.01,
-        );
-        push(name, "spin after (rad/s)", om_m, om_ref, 0.01);
+        push_rebound(name, vt_m, vt_ref, om_m, om_ref);
     }
     // Rolling: on the level, and on inclines gentler and steeper than μr.
     let mu_r = s.pairs.grain_wall.rolling_friction;
