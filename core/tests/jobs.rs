@@ -297,8 +297,8 @@ fn foreign_checkpoints_are_refused() {
 }
 
 /// Four shards (two conditions × two seeds) run as separate jobs, two of them at
-/// once on a fresh cache (one waits for the other's bed), then merged, give the same
-/// bytes as one `paper` run; shards that do not belong together are refused, naming
+/// once on a fresh cache (both need the bed of seed 2; one bed file results), then
+/// merged, give the same bytes as one `paper` run; shards that do not belong together are refused, naming
 /// the shard; a missing one is listed.
 #[test]
 fn shards_merge_to_the_outputs_of_one_paper_run() {
