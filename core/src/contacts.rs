@@ -7,6 +7,7 @@ use crate::grains::Grains;
 use crate::hertz_mindlin::{contact_force, hertz_energy, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
+use crate::rolling_friction;
 use crate::sleep::Sleep;
 use glam::DVec3;
 
@@ -87,6 +88,22 @@ pub fn pair_load(
     let f = contact_force(c, &k, xi, dt);
     let arm = nrm.cross(f.tangential);
     let mu_r = c.rolling_friction;
+    if c.relative_rolling {
+        let tr = rolling_friction::relative_torque(
+            g.omega[i] - g.omega[j],
+            nrm,
+            mu_r * f.normal_elastic * k.r_eff,
+            g.inv_inertia[i] + g.inv_inertia[j],
+            dt,
+        );
+        return Some(PairLoad {
+            force: f.force,
+            torque_i: tr - ci * arm,
+            torque_j: -tr - cj * arm,
+            roll: [0.0, 0.0],
+            overlap,
+        });
+    }
     Some(PairLoad {
         force: f.force,
         torque_i: -(ci * arm),
@@ -219,4 +236,63 @@ pub fn grain_grain_energy(g: &Grains, list: &NeighbourList, c: &PairConstants) -
         }
     }
     u
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grains::GrainRecord;
+    use crate::material::{Material, PairProps, Partner};
+    use crate::params::{Conventions, RollingModel};
+
+    /// Two grains of radius 10 mm overlapping by 0.1 mm along x, spinning about z
+    /// at 2 and 1 rad/s.
+    fn pair() -> Grains {
+        let rec = |x: f64, w: f64| GrainRecord {
+            pos: DVec3::new(x, 0.0, 0.0),
+            radius: 0.01,
+            vel: DVec3::ZERO,
+            omega: DVec3::new(0.0, 0.0, w),
+        };
+        Grains::from_records(&[rec(0.0, 2.0), rec(0.0199, 1.0)], &Material::GRAIN)
+    }
+
+    /// Rolling friction between two grains. Own spin (EDEM type A, MODEL.md): each
+    /// grain gets the budget μr |Fn| (r − δ/2). Relative (LIGGGHTS cdt): the torque
+    /// μr |Fn| R* against ωi − ωj, equal and opposite, with |Fn| = 4/3 E* √R* δ^{3/2}
+    /// (closed-form Hertz) and no budget.
+    #[test]
+    fn rolling_friction_of_a_grain_pair_under_both_models() {
+        let g = pair();
+        let base = PairConstants::new(
+            &Material::GRAIN,
+            Partner::Body(Material::GRAIN),
+            &PairProps::GRAIN_GRAIN,
+        );
+        let relative = base.with_conventions(&Conventions {
+            rolling_model: RollingModel::Relative,
+            ..Conventions::default()
+        });
+        let (delta, r_eff): (f64, f64) = (1e-4, 0.005);
+        let fn_hertz = 4.0 / 3.0 * base.e_star * r_eff.sqrt() * delta * delta.sqrt();
+        let dt = 1e-6;
+        let (mut xi_own, mut xi_rel) = (DVec3::ZERO, DVec3::ZERO);
+        let own = pair_load(&g, 0, 1, &base, &mut xi_own, dt).expect("touching");
+        let rel = pair_load(&g, 0, 1, &relative, &mut xi_rel, dt).expect("touching");
+        let lever = 0.01 - 0.5 * delta;
+        let want_budget = base.rolling_friction * fn_hertz * lever;
+        for b in own.roll {
+            assert!(
+                (b - want_budget).abs() < 1e-6 * want_budget,
+                "own-spin budget {b} against μr Fn (r − δ/2) = {want_budget}"
+            );
+        }
+        assert_eq!(rel.roll, [0.0, 0.0], "the relative model keeps no budget");
+        // The tangential forces are the same in both: the difference is the torque.
+        let (ti, tj) = (rel.torque_i - own.torque_i, rel.torque_j - own.torque_j);
+        let want = DVec3::new(0.0, 0.0, -base.rolling_friction * fn_hertz * r_eff);
+        println!("relative rolling torque on i: {ti}, on j: {tj}; closed form {want}");
+        assert!((ti - want).length() < 1e-6 * want.length(), "τi = {ti}");
+        assert!((tj + want).length() < 1e-6 * want.length(), "τj = {tj}");
+    }
 }

@@ -1,6 +1,8 @@
 //! Contacts of the detectors: grain–detector (sphere–sphere Hertz–Mindlin with the
 //! P–D pair properties), detector–wall and detector–detector. Forces and moments
-//! about the centre of mass enter each detector's dual force.
+//! about the centre of mass enter each detector's dual force. Rolling friction
+//! follows `conventions.rolling_model` between bodies and the own-spin model at the
+//! walls (see [`crate::rolling_friction`]).
 
 use crate::contacts::ContactStats;
 use crate::grains::Grains;
@@ -8,9 +10,10 @@ use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;
 use crate::rigid_body::RigidBody;
+use crate::rolling_friction::relative_torque;
 use crate::sleep::Sleep;
 use crate::walls::Plane;
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// Tangential histories of one detector's contacts.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -53,6 +56,7 @@ pub fn grain_detector_contacts(
     touching.sort_unstable();
     let v_d = d.velocity();
     let w_d = d.angular_velocity();
+    let iw_d = d.inv_inertia_world();
     hist.next.clear();
     let mut k = 0;
     for &i in touching.iter() {
@@ -83,20 +87,45 @@ pub fn grain_detector_contacts(
         let arm = n.cross(f.tangential);
         g.force[i] += f.force;
         g.torque[i] -= ci * arm;
-        g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
         d.force -= f.force;
         d.torque -= cd * arm;
-        let lever = if c.effective_rolling_lever {
-            contact.r_eff
+        if c.relative_rolling {
+            let w_rel = g.omega[i] - w_d;
+            let tr = relative_torque(
+                w_rel,
+                n,
+                c.rolling_friction * f.normal_elastic * contact.r_eff,
+                g.inv_inertia[i] + inv_inertia_about_rolling(w_rel, n, &iw_d),
+                dt,
+            );
+            g.torque[i] += tr;
+            d.torque -= tr;
         } else {
-            cd
-        };
-        d.roll += c.rolling_friction * f.normal_elastic * lever;
+            g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
+            let lever = if c.effective_rolling_lever {
+                contact.r_eff
+            } else {
+                cd
+            };
+            d.roll += c.rolling_friction * f.normal_elastic * lever;
+        }
         stats.record(overlap, ri.min(rd), i);
         sleep.touch(i);
         hist.next.push((i as u32, xi));
     }
     std::mem::swap(&mut hist.grains, &mut hist.next);
+}
+
+/// û·I⁻¹û (1/(kg·m²)) for û the direction of the rolling part of `w_rel` (its
+/// component across the normal `n`); zero when there is none.
+fn inv_inertia_about_rolling(w_rel: DVec3, n: DVec3, inv_inertia_world: &DMat3) -> f64 {
+    let r = w_rel - w_rel.dot(n) * n;
+    let l2 = r.length_squared();
+    if l2 > 0.0 {
+        r.dot(*inv_inertia_world * r) / l2
+    } else {
+        0.0
+    }
 }
 
 /// A sphere body against the walls.
@@ -183,6 +212,7 @@ pub fn detector_detector_contact(
     let (mut impulse, mut ang_a, mut ang_b, mut roll_a, mut roll_b) =
         (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 0.0, 0.0);
     let mut touched = false;
+    let mut n_last = DVec3::ZERO;
     for _ in 0..substeps {
         let dist = delta.length();
         let overlap = rsum - dist;
@@ -204,7 +234,8 @@ pub fn detector_detector_contact(
             impulse += f.force * h;
             ang_a -= ca * arm * h;
             ang_b -= cb * arm * h;
-            let (la, lb) = if c.effective_rolling_lever {
+            n_last = n;
+            let (la, lb) = if c.effective_rolling_lever || c.relative_rolling {
                 (r_eff, r_eff)
             } else {
                 (ca, cb)
@@ -229,6 +260,16 @@ pub fn detector_detector_contact(
     b.force -= impulse * inv_dt;
     a.torque += ang_a * inv_dt;
     b.torque += ang_b * inv_dt;
-    a.roll += roll_a * inv_dt;
-    b.roll += roll_b * inv_dt;
+    if c.relative_rolling {
+        // The pair's rolling amount averaged over the step, against ωa − ωb.
+        let w_rel = wa - wb;
+        let inv_sum = inv_inertia_about_rolling(w_rel, n_last, &a.inv_inertia_world())
+            + inv_inertia_about_rolling(w_rel, n_last, &b.inv_inertia_world());
+        let tr = relative_torque(w_rel, n_last, roll_a * inv_dt, inv_sum, dt);
+        a.torque += tr;
+        b.torque -= tr;
+    } else {
+        a.roll += roll_a * inv_dt;
+        b.roll += roll_b * inv_dt;
+    }
 }

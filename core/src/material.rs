@@ -5,7 +5,7 @@
 //! restitution coefficient, and the friction coefficients. [`PairConstants::new`]
 //! computes them from two [`Material`]s and a [`PairProps`] and nothing else does.
 
-use crate::params::{Conventions, CoulombCap, RollingLever, SlidingHistory};
+use crate::params::{Conventions, CoulombCap, RollingLever, RollingModel, SlidingHistory};
 use serde::{Deserialize, Serialize};
 
 /// An isotropic elastic material.
@@ -139,6 +139,9 @@ pub struct PairConstants {
     /// Whether a detector's rolling lever is the contact's effective radius rather
     /// than its own (`conventions.detector_rolling_lever`).
     pub effective_rolling_lever: bool,
+    /// Whether rolling friction opposes the relative spin of the two bodies rather
+    /// than each one's own (`conventions.rolling_model`).
+    pub relative_rolling: bool,
 }
 
 impl PairConstants {
@@ -172,6 +175,7 @@ impl PairConstants {
             cap_on_total: false,
             history_with_damping: false,
             effective_rolling_lever: false,
+            relative_rolling: false,
         }
     }
 
@@ -181,6 +185,7 @@ impl PairConstants {
         self.cap_on_total = c.coulomb_cap == CoulombCap::Total;
         self.history_with_damping = c.sliding_history == SlidingHistory::SpringAndDamping;
         self.effective_rolling_lever = c.detector_rolling_lever == RollingLever::EffectiveRadius;
+        self.relative_rolling = c.rolling_model == RollingModel::Relative;
         self
     }
 

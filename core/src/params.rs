@@ -65,6 +65,23 @@ pub struct Conventions {
     pub sliding_history: SlidingHistory,
     /// Lever arm of a detector's rolling friction (default: `"own_radius"`).
     pub detector_rolling_lever: RollingLever,
+    /// What the rolling-friction torque opposes (default: `"own_spin"`).
+    pub rolling_model: RollingModel,
+}
+
+/// What the rolling-friction torque of a contact between two moving bodies opposes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RollingModel {
+    /// Each body's own angular velocity, with lever r − δ/2 and a static part at
+    /// rest (EDEM's type A; MODEL.md).
+    #[default]
+    OwnSpin,
+    /// The relative angular velocity ωi − ωj without its twist about the normal,
+    /// with lever R* and no static part (LIGGGHTS's `cdt`), equal and opposite on
+    /// the two bodies. At a wall or a fixed grain the two models coincide apart from
+    /// the lever and the static part; walls and the tether keep the own-spin model.
+    Relative,
 }
 
 /// What caps the tangential force of a contact.

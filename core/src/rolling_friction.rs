@@ -4,6 +4,9 @@
 //! other torques would start, up to the same magnitude, so a sphere on a slope
 //! gentler than its rolling resistance stays at rest instead of creeping.
 //!
+//! The alternative `conventions.rolling_model = "relative"` ([`relative_torque`])
+//! opposes the relative spin of the two bodies instead, as LIGGGHTS's `cdt` does.
+//!
 //! Contacts add μr |Fn| ri to a body's rolling budget (N·m); the integrator then
 //! applies the budget: against the body's own angular velocity at the start of the
 //! step when it spins ([`rolling_decrement`]), or against the spin the step's other
@@ -67,9 +70,64 @@ pub fn apply_to_sphere(
     omega_pre - dw * dir
 }
 
+/// Relative rolling friction (LIGGGHTS's `cdt`, `conventions.rolling_model =
+/// "relative"`): the torque (N·m) on body i of a contact with unit normal `n`, for
+/// relative angular velocity `w_rel` = ωi − ωj (rad/s) and rolling amount
+/// `budget_nm` = μr |Fn| R* (N·m); body j feels its opposite.
+///
+/// As in LIGGGHTS, the torque is −budget ŵrel with its component along the normal
+/// (the twist) removed. Unlike LIGGGHTS, it is capped so that it alone cannot
+/// reverse the rolling part of ωi − ωj within the step `dt` (s):
+/// `inv_inertia_sum` is the sum of the two bodies' inverse moments of inertia about
+/// that direction (1/(kg·m²)). Below [`OMEGA_EPS`] it is zero: the relative model
+/// has no static part.
+#[inline(always)]
+pub fn relative_torque(
+    w_rel: DVec3,
+    n: DVec3,
+    budget_nm: f64,
+    inv_inertia_sum: f64,
+    dt: f64,
+) -> DVec3 {
+    let w2 = w_rel.length_squared();
+    if budget_nm <= 0.0 || w2 <= OMEGA_EPS * OMEGA_EPS {
+        return DVec3::ZERO;
+    }
+    let rolling = w_rel - w_rel.dot(n) * n;
+    let len = rolling.length();
+    if len <= OMEGA_EPS {
+        return DVec3::ZERO;
+    }
+    let wanted = budget_nm * len / w2.sqrt();
+    let cap = len / (dt * inv_inertia_sum);
+    rolling * (-wanted.min(cap) / len)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Relative rolling (LIGGGHTS cdt): rolling about a tangent axis gets the full
+    /// budget against the relative spin; a pure twist about the normal gets none; a
+    /// mix gets budget × |rolling part| / |ω|.
+    #[test]
+    fn relative_torque_opposes_the_rolling_part_of_the_relative_spin() {
+        let n = DVec3::Y;
+        let t = relative_torque(DVec3::new(0.0, 0.0, 2.0), n, 3.0, 1.0, 1e-3);
+        assert!((t - DVec3::new(0.0, 0.0, -3.0)).length() < 1e-12, "τ = {t}");
+        let t = relative_torque(DVec3::new(0.0, 2.0, 0.0), n, 3.0, 1.0, 1e-3);
+        assert_eq!(t, DVec3::ZERO, "a twist gets no rolling torque");
+        let t = relative_torque(DVec3::new(3.0, 4.0, 0.0), n, 5.0, 1.0, 1e-3);
+        assert!((t - DVec3::new(-3.0, 0.0, 0.0)).length() < 1e-12, "τ = {t}");
+    }
+
+    /// The cap: over one step the torque removes at most the relative rolling spin.
+    #[test]
+    fn relative_torque_cannot_reverse_the_relative_spin() {
+        let t = relative_torque(DVec3::new(0.0, 0.0, 1e-3), DVec3::Y, 100.0, 4.0, 0.5);
+        // Δ(ωi − ωj) = τ dt (1/Ii + 1/Ij) = −1e-3 exactly.
+        assert!((t.z * 0.5 * 4.0 + 1e-3).abs() < 1e-15, "τ = {t}");
+    }
 
     /// A constant torque slows ω linearly: Δω = T dt / I.
     #[test]

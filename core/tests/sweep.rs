@@ -65,6 +65,20 @@ fn a_two_by_two_grid_gives_a_row_per_point_and_plots() {
     for l in &lines[1..] {
         assert_eq!(l.split(',').count(), cols, "{l}");
     }
+    // No run reaches a wall in 0.2 s, so each metric up to the first wall contact is
+    // the metric itself.
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {}", lines[0]))
+    };
+    let (full, before) = (col("max_dev_x_mm"), col("max_dev_x_before_wall_mm"));
+    for l in &lines[1..] {
+        let v: Vec<&str> = l.split(',').collect();
+        assert_eq!(v[full], v[before], "max ΔX before the walls: {l}");
+    }
     // The points differ: a thicker tether drags differently.
     assert_ne!(lines[1].split(',').nth(5), lines[3].split(',').nth(5));
     let md = std::fs::read_to_string(out.join("sweep.md")).expect("sweep.md");

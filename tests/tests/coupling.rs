@@ -169,3 +169,50 @@ fn a_twisting_detector_slows_at_the_rolling_torque_of_its_lever() {
         );
     }
 }
+
+/// Relative rolling friction (LIGGGHTS cdt, `conventions.rolling_model =
+/// "relative"`) acts on the relative spin with its twist about the normal removed:
+/// the twisting detector of the test above, on its fixed grain, keeps its spin
+/// (within 0.1 % over 1 s) where the own-spin model slows it at μr m g lever / I.
+#[test]
+fn relative_rolling_friction_leaves_a_twist_about_the_normal_alone() {
+    let mut s = tetherdem::Scenario::preset(tetherdem::Scale::Full);
+    s.tether.enabled = false;
+    s.sleep.enabled = false;
+    s.conventions.rolling_model = tetherdem::params::RollingModel::Relative;
+    s.detectors.velocity_m_s = [0.0; 3];
+    s.detectors.start_gap_m = 1e-6;
+    s.detectors.angular_velocity_rad_s = [0.0, 0.5, 0.0];
+    let r = 0.5 * s.grains.diameter_m;
+    let half = 0.5 * s.detector_centre_distance();
+    let g = tetherdem::GrainRecord {
+        pos: DVec3::new(
+            s.detectors.start_from_rear_wall_m,
+            r,
+            0.5 * s.groove.width_z_m - half,
+        ),
+        radius: r,
+        vel: DVec3::ZERO,
+        omega: DVec3::ZERO,
+    };
+    let mut w = World::new(&s, &[g]).unwrap_or_else(|e| panic!("{e}"));
+    w.fix_grains(&[0]);
+    while w.time_s < 0.5 {
+        w.step().expect("stable");
+    }
+    let w1 = w.detectors[0].angular_velocity().y;
+    while w.time_s < 1.5 {
+        w.step().expect("stable");
+    }
+    let w2 = w.detectors[0].angular_velocity().y;
+    let own_rate =
+        s.pairs.grain_detector.rolling_friction * s.detectors.mass_kg * 0.01 * s.detectors.radius_m
+            / s.detectors.inertia_kg_m2[1][1];
+    println!(
+        "relative model: spin {w1:.6} → {w2:.6} rad/s over 1 s (the own-spin model would lose {own_rate:.3e})"
+    );
+    assert!(
+        (w1 - w2).abs() < 1e-3 * w1.abs(),
+        "the twist slowed from {w1} to {w2} rad/s"
+    );
+}

@@ -122,6 +122,19 @@ const METRICS: [(&str, &str, &str); 8] = [
     ("peak_connection_force_n", "peak_connection_force_n", ""),
 ];
 
+/// `sweep.csv`'s names of the same metrics taken up to the first wall contact
+/// (`comparison.json`'s `..._before_wall` entries), in the order of [`METRICS`].
+const BEFORE_WALL: [&str; 8] = [
+    "max_dev_x_before_wall_mm",
+    "max_dev_y_before_wall_mm",
+    "max_dev_z_before_wall_mm",
+    "final_dx_a_before_wall_pct",
+    "final_dx_b_before_wall_pct",
+    "z_spread_a_before_wall",
+    "z_spread_b_before_wall",
+    "peak_connection_force_before_wall_n",
+];
+
 fn metric(entry: &Value, group: &str, part: &str, suffix: &str) -> f64 {
     let v = &entry[format!("{group}{suffix}")];
     let v = if part.is_empty() { v } else { &v[part] };
@@ -183,10 +196,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             ocs: ocs.clone(),
             seeds: (1..=a.seeds).collect(),
         };
+        // On resume the study file is written again: a sweep resumed with more
+        // seeds keeps its finished shards and records the longer seed list.
         let resume = a.resume && dir.join(crate::paper::STUDY_FILE).exists();
-        if !resume {
-            write_study(&dir, &study)?;
-        }
+        write_study(&dir, &study)?;
         eprintln!("sweep point {} of {}: {}", i + 1, points.len(), describe(p));
         if let Err(e) = run_study(&dir, &study, workers, resume) {
             failures.push(format!("point p{i} ({}): {e}", describe(p)));
@@ -223,6 +236,9 @@ struct Row {
     seeds: u64,
     means: Vec<f64>,
     sds: Vec<f64>,
+    /// The metrics up to the first wall contact, and their sds.
+    wall_means: Vec<f64>,
+    wall_sds: Vec<f64>,
     first_restitution: f64,
     hops: f64,
     wall_seeds: u64,
@@ -278,6 +294,20 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
                     .iter()
                     .map(|(_, g, k)| if several { metric(c, g, k, "_sd") } else { 0.0 })
                     .collect(),
+                wall_means: METRICS
+                    .iter()
+                    .map(|(_, g, k)| metric(c, &format!("{g}_before_wall"), k, ""))
+                    .collect(),
+                wall_sds: METRICS
+                    .iter()
+                    .map(|(_, g, k)| {
+                        if several {
+                            metric(c, &format!("{g}_before_wall"), k, "_sd")
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
                 first_restitution: if e_n > 0.0 { e_sum / e_n } else { f64::NAN },
                 hops: if hop_n > 0.0 { hops / hop_n } else { f64::NAN },
                 wall_seeds: c["seeds_with_wall_contact"].as_u64().unwrap_or(0),
@@ -290,6 +320,10 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
     header.extend(axes.iter().map(|a| a.key.clone()));
     header.extend(["comparison".into(), "seeds".into()]);
     for (name, _, _) in METRICS {
+        header.push(name.into());
+        header.push(format!("{name}_sd"));
+    }
+    for name in BEFORE_WALL {
         header.push(name.into());
         header.push(format!("{name}_sd"));
     }
@@ -314,7 +348,12 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
         let mut c: Vec<String> = vec![format!("p{}", r.point)];
         c.extend(r.values.iter().map(cell));
         c.extend([r.comparison.to_string(), r.seeds.to_string()]);
-        for (m, s) in r.means.iter().zip(&r.sds) {
+        for (m, s) in r
+            .means
+            .iter()
+            .zip(&r.sds)
+            .chain(r.wall_means.iter().zip(&r.wall_sds))
+        {
             c.push(format!("{m:.6e}"));
             c.push(format!("{s:.6e}"));
         }
