@@ -2,9 +2,10 @@
 # Runs every test of the workspace: native tests of the core and the workspace-level
 # tests, the verification suite (`tetherdem verify`), the core library built for
 # wasm32, the web crate's wasm-bindgen tests under Node, and the browser end-to-end
-# test in headless Chromium, and the Slurm scripts on a real single-node cluster.
-# Installs what it needs when missing (wasm target, wasm-bindgen-cli at the
-# Cargo.lock version, Chromium, npm packages, Slurm and munge).
+# test in headless Chromium, the landing cross-check against LAMMPS, and the Slurm
+# scripts on a real single-node cluster. Installs what it needs when missing (wasm
+# target, wasm-bindgen-cli at the Cargo.lock version, Chromium, npm packages,
+# LAMMPS from PyPI with Debian's libmpich12, Slurm and munge).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,6 +28,9 @@ cargo test --target wasm32-unknown-unknown -p tetherdem-web --tests 2>&1 | tee -
 
 echo "== browser end to end (headless Chromium)"
 bash tests/browser/run.sh 2>&1 | tee -a "$log"
+
+echo "== landing cross-check against LAMMPS (core/bench/landing.sh)"
+bash core/bench/landing.sh 2>&1 | tee -a "$log"
 
 echo "== Slurm job array on a single-node cluster on localhost"
 bash tests/slurm/run.sh 2>&1 | tee -a "$log"

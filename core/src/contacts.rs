@@ -74,7 +74,8 @@ pub fn pair_load(
     let overlap = rsum - dist;
     let ci = ri - 0.5 * overlap;
     let cj = rj - 0.5 * overlap;
-    let v_rel = g.vel[i] - g.vel[j] - (ci * g.omega[i] + cj * g.omega[j]).cross(nrm);
+    let (li, lj) = c.velocity_levers(ri, rj, ci, cj);
+    let v_rel = g.vel[i] - g.vel[j] - (li * g.omega[i] + lj * g.omega[j]).cross(nrm);
     // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) with one division.
     let msum = g.inv_mass[i] + g.inv_mass[j];
     let inv = 1.0 / (rsum * msum);
@@ -294,5 +295,35 @@ mod tests {
         println!("relative rolling torque on i: {ti}, on j: {tj}; closed form {want}");
         assert!((ti - want).length() < 1e-6 * want.length(), "τi = {ti}");
         assert!((tj + want).length() < 1e-6 * want.length(), "τj = {tj}");
+    }
+
+    /// The spins' lever in the contact velocity: r − δ/2 (MODEL.md) or the radius
+    /// (LAMMPS, `conventions.contact_velocity_lever = "full_radius"`). Without
+    /// sliding, the tangential force is linear in that velocity, so the torques of
+    /// the two conventions stand in the ratio (r − δ/2) / r.
+    #[test]
+    fn full_radius_lever_scales_the_tangential_force_by_r_over_the_contact_lever() {
+        use crate::params::VelocityLever;
+        let g = pair();
+        let base = PairConstants::new(
+            &Material::GRAIN,
+            Partner::Body(Material::GRAIN),
+            &PairProps::GRAIN_GRAIN,
+        );
+        let lammps = base.with_conventions(&Conventions {
+            contact_velocity_lever: VelocityLever::FullRadius,
+            ..Conventions::default()
+        });
+        let (mut x0, mut x1) = (DVec3::ZERO, DVec3::ZERO);
+        let own = pair_load(&g, 0, 1, &base, &mut x0, 1e-6).expect("touching");
+        let full = pair_load(&g, 0, 1, &lammps, &mut x1, 1e-6).expect("touching");
+        let ratio = own.torque_i.z / full.torque_i.z;
+        let want = (0.01 - 0.5e-4) / 0.01;
+        println!("torque ratio {ratio:.9} against (r − δ/2)/r = {want:.9}");
+        assert!((ratio - want).abs() < 1e-9, "ratio {ratio}, want {want}");
+        assert_eq!(
+            own.force.x, full.force.x,
+            "the normal force does not change"
+        );
     }
 }

@@ -75,7 +75,8 @@ pub fn grain_detector_contacts(
         let n = delta * (1.0 / dist);
         let overlap = ri + rd - dist;
         let (ci, cd) = (ri - 0.5 * overlap, rd - 0.5 * overlap);
-        let v_rel = g.vel[i] - v_d - (ci * g.omega[i] + cd * w_d).cross(n);
+        let (li, ld) = c.velocity_levers(ri, rd, ci, cd);
+        let v_rel = g.vel[i] - v_d - (li * g.omega[i] + ld * w_d).cross(n);
         let contact = Contact {
             overlap,
             normal: n,
@@ -158,7 +159,7 @@ pub fn detector_wall_contacts(
             normal: n,
             r_eff: d.radius,
             m_eff: d.mass,
-            v_rel: v - cd * w.cross(n),
+            v_rel: v - c.velocity_levers(d.radius, 0.0, cd, 0.0).0 * w.cross(n),
         };
         let f = contact_force(c, &contact, xi, dt);
         *wf = f.force;
@@ -225,7 +226,11 @@ pub fn detector_detector_contact(
                 normal: n,
                 r_eff,
                 m_eff,
-                v_rel: v_lin - (ca * wa + cb * wb).cross(n),
+                v_rel: v_lin - {
+                    let (la, lb) = c.velocity_levers(a.radius, b.radius, ca, cb);
+                    la * wa + lb * wb
+                }
+                .cross(n),
             };
             let f = contact_force(c, &contact, xi, h);
             let arm = n.cross(f.tangential);

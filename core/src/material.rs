@@ -5,7 +5,9 @@
 //! restitution coefficient, and the friction coefficients. [`PairConstants::new`]
 //! computes them from two [`Material`]s and a [`PairProps`] and nothing else does.
 
-use crate::params::{Conventions, CoulombCap, RollingLever, RollingModel, SlidingHistory};
+use crate::params::{
+    Conventions, CoulombCap, RollingLever, RollingModel, SlidingHistory, VelocityLever,
+};
 use serde::{Deserialize, Serialize};
 
 /// An isotropic elastic material.
@@ -142,6 +144,9 @@ pub struct PairConstants {
     /// Whether rolling friction opposes the relative spin of the two bodies rather
     /// than each one's own (`conventions.rolling_model`).
     pub relative_rolling: bool,
+    /// Whether the contact points' velocity takes the bodies' full radii as levers
+    /// rather than r − δ/2 (`conventions.contact_velocity_lever`).
+    pub full_radius_velocity: bool,
 }
 
 impl PairConstants {
@@ -176,6 +181,7 @@ impl PairConstants {
             history_with_damping: false,
             effective_rolling_lever: false,
             relative_rolling: false,
+            full_radius_velocity: false,
         }
     }
 
@@ -186,7 +192,20 @@ impl PairConstants {
         self.history_with_damping = c.sliding_history == SlidingHistory::SpringAndDamping;
         self.effective_rolling_lever = c.detector_rolling_lever == RollingLever::EffectiveRadius;
         self.relative_rolling = c.rolling_model == RollingModel::Relative;
+        self.full_radius_velocity = c.contact_velocity_lever == VelocityLever::FullRadius;
         self
+    }
+
+    /// The levers (m) of the two bodies' spins in the contact points' relative
+    /// velocity: their distances to the contact point `ci`, `cj` (MODEL.md), or
+    /// their radii `ri`, `rj` (LAMMPS). Torques always take `ci`, `cj`.
+    #[inline(always)]
+    pub fn velocity_levers(&self, ri: f64, rj: f64, ci: f64, cj: f64) -> (f64, f64) {
+        if self.full_radius_velocity {
+            (ri, rj)
+        } else {
+            (ci, cj)
+        }
     }
 
     /// Duration (s) of a binary Hertz impact at normal speed `speed_m_s` between bodies

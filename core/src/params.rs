@@ -67,6 +67,22 @@ pub struct Conventions {
     pub detector_rolling_lever: RollingLever,
     /// What the rolling-friction torque opposes (default: `"own_spin"`).
     pub rolling_model: RollingModel,
+    /// The spins' lever in the contact points' relative velocity (default:
+    /// `"contact_point"`).
+    pub contact_velocity_lever: VelocityLever,
+}
+
+/// The lever of each body's spin in the relative velocity of the contact points,
+/// v_rel = vi − vj − (li ωi + lj ωj) × n.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VelocityLever {
+    /// The distance to the contact point, r − δ/2 (MODEL.md; also the torques' lever).
+    #[default]
+    ContactPoint,
+    /// The body's radius r (LAMMPS's GRANULAR package; its torques still take
+    /// r − δ/2).
+    FullRadius,
 }
 
 /// What the rolling-friction torque of a contact between two moving bodies opposes.

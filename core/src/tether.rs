@@ -399,7 +399,9 @@ impl Tether {
                     normal: nrm,
                     r_eff: ri,
                     m_eff: 1.0 / (g.inv_mass[i] + inv_mq),
-                    v_rel: lg.vel - v_q - ci * lg.omega.cross(nrm),
+                    v_rel: lg.vel
+                        - v_q
+                        - c.velocity_levers(ri, 0.0, ci, 0.0).0 * lg.omega.cross(nrm),
                 };
                 let f = contact_force(c, &contact, &mut pc.xi, h);
                 let torque = -ci * nrm.cross(f.tangential);

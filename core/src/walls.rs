@@ -175,7 +175,7 @@ fn wall_load(
         normal: n,
         r_eff: g.radius[i],
         m_eff: 1.0 / g.inv_mass[i],
-        v_rel: g.vel[i] - ci * g.omega[i].cross(n),
+        v_rel: g.vel[i] - c.velocity_levers(g.radius[i], 0.0, ci, 0.0).0 * g.omega[i].cross(n),
     };
     let f = contact_force(c, &k, xi, dt);
     (

@@ -37,11 +37,25 @@ pub struct RunArgs {
     /// Integrate every grain in every step (by default grains at rest sleep).
     #[arg(long)]
     no_sleep: bool,
+    /// Set a scenario key, KEY=VALUE (repeatable), e.g.
+    /// `--set detectors.velocity_m_s=[0.1,-0.1,0]` or `--set tether.enabled=false`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
 }
 
 /// Runs the scenario.
 pub fn run(a: RunArgs) -> CliResult<()> {
     let mut s = load_scenario(a.scenario.as_deref())?;
+    let overrides = a
+        .sets
+        .iter()
+        .map(|spec| {
+            spec.split_once('=')
+                .map(|(k, v)| (k.trim().to_string(), crate::sweep::parse_value(v)))
+                .ok_or_else(|| format!("invalid --set `{spec}`: allowed: KEY=VALUE"))
+        })
+        .collect::<CliResult<Vec<_>>>()?;
+    s = crate::shard::with_overrides(&s, &overrides)?;
     if let Some(g) = &a.grains {
         s.bed.file = Some(g.display().to_string());
     }

@@ -61,11 +61,12 @@ struct Axis {
 }
 
 /// A value as typed: a number, true/false, or else text.
-fn parse_value(text: &str) -> Value {
+/// A `--set` value: a JSON number, boolean or array (`[0.3,-0.1,0]`), else a string.
+pub fn parse_value(text: &str) -> Value {
     let t = text.trim();
     serde_json::from_str::<Value>(t)
         .ok()
-        .filter(|v| v.is_number() || v.is_boolean())
+        .filter(|v| v.is_number() || v.is_boolean() || v.is_array())
         .unwrap_or_else(|| Value::String(t.to_string()))
 }
 
