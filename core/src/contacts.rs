@@ -258,6 +258,14 @@ mod tests {
         Grains::from_records(&[rec(0.0, 2.0), rec(0.0199, 1.0)], &Material::GRAIN)
     }
 
+    fn grain_pair_constants() -> PairConstants {
+        PairConstants::new(
+            &Material::GRAIN,
+            Partner::Body(Material::GRAIN),
+            &PairProps::GRAIN_GRAIN,
+        )
+    }
+
     /// Rolling friction between two grains. Own spin (EDEM type A, MODEL.md): each
     /// grain gets the budget μr |Fn| (r − δ/2). Relative (LIGGGHTS cdt): the torque
     /// μr |Fn| R* against ωi − ωj, equal and opposite, with |Fn| = 4/3 E* √R* δ^{3/2}
@@ -265,11 +273,7 @@ mod tests {
     #[test]
     fn rolling_friction_of_a_grain_pair_under_both_models() {
         let g = pair();
-        let base = PairConstants::new(
-            &Material::GRAIN,
-            Partner::Body(Material::GRAIN),
-            &PairProps::GRAIN_GRAIN,
-        );
+        let base = grain_pair_constants();
         let relative = base.with_conventions(&Conventions {
             rolling_model: RollingModel::Relative,
             ..Conventions::default()
@@ -305,11 +309,7 @@ mod tests {
     fn full_radius_lever_scales_the_tangential_force_by_r_over_the_contact_lever() {
         use crate::params::VelocityLever;
         let g = pair();
-        let base = PairConstants::new(
-            &Material::GRAIN,
-            Partner::Body(Material::GRAIN),
-            &PairProps::GRAIN_GRAIN,
-        );
+        let base = grain_pair_constants();
         let lammps = base.with_conventions(&Conventions {
             contact_velocity_lever: VelocityLever::FullRadius,
             ..Conventions::default()

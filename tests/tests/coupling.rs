@@ -111,6 +111,36 @@ fn detector_collision_rebounds_with_the_restitution_coefficient() {
     }
 }
 
+/// Full-scale detectors at rest, no tether, no sleeping, detector a resting on one
+/// fixed grain and both twisting at 0.5 rad/s about the vertical; `tweak` edits
+/// the scenario first.
+fn twisting_on_a_fixed_grain(
+    tweak: impl Fn(&mut tetherdem::Scenario),
+) -> (tetherdem::Scenario, World) {
+    let mut s = tetherdem::Scenario::preset(tetherdem::Scale::Full);
+    s.tether.enabled = false;
+    s.sleep.enabled = false;
+    s.detectors.velocity_m_s = [0.0; 3];
+    s.detectors.start_gap_m = 1e-6;
+    s.detectors.angular_velocity_rad_s = [0.0, 0.5, 0.0];
+    tweak(&mut s);
+    let r = 0.5 * s.grains.diameter_m;
+    let half = 0.5 * s.detector_centre_distance();
+    let g = tetherdem::GrainRecord {
+        pos: DVec3::new(
+            s.detectors.start_from_rear_wall_m,
+            r,
+            0.5 * s.groove.width_z_m - half,
+        ),
+        radius: r,
+        vel: DVec3::ZERO,
+        omega: DVec3::ZERO,
+    };
+    let mut w = World::new(&s, &[g]).unwrap_or_else(|e| panic!("{e}"));
+    w.fix_grains(&[0]);
+    (s, w)
+}
+
 /// Rolling friction of a detector (EDEM type A), and the lever-arm convention: a
 /// detector resting on one fixed grain under gravity, twisting about the vertical
 /// (so the contact does not slip), slows its spin at μr |Fn| lever / I, with
@@ -121,27 +151,9 @@ fn detector_collision_rebounds_with_the_restitution_coefficient() {
 fn a_twisting_detector_slows_at_the_rolling_torque_of_its_lever() {
     use tetherdem::params::RollingLever;
     for lever in [RollingLever::OwnRadius, RollingLever::EffectiveRadius] {
-        let mut s = tetherdem::Scenario::preset(tetherdem::Scale::Full);
-        s.tether.enabled = false;
-        s.sleep.enabled = false;
-        s.conventions.detector_rolling_lever = lever;
-        s.detectors.velocity_m_s = [0.0; 3];
-        s.detectors.start_gap_m = 1e-6;
-        s.detectors.angular_velocity_rad_s = [0.0, 0.5, 0.0];
+        let (s, mut w) =
+            twisting_on_a_fixed_grain(|s| s.conventions.detector_rolling_lever = lever);
         let r = 0.5 * s.grains.diameter_m;
-        let half = 0.5 * s.detector_centre_distance();
-        let g = tetherdem::GrainRecord {
-            pos: DVec3::new(
-                s.detectors.start_from_rear_wall_m,
-                r,
-                0.5 * s.groove.width_z_m - half,
-            ),
-            radius: r,
-            vel: DVec3::ZERO,
-            omega: DVec3::ZERO,
-        };
-        let mut w = World::new(&s, &[g]).unwrap_or_else(|e| panic!("{e}"));
-        w.fix_grains(&[0]);
         let spin_at = |w: &mut World, t: f64| {
             while w.time_s < t {
                 w.step().expect("stable");
@@ -176,27 +188,9 @@ fn a_twisting_detector_slows_at_the_rolling_torque_of_its_lever() {
 /// (within 0.1 % over 1 s) where the own-spin model slows it at μr m g lever / I.
 #[test]
 fn relative_rolling_friction_leaves_a_twist_about_the_normal_alone() {
-    let mut s = tetherdem::Scenario::preset(tetherdem::Scale::Full);
-    s.tether.enabled = false;
-    s.sleep.enabled = false;
-    s.conventions.rolling_model = tetherdem::params::RollingModel::Relative;
-    s.detectors.velocity_m_s = [0.0; 3];
-    s.detectors.start_gap_m = 1e-6;
-    s.detectors.angular_velocity_rad_s = [0.0, 0.5, 0.0];
-    let r = 0.5 * s.grains.diameter_m;
-    let half = 0.5 * s.detector_centre_distance();
-    let g = tetherdem::GrainRecord {
-        pos: DVec3::new(
-            s.detectors.start_from_rear_wall_m,
-            r,
-            0.5 * s.groove.width_z_m - half,
-        ),
-        radius: r,
-        vel: DVec3::ZERO,
-        omega: DVec3::ZERO,
-    };
-    let mut w = World::new(&s, &[g]).unwrap_or_else(|e| panic!("{e}"));
-    w.fix_grains(&[0]);
+    let (s, mut w) = twisting_on_a_fixed_grain(|s| {
+        s.conventions.rolling_model = tetherdem::params::RollingModel::Relative
+    });
     while w.time_s < 0.5 {
         w.step().expect("stable");
     }
