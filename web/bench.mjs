@@ -1,4 +1,4 @@
-// Benchmark of the wasm build under Node: steps the shared bench bed as
+// Benchmark of the wasm build under Node: steps the bench bed as
 // `tetherdem bench` does and prints the same line, measured in CPU time.
 // Usage: node web/bench.mjs PKG_DIR BED.csv SIDE STEPS GRAVITY DT
 import { readFileSync } from 'node:fs';
@@ -8,9 +8,8 @@ import path from 'node:path';
 const [pkg, bedPath, side, steps, gravity, dt] = process.argv.slice(2);
 const require = createRequire(import.meta.url);
 const wasm = require(path.resolve(pkg, 'tetherdem_web.js'));
-const lines = readFileSync(bedPath, 'utf8').trim().split('\n').slice(1);
-const bed = new Float64Array(lines.length * 10);
-lines.forEach((line, i) => line.split(',').map(Number).forEach((v, k) => { bed[i * 10 + k] = v; }));
+// The core parses the bed (and checks its header).
+const bed = readFileSync(bedPath, 'utf8');
 const t0 = process.cpuUsage();
 const n = wasm.bench_steps(bed, Number(side), Number(steps), Number(gravity), Number(dt));
 const u = process.cpuUsage(t0);

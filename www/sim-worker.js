@@ -1,7 +1,7 @@
-// tetherdem browser demo, simulation thread: owns the wasm core run, keeps it in
-// step with the wall clock × the chosen speed, and answers the page's requests
-// for frames, restarts and the CSV.
-import init, { Demo } from './pkg/tetherdem_web.js';
+// tetherdem browser demo, simulation thread: loads the wasm core and the pre-settled
+// bed, owns the core run, keeps it in step with the wall clock × the chosen speed,
+// and answers the page's requests for the contract, frames, restarts and the CSV.
+import init, { contract, Demo } from './pkg/tetherdem_web.js';
 
 let wasm, demo;
 let runId = 0;          // the run the page asked for last
@@ -13,6 +13,16 @@ let last = 0;           // wall clock of the last loop (ms)
 let sent = 0;           // samples already sent for this run
 let msPerStep = 0.5;    // measured cost of one step (ms)
 let frameWanted = false;
+
+/** The text of `url`; for an `optional` file that is missing, an empty string. */
+async function fetchText(url, optional = false) {
+  const res = await fetch(url);
+  if (!res.ok) {
+    if (optional && res.status === 404) return '';
+    throw new Error(`${url}: HTTP ${res.status}`);
+  }
+  return res.text();
+}
 
 function restart(id) {
   runId = id;
@@ -69,15 +79,22 @@ onmessage = async (ev) => {
   const m = ev.data;
   try {
     switch (m.type) {
-      case 'init':
+      case 'contract':
         wasm = await init();
-        demo = new Demo(m.bed, m.params);
-        if (m.contacts && m.contacts.length) demo.set_contacts(m.contacts);
+        postMessage({ type: 'contract', contract: contract() });
+        break;
+      case 'init': {
+        // The pre-settled bed and its contact histories, parsed (header checked) by
+        // the core.
+        const bed = await fetchText('bed.csv');
+        const contacts = await fetchText('bed.contacts.csv', true);
+        demo = new Demo(bed, contacts, m.params);
         restart(m.id);
         postMessage({ type: 'ready', grains: demo.grain_count(), groove: Array.from(demo.groove()), dt: demo.dt_s() });
         last = performance.now();
         loop();
         break;
+      }
       case 'params':
         demo.set_params(m.params);
         restart(m.id);

@@ -26,6 +26,7 @@ The mapping (tetherdem -> LAMMPS):
 import csv, math, os, sys, tempfile, tomllib
 
 from lammps import lammps
+from lammps_common import preamble
 
 
 def need(table, key, where):
@@ -113,13 +114,7 @@ def main():
         gw = pair_model(gm, gm, p["grain_wall"])
         dw = pair_model(dm, gm, p["detector_wall"])
         dump = os.path.join(tmp, "dets.txt")
-        script = f"""
-units si
-atom_style sphere
-boundary f f f
-newton off
-comm_modify vel yes
-read_data {data}
+        script = preamble(data) + f"""
 group grains type 1
 group dets type 2
 pair_style granular

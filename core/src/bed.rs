@@ -11,8 +11,10 @@
 
 use crate::deposition::{deposit, Container};
 use crate::grains::{ContactRecord, GrainRecord};
+use crate::material::Material;
 use crate::neighbour_grid::CellGrid;
 use crate::params::{BedMethod, InvalidField, Scenario, WallName};
+use crate::time_step;
 use crate::world::{StepError, World};
 use glam::DVec3;
 use rand_core::{RngCore, SeedableRng};
@@ -75,8 +77,7 @@ pub fn initial_lattice(s: &Scenario) -> Vec<GrainRecord> {
     let mut rng = Pcg64::seed_from_u64(s.bed.seed);
     let r_mean = 0.5 * g.diameter_m;
     let r_max = r_mean * (1.0 + g.diameter_spread);
-    let v_mean =
-        4.0 / 3.0 * core::f64::consts::PI * r_mean.powi(3) * (1.0 + g.diameter_spread.powi(2));
+    let v_mean = Material::sphere_volume(r_mean) * (1.0 + g.diameter_spread.powi(2));
     // Over-fill to 0.62 packing; the grains above the target depth are trimmed later.
     let volume = s.groove.length_x_m * s.groove.width_z_m * s.bed.depth_m;
     let n = (0.62 * volume / v_mean).round() as usize;
@@ -146,7 +147,7 @@ fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
     } else {
         f64::INFINITY
     };
-    p.time_step.max_speed_m_s = Some(fall.min(terminal).max(0.05));
+    p.time_step.max_speed_m_s = Some(fall.min(terminal).max(time_step::MIN_IMPACT_SPEED_M_S));
     p
 }
 
@@ -157,8 +158,7 @@ pub fn sequential_deposit(s: &Scenario) -> Vec<GrainRecord> {
     let g = &s.grains;
     let mut rng = Pcg64::seed_from_u64(s.bed.seed);
     let r_mean = 0.5 * g.diameter_m;
-    let v_mean =
-        4.0 / 3.0 * core::f64::consts::PI * r_mean.powi(3) * (1.0 + g.diameter_spread.powi(2));
+    let v_mean = Material::sphere_volume(r_mean) * (1.0 + g.diameter_spread.powi(2));
     // A random loose packing is about 0.58 dense: 0.6 over three diameters more than
     // the depth fills it above the trim everywhere.
     let (lx, lz) = (s.groove.length_x_m, s.groove.width_z_m);
@@ -447,7 +447,7 @@ pub fn packing_fraction(grains: &[GrainRecord], lo: DVec3, hi: DVec3) -> f64 {
     let vol: f64 = grains
         .iter()
         .filter(|g| g.pos.cmpge(lo).all() && g.pos.cmple(hi).all())
-        .map(|g| 4.0 / 3.0 * core::f64::consts::PI * g.radius.powi(3))
+        .map(|g| Material::sphere_volume(g.radius))
         .sum();
     let d = hi - lo;
     vol / (d.x * d.y * d.z)

@@ -3,11 +3,11 @@
 //! (see [`crate::sleep`]); and the read-only evaluation of a sleeping grain's frozen
 //! contacts for its wake check.
 
+use crate::contact_site::{contact_site, InvInertia, Side};
 use crate::grains::Grains;
-use crate::hertz_mindlin::{contact_force, hertz_energy, Contact};
+use crate::hertz_mindlin::hertz_energy;
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
-use crate::rolling_friction;
 use crate::sleep::Sleep;
 use glam::DVec3;
 
@@ -70,48 +70,36 @@ pub fn pair_load(
         return None;
     }
     let dist = d2.sqrt();
-    let nrm = d * (1.0 / dist);
     let overlap = rsum - dist;
-    let ci = ri - 0.5 * overlap;
-    let cj = rj - 0.5 * overlap;
-    let (li, lj) = c.velocity_levers(ri, rj, ci, cj);
-    let v_rel = g.vel[i] - g.vel[j] - (li * g.omega[i] + lj * g.omega[j]).cross(nrm);
-    // R* = ri rj / (ri + rj) and m* = 1 / (1/mi + 1/mj) with one division.
-    let msum = g.inv_mass[i] + g.inv_mass[j];
-    let inv = 1.0 / (rsum * msum);
-    let k = Contact {
+    let l = contact_site(
+        c,
+        &grain_side(g, i),
+        &grain_side(g, j),
+        d * (1.0 / dist),
         overlap,
-        normal: nrm,
-        r_eff: ri * rj * msum * inv,
-        m_eff: rsum * inv,
-        v_rel,
-    };
-    let f = contact_force(c, &k, xi, dt);
-    let arm = nrm.cross(f.tangential);
-    let mu_r = c.rolling_friction;
-    if c.relative_rolling {
-        let tr = rolling_friction::relative_torque(
-            g.omega[i] - g.omega[j],
-            nrm,
-            mu_r * f.normal_elastic * k.r_eff,
-            g.inv_inertia[i] + g.inv_inertia[j],
-            dt,
-        );
-        return Some(PairLoad {
-            force: f.force,
-            torque_i: tr - ci * arm,
-            torque_j: -tr - cj * arm,
-            roll: [0.0, 0.0],
-            overlap,
-        });
-    }
+        xi,
+        dt,
+    );
     Some(PairLoad {
-        force: f.force,
-        torque_i: -(ci * arm),
-        torque_j: -(cj * arm),
-        roll: [mu_r * f.normal_elastic * ci, mu_r * f.normal_elastic * cj],
+        force: l.force,
+        torque_i: l.torque_a,
+        torque_j: l.torque_b,
+        roll: [l.roll_a, l.roll_b],
         overlap,
     })
+}
+
+/// Grain `i` as one side of a contact.
+#[inline(always)]
+pub fn grain_side(g: &Grains, i: usize) -> Side {
+    Side {
+        radius: g.radius[i],
+        inv_mass: g.inv_mass[i],
+        vel: g.vel[i],
+        omega: g.omega[i],
+        inv_inertia: InvInertia::Sphere(g.inv_inertia[i]),
+        effective_lever: false,
+    }
 }
 
 /// Grain–grain contacts of one material pair: adds forces, torques and rolling

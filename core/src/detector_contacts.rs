@@ -4,16 +4,16 @@
 //! follows `conventions.rolling_model` between bodies and the own-spin model at the
 //! walls (see [`crate::rolling_friction`]).
 
-use crate::contacts::ContactStats;
+use crate::contact_site::{contact_site, reduced, InvInertia, Side};
+use crate::contacts::{grain_side, ContactStats};
 use crate::grains::Grains;
-use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;
 use crate::rigid_body::RigidBody;
 use crate::rolling_friction::relative_torque;
 use crate::sleep::Sleep;
 use crate::walls::Plane;
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 
 /// Tangential histories of one detector's contacts.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -24,7 +24,17 @@ pub struct DetectorHistory {
     pub walls: Vec<DVec3>,
     /// Force of each wall on the detector in the last step (N; zero when apart).
     pub wall_force: Vec<DVec3>,
+    /// Work buffers of one step: not state, so not saved with it.
+    #[serde(skip)]
+    scratch: DetectorScratch,
+}
+
+/// A detector's work buffers, rebuilt in every step.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct DetectorScratch {
+    /// The histories being gathered for the next step.
     next: Vec<(u32, DVec3)>,
+    /// The grains touching the detector.
     touching: Vec<u32>,
 }
 
@@ -45,8 +55,8 @@ pub fn grain_detector_contacts(
     let centre = d.position();
     let rd = d.radius;
     let reach = DVec3::splat(rd + g.max_radius() + slack);
-    hist.touching.clear();
-    let touching = &mut hist.touching;
+    hist.scratch.touching.clear();
+    let touching = &mut hist.scratch.touching;
     grid.for_each_in_box(centre - reach, centre + reach, |i| {
         let r = rd + g.radius[i];
         if (g.pos[i] - centre).length_squared() < r * r {
@@ -54,10 +64,8 @@ pub fn grain_detector_contacts(
         }
     });
     touching.sort_unstable();
-    let v_d = d.velocity();
-    let w_d = d.angular_velocity();
-    let iw_d = d.inv_inertia_world();
-    hist.next.clear();
+    let body = body_side(d, c);
+    hist.scratch.next.clear();
     let mut k = 0;
     for &i in touching.iter() {
         while k < hist.grains.len() && hist.grains[k].0 < i {
@@ -72,60 +80,38 @@ pub fn grain_detector_contacts(
         let ri = g.radius[i];
         let delta = g.pos[i] - centre;
         let dist = delta.length();
-        let n = delta * (1.0 / dist);
         let overlap = ri + rd - dist;
-        let (ci, cd) = (ri - 0.5 * overlap, rd - 0.5 * overlap);
-        let (li, ld) = c.velocity_levers(ri, rd, ci, cd);
-        let v_rel = g.vel[i] - v_d - (li * g.omega[i] + ld * w_d).cross(n);
-        let contact = Contact {
+        let l = contact_site(
+            c,
+            &grain_side(g, i),
+            &body,
+            delta * (1.0 / dist),
             overlap,
-            normal: n,
-            r_eff: ri * rd / (ri + rd),
-            m_eff: 1.0 / (g.inv_mass[i] + 1.0 / d.mass),
-            v_rel,
-        };
-        let f = contact_force(c, &contact, &mut xi, dt);
-        let arm = n.cross(f.tangential);
-        g.force[i] += f.force;
-        g.torque[i] -= ci * arm;
-        d.force -= f.force;
-        d.torque -= cd * arm;
-        if c.relative_rolling {
-            let w_rel = g.omega[i] - w_d;
-            let tr = relative_torque(
-                w_rel,
-                n,
-                c.rolling_friction * f.normal_elastic * contact.r_eff,
-                g.inv_inertia[i] + inv_inertia_about_rolling(w_rel, n, &iw_d),
-                dt,
-            );
-            g.torque[i] += tr;
-            d.torque -= tr;
-        } else {
-            g.roll[i] += c.rolling_friction * f.normal_elastic * ci;
-            let lever = if c.effective_rolling_lever {
-                contact.r_eff
-            } else {
-                cd
-            };
-            d.roll += c.rolling_friction * f.normal_elastic * lever;
-        }
+            &mut xi,
+            dt,
+        );
+        g.force[i] += l.force;
+        g.torque[i] += l.torque_a;
+        g.roll[i] += l.roll_a;
+        d.force -= l.force;
+        d.torque += l.torque_b;
+        d.roll += l.roll_b;
         stats.record(overlap, ri.min(rd), i);
         sleep.touch(i);
-        hist.next.push((i as u32, xi));
+        hist.scratch.next.push((i as u32, xi));
     }
-    std::mem::swap(&mut hist.grains, &mut hist.next);
+    std::mem::swap(&mut hist.grains, &mut hist.scratch.next);
 }
 
-/// û·I⁻¹û (1/(kg·m²)) for û the direction of the rolling part of `w_rel` (its
-/// component across the normal `n`); zero when there is none.
-fn inv_inertia_about_rolling(w_rel: DVec3, n: DVec3, inv_inertia_world: &DMat3) -> f64 {
-    let r = w_rel - w_rel.dot(n) * n;
-    let l2 = r.length_squared();
-    if l2 > 0.0 {
-        r.dot(*inv_inertia_world * r) / l2
-    } else {
-        0.0
+/// Detector `d` as one side of a contact under the constants `c`.
+fn body_side(d: &RigidBody, c: &PairConstants) -> Side {
+    Side {
+        radius: d.radius,
+        inv_mass: 1.0 / d.mass,
+        vel: d.velocity(),
+        omega: d.angular_velocity(),
+        inv_inertia: InvInertia::Body(d.inv_inertia_world()),
+        effective_lever: c.effective_rolling_lever,
     }
 }
 
@@ -140,7 +126,7 @@ pub fn detector_wall_contacts(
     hist.walls.resize(planes.len(), DVec3::ZERO);
     hist.wall_force.resize(planes.len(), DVec3::ZERO);
     let p = d.position();
-    let (v, w) = (d.velocity(), d.angular_velocity());
+    let body = body_side(d, c);
     for ((plane, xi), wf) in planes
         .iter()
         .zip(hist.walls.iter_mut())
@@ -152,20 +138,11 @@ pub fn detector_wall_contacts(
             *xi = DVec3::ZERO;
             continue;
         }
-        let n = plane.normal;
-        let cd = d.radius - 0.5 * overlap;
-        let contact = Contact {
-            overlap,
-            normal: n,
-            r_eff: d.radius,
-            m_eff: d.mass,
-            v_rel: v - c.velocity_levers(d.radius, 0.0, cd, 0.0).0 * w.cross(n),
-        };
-        let f = contact_force(c, &contact, xi, dt);
-        *wf = f.force;
-        d.force += f.force;
-        d.torque -= cd * n.cross(f.tangential);
-        d.roll += c.rolling_friction * f.normal_elastic * cd;
+        let l = contact_site(c, &body, &Side::WALL, plane.normal, overlap, xi, dt);
+        *wf = l.force;
+        d.force += l.force;
+        d.torque += l.torque_a;
+        d.roll += l.roll_a;
     }
 }
 
@@ -203,13 +180,22 @@ pub fn detector_detector_contact(
         *xi = DVec3::ZERO;
         return;
     }
-    let r_eff = a.radius * b.radius / rsum;
-    let m_eff = a.mass * b.mass / (a.mass + b.mass);
-    let (wa, wb) = (a.angular_velocity(), b.angular_velocity());
+    let (r_eff, m_eff) = reduced(a.radius, 1.0 / a.mass, b.radius, 1.0 / b.mass);
     let speed = v_lin.length().max(1e-3);
     let t_c = c.hertz_contact_duration(r_eff, m_eff, speed);
     let substeps = libm::ceil(SUBSTEPS_PER_IMPACT * dt / t_c).clamp(1.0, 10_000.0) as usize;
     let h = dt / substeps as f64;
+    // Under relative rolling the pair's rolling amount (lever R*) is gathered over
+    // the substeps and applied once, against ωa − ωb (spins are held fixed).
+    let own_spin = PairConstants {
+        relative_rolling: false,
+        ..*c
+    };
+    let relative = c.relative_rolling;
+    let (mut sa, mut sb) = (body_side(a, c), body_side(b, c));
+    sa.effective_lever |= relative;
+    sb.effective_lever |= relative;
+    sb.vel = DVec3::ZERO;
     let (mut impulse, mut ang_a, mut ang_b, mut roll_a, mut roll_b) =
         (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 0.0, 0.0);
     let mut touched = false;
@@ -220,33 +206,17 @@ pub fn detector_detector_contact(
         if overlap > 0.0 {
             touched = true;
             let n = delta * (1.0 / dist);
-            let (ca, cb) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
-            let contact = Contact {
-                overlap,
-                normal: n,
-                r_eff,
-                m_eff,
-                v_rel: v_lin - {
-                    let (la, lb) = c.velocity_levers(a.radius, b.radius, ca, cb);
-                    la * wa + lb * wb
-                }
-                .cross(n),
-            };
-            let f = contact_force(c, &contact, xi, h);
-            let arm = n.cross(f.tangential);
+            // a's velocity relative to b's, which is taken as at rest.
+            sa.vel = v_lin;
+            let l = contact_site(&own_spin, &sa, &sb, n, overlap, xi, h);
             // a feels +F and b −F: the relative velocity changes by F h / m*.
-            v_lin += f.force * (h / m_eff);
-            impulse += f.force * h;
-            ang_a -= ca * arm * h;
-            ang_b -= cb * arm * h;
+            v_lin += l.force * (h / m_eff);
+            impulse += l.force * h;
+            ang_a += l.torque_a * h;
+            ang_b += l.torque_b * h;
             n_last = n;
-            let (la, lb) = if c.effective_rolling_lever || c.relative_rolling {
-                (r_eff, r_eff)
-            } else {
-                (ca, cb)
-            };
-            roll_a += c.rolling_friction * f.normal_elastic * la * h;
-            roll_b += c.rolling_friction * f.normal_elastic * lb * h;
+            roll_a += l.roll_a * h;
+            roll_b += l.roll_b * h;
         } else {
             *xi = DVec3::ZERO;
         }
@@ -265,11 +235,11 @@ pub fn detector_detector_contact(
     b.force -= impulse * inv_dt;
     a.torque += ang_a * inv_dt;
     b.torque += ang_b * inv_dt;
-    if c.relative_rolling {
+    if relative {
         // The pair's rolling amount averaged over the step, against ωa − ωb.
-        let w_rel = wa - wb;
-        let inv_sum = inv_inertia_about_rolling(w_rel, n_last, &a.inv_inertia_world())
-            + inv_inertia_about_rolling(w_rel, n_last, &b.inv_inertia_world());
+        let w_rel = sa.omega - sb.omega;
+        let rolling = w_rel - w_rel.dot(n_last) * n_last;
+        let inv_sum = sa.inv_inertia.about(rolling) + sb.inv_inertia.about(rolling);
         let tr = relative_torque(w_rel, n_last, roll_a * inv_dt, inv_sum, dt);
         a.torque += tr;
         b.torque -= tr;

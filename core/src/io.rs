@@ -1,9 +1,9 @@
-//! Files of native builds: bed CSVs `x,y,z,radius[,vx,vy,vz,wx,wy,wz]` in SI units,
+//! Files of native builds: bed CSVs (parsed by [`crate::bed_csv`]) read and written atomically,
 //! and scenario TOML on top of a preset.
 
+use crate::bed_csv::{parse_bed, parse_contacts, CsvError, BED_COLUMNS, CONTACT_COLUMNS};
 use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{Scale, Scenario};
-use glam::DVec3;
 use std::path::Path;
 use thiserror::Error;
 
@@ -30,12 +30,6 @@ pub enum BedFileError {
     },
 }
 
-/// The columns of a bed CSV, in order (m, m, m, m, m/s × 3, rad/s × 3, and an
-/// optional `fixed`, 0 or 1).
-const COLUMNS: [&str; 11] = [
-    "x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz", "fixed",
-];
-
 /// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional. Errors
 /// name the line and, for a bad value, the column. Whether the grains fit the
 /// scenario (inside the groove, no deep overlaps, speeds in range) is checked by
@@ -48,93 +42,26 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
 /// (0 or 1): returns the grains and the rows of the fixed ones (see
 /// [`crate::World::fix_grains`]).
 pub fn read_bed_with_fixed(path: &Path) -> Result<(Vec<GrainRecord>, Vec<u32>), BedFileError> {
+    let (p, text) = read_text(path)?;
+    parse_bed(&text).map_err(|e| format_error(p, e))
+}
+
+/// The text of `path` and its name.
+fn read_text(path: &Path) -> Result<(String, String), BedFileError> {
     let p = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| BedFileError::Io {
+    let text = std::fs::read_to_string(path).map_err(|e| BedFileError::Io {
         path: p.clone(),
         source: e,
     })?;
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(file);
-    // A file without the header would silently lose its first grain: require it.
-    let header = rdr.headers().map_err(|e| BedFileError::Format {
-        path: p.clone(),
-        line: 1,
-        message: e.to_string(),
-    })?;
-    let names: Vec<&str> = header.iter().map(str::trim).collect();
-    if names.len() < 4 || names[..4] != ["x", "y", "z", "radius"] {
-        return Err(BedFileError::Format {
-            path: p,
-            line: 1,
-            message: format!(
-                "expected the header x,y,z,radius[,vx,vy,vz,wx,wy,wz[,fixed]], found {:?}",
-                names.join(",")
-            ),
-        });
+    Ok((p, text))
+}
+
+fn format_error(path: String, e: CsvError) -> BedFileError {
+    BedFileError::Format {
+        path,
+        line: e.line,
+        message: e.message,
     }
-    let mut out = Vec::new();
-    let mut fixed = Vec::new();
-    for (k, rec) in rdr.records().enumerate() {
-        let line = k as u64 + 2;
-        let fmt = |message: String| BedFileError::Format {
-            path: p.clone(),
-            line,
-            message,
-        };
-        let rec = rec.map_err(|e| fmt(e.to_string()))?;
-        if rec.len() != 4 && rec.len() != 10 && rec.len() != 11 {
-            return Err(fmt(format!(
-                "expected 4 columns (x,y,z,radius), 10 (with vx..wz) or 11 (with fixed), found {}",
-                rec.len()
-            )));
-        }
-        let mut v = [0.0f64; 11];
-        for (c, field) in rec.iter().enumerate() {
-            v[c] = field
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    fmt(format!(
-                        "column {} (`{}`) is not a finite number: {field:?}",
-                        c + 1,
-                        COLUMNS[c]
-                    ))
-                })?;
-        }
-        if v[3] <= 0.0 {
-            return Err(fmt(format!(
-                "column 4 (`radius`) must be > 0 m, found {}",
-                v[3]
-            )));
-        }
-        if v[10] != 0.0 && v[10] != 1.0 {
-            return Err(fmt(format!(
-                "column 11 (`fixed`) must be 0 or 1, found {}",
-                v[10]
-            )));
-        }
-        if v[10] == 1.0 {
-            fixed.push(out.len() as u32);
-        }
-        out.push(GrainRecord {
-            pos: DVec3::new(v[0], v[1], v[2]),
-            radius: v[3],
-            vel: DVec3::new(v[4], v[5], v[6]),
-            omega: DVec3::new(v[7], v[8], v[9]),
-        });
-    }
-    if out.is_empty() {
-        return Err(BedFileError::Format {
-            path: p,
-            line: 1,
-            message: "no grains".into(),
-        });
-    }
-    Ok((out, fixed))
 }
 
 /// Writes a CSV with `header` and `rows` to a temporary file beside `path`, then
@@ -194,7 +121,7 @@ pub fn write_bed_with_fixed(
         }
         row
     });
-    write_csv_atomically(path, &COLUMNS[..columns], rows)
+    write_csv_atomically(path, &BED_COLUMNS[..columns], rows)
 }
 
 /// The contact-history file saved beside bed `path`: `NAME.csv` → `NAME.contacts.csv`.
@@ -209,7 +136,7 @@ pub fn contacts_path(path: &Path) -> std::path::PathBuf {
 /// Writes the contact histories of a bed (`i,j,xi_x_m,xi_y_m,xi_z_m`; j < 0 is wall
 /// −1 − j), to a temporary file renamed into place.
 pub fn write_contacts(path: &Path, contacts: &[ContactRecord]) -> Result<(), BedFileError> {
-    let header = ["i", "j", "xi_x_m", "xi_y_m", "xi_z_m"];
+    let header = CONTACT_COLUMNS;
     let rows = contacts.iter().map(|c| {
         [
             c.i.to_string(),
@@ -228,55 +155,10 @@ pub fn read_contacts(bed_path: &Path) -> Result<Option<Vec<ContactRecord>>, BedF
     if !path.exists() {
         return Ok(None);
     }
-    let p = path.display().to_string();
-    let mut r = csv::Reader::from_path(&path).map_err(|e| BedFileError::Io {
-        path: p.clone(),
-        source: e.into(),
-    })?;
-    let mut out = Vec::new();
-    for (k, rec) in r.records().enumerate() {
-        let line = k as u64 + 2;
-        let bad = |m: String| BedFileError::Format {
-            path: p.clone(),
-            line,
-            message: m,
-        };
-        let rec = rec.map_err(|e| bad(e.to_string()))?;
-        if rec.len() != 5 {
-            return Err(bad(format!(
-                "expected 5 columns (i,j,xi_x_m,xi_y_m,xi_z_m), found {}",
-                rec.len()
-            )));
-        }
-        let i: u32 = rec[0]
-            .trim()
-            .parse()
-            .map_err(|_| bad(format!("column i: not a grain index: {}", &rec[0])))?;
-        let j: i64 = rec[1]
-            .trim()
-            .parse()
-            .map_err(|_| bad(format!("column j: not an index: {}", &rec[1])))?;
-        let mut xi = [0.0; 3];
-        for (c, name) in ["xi_x_m", "xi_y_m", "xi_z_m"].iter().enumerate() {
-            xi[c] = rec[2 + c]
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    bad(format!(
-                        "column {name}: not a finite number: {}",
-                        &rec[2 + c]
-                    ))
-                })?;
-        }
-        out.push(ContactRecord {
-            i,
-            j,
-            xi: DVec3::from_array(xi),
-        });
-    }
-    Ok(Some(out))
+    let (p, text) = read_text(&path)?;
+    parse_contacts(&text)
+        .map(Some)
+        .map_err(|e| format_error(p, e))
 }
 
 /// Parses a scenario: the optional top-level key `preset` ("reduced", the default,

@@ -8,9 +8,12 @@
 //! bit-identical.
 
 pub mod bed;
+pub mod bed_csv;
+pub mod contact_site;
 pub mod contacts;
 pub mod deposition;
 pub mod detector_contacts;
+pub mod diagnostics;
 pub mod dual_quat;
 pub mod events;
 pub mod golden;
@@ -23,12 +26,15 @@ pub mod io;
 pub mod material;
 pub mod metrics;
 pub mod neighbour_grid;
+pub mod pair_table;
 pub mod params;
 pub mod reference;
 pub mod rigid_body;
 pub mod rolling_friction;
 pub mod run;
+pub mod scene;
 pub mod sleep;
+pub mod step_error;
 pub mod tether;
 pub mod time_step;
 pub mod walls;
@@ -38,6 +44,8 @@ pub use glam;
 pub use glam::DVec3;
 pub use grains::{ContactRecord, GrainRecord};
 pub use params::{
-    InvalidField, OperatingCondition, Scale, Scenario, SleepParams, OPERATING_CONDITIONS,
+    InvalidField, OperatingCondition, Scale, Scenario, SleepParams, COMPARISONS,
+    OPERATING_CONDITIONS,
 };
-pub use world::{StepError, World};
+pub use step_error::StepError;
+pub use world::World;

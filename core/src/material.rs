@@ -43,7 +43,14 @@ impl Material {
         poisson_ratio: 0.285,
     };
 
+    /// Volume of a sphere of radius `radius_m` (m³).
+    pub fn sphere_volume(radius_m: f64) -> f64 {
+        4.0 / 3.0 * core::f64::consts::PI * radius_m.powi(3)
+    }
+
     /// Mass of a homogeneous sphere of this material with radius `radius_m` (kg).
+    /// (Written out rather than ρ × [`Material::sphere_volume`]: this order of the
+    /// products is the one every prepared bed was made with.)
     pub fn sphere_mass(&self, radius_m: f64) -> f64 {
         self.density_kg_m3 * 4.0 / 3.0 * core::f64::consts::PI * radius_m.powi(3)
     }

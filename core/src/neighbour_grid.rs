@@ -157,12 +157,20 @@ pub struct NeighbourList {
     /// is the partner of (the sleeping-grain stages need them).
     pub rev: Vec<(u32, u32)>,
     ref_pos: Vec<DVec3>,
-    new_start: Vec<u32>,
-    new_partner: Vec<u32>,
-    new_history: Vec<DVec3>,
+    /// Work buffers of a rebuild: not state, so not saved with it.
+    #[serde(skip)]
+    scratch: ListScratch,
     /// Number of builds so far.
     pub builds: u64,
     valid: bool,
+}
+
+/// The lists a rebuild writes before they replace the live ones.
+#[derive(Clone, Debug, Default)]
+struct ListScratch {
+    start: Vec<u32>,
+    partner: Vec<u32>,
+    history: Vec<DVec3>,
 }
 
 impl NeighbourList {
@@ -203,9 +211,9 @@ impl NeighbourList {
         let n = pos.len();
         let reach = 2.0 * max_radius + self.skin;
         self.grid.build(pos, reach);
-        self.new_start.clear();
-        self.new_partner.clear();
-        self.new_history.clear();
+        self.scratch.start.clear();
+        self.scratch.partner.clear();
+        self.scratch.history.clear();
         // Rows of grains that were already listed keep their pairs' history (grains
         // are only ever appended between invalidations).
         let old_rows = if self.valid {
@@ -214,13 +222,13 @@ impl NeighbourList {
             0
         };
         for i in 0..n {
-            self.new_start.push(self.new_partner.len() as u32);
+            self.scratch.start.push(self.scratch.partner.len() as u32);
             let p = pos[i];
             let ri = radius[i] + self.skin;
-            let row = self.new_partner.len();
+            let row = self.scratch.partner.len();
             let lo = p - DVec3::splat(reach);
             let hi = p + DVec3::splat(reach);
-            let partner = &mut self.new_partner;
+            let partner = &mut self.scratch.partner;
             self.grid.for_each_in_box(lo, hi, |j| {
                 if j > i {
                     let cut = ri + radius[j];
@@ -229,12 +237,12 @@ impl NeighbourList {
                     }
                 }
             });
-            self.new_partner[row..].sort_unstable();
+            self.scratch.partner[row..].sort_unstable();
             // Carry the history of pairs that were already listed (both rows sorted).
             if i < old_rows {
                 let (os, oe) = (self.start[i] as usize, self.start[i + 1] as usize);
                 let mut k = os;
-                for &j in &self.new_partner[row..] {
+                for &j in &self.scratch.partner[row..] {
                     while k < oe && self.partner[k] < j {
                         k += 1;
                     }
@@ -243,16 +251,18 @@ impl NeighbourList {
                     } else {
                         DVec3::ZERO
                     };
-                    self.new_history.push(h);
+                    self.scratch.history.push(h);
                 }
             } else {
-                self.new_history.resize(self.new_partner.len(), DVec3::ZERO);
+                self.scratch
+                    .history
+                    .resize(self.scratch.partner.len(), DVec3::ZERO);
             }
         }
-        self.new_start.push(self.new_partner.len() as u32);
-        std::mem::swap(&mut self.start, &mut self.new_start);
-        std::mem::swap(&mut self.partner, &mut self.new_partner);
-        std::mem::swap(&mut self.history, &mut self.new_history);
+        self.scratch.start.push(self.scratch.partner.len() as u32);
+        std::mem::swap(&mut self.start, &mut self.scratch.start);
+        std::mem::swap(&mut self.partner, &mut self.scratch.partner);
+        std::mem::swap(&mut self.history, &mut self.scratch.history);
         self.build_reverse(n);
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(pos);
@@ -272,7 +282,7 @@ impl NeighbourList {
         }
         self.rev.clear();
         self.rev.resize(self.partner.len(), (0, 0));
-        let mut next = std::mem::take(&mut self.new_start);
+        let mut next = std::mem::take(&mut self.scratch.start);
         next.clear();
         next.extend_from_slice(&self.rev_start);
         for i in 0..n {
@@ -282,7 +292,7 @@ impl NeighbourList {
                 next[j] += 1;
             }
         }
-        self.new_start = next;
+        self.scratch.start = next;
     }
 
     /// Whether some grain of `which` has moved more than half the skin since the
@@ -315,10 +325,11 @@ impl NeighbourList {
         let v3 = std::mem::size_of::<DVec3>();
         (self.start.capacity()
             + self.partner.capacity()
-            + self.new_start.capacity()
-            + self.new_partner.capacity())
+            + self.scratch.start.capacity()
+            + self.scratch.partner.capacity())
             * 4
-            + (self.history.capacity() + self.new_history.capacity() + self.ref_pos.capacity()) * v3
+            + (self.history.capacity() + self.scratch.history.capacity() + self.ref_pos.capacity())
+                * v3
             + self.rev_start.capacity() * 4
             + self.rev.capacity() * 8
             + self.grid.memory_bytes()

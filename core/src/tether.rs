@@ -27,9 +27,9 @@
 //! along the rod the contact lies. Tether–detector and tether–self contact are not
 //! modelled.
 
-use crate::contacts::ContactStats;
+use crate::contact_site::{contact_site, Side};
+use crate::contacts::{grain_side, ContactStats};
 use crate::grains::Grains;
-use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;
 use crate::rigid_body::RigidBody;
@@ -88,25 +88,47 @@ pub struct Tether {
     /// Grain–rod contacts touching at the end of the last step.
     pub touching: usize,
     contacts: Vec<RodContact>,
+    attach: [DVec3; 2],
+    attach_vel: [DVec3; 2],
+    /// Work buffers of one step: not state, so not saved with it.
+    #[serde(skip)]
+    scratch: TetherScratch,
+}
+
+/// The tether's work buffers, rebuilt or sized in every step.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct TetherScratch {
+    /// Grain–rod pairs that may touch within the step.
     candidates: Vec<RodContact>,
+    /// Force on each node within a substep (N).
     node_acc: Vec<DVec3>,
+    /// The tridiagonal system of the rods' implicit impulses.
     diag: Vec<f64>,
     off: Vec<f64>,
     rhs: Vec<f64>,
     dirs: Vec<DVec3>,
-    attach: [DVec3; 2],
-    attach_vel: [DVec3; 2],
     /// The grains touching the tether this step, advanced within its substeps.
     local: Vec<LocalGrain>,
     /// For each contact, its grain's entry in `local`.
     local_of: Vec<u32>,
 }
 
+impl TetherScratch {
+    /// Sizes the per-node and per-rod buffers for `rods` rods.
+    fn fit(&mut self, rods: usize) {
+        self.node_acc.resize(rods + 1, DVec3::ZERO);
+        self.diag.resize(rods, 0.0);
+        self.off.resize(rods, 0.0);
+        self.rhs.resize(rods, 0.0);
+        self.dirs.resize(rods, DVec3::ZERO);
+    }
+}
+
 /// A grain touching the tether, integrated within the tether's substeps so that its
 /// side of a grain–rod impact is resolved as finely as the rod's: it moves with the
 /// contact impulses so far and the step's other forces, while the world receives the
 /// time-averaged contact force (and so ends the step with the same velocity).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct LocalGrain {
     /// Grain index.
     grain: u32,
@@ -191,16 +213,9 @@ impl Tether {
             connection_force: [DVec3::ZERO; 2],
             touching: 0,
             contacts: Vec::new(),
-            candidates: Vec::new(),
-            node_acc: vec![DVec3::ZERO; rods + 1],
-            diag: vec![0.0; rods],
-            off: vec![0.0; rods],
-            rhs: vec![0.0; rods],
-            dirs: vec![DVec3::ZERO; rods],
             attach: [start, end],
             attach_vel: [velocity; 2],
-            local: Vec::new(),
-            local_of: Vec::new(),
+            scratch: TetherScratch::default(),
         }
     }
 
@@ -253,7 +268,7 @@ impl Tether {
     /// Gathers the grain–rod pairs that may touch within the step, carrying the
     /// history of pairs already in contact. `slack` (m) widens the search.
     fn find_candidates(&mut self, g: &Grains, grid: &CellGrid, slack: f64) {
-        self.candidates.clear();
+        self.scratch.candidates.clear();
         if g.is_empty() {
             self.contacts.clear();
             return;
@@ -263,7 +278,7 @@ impl Tether {
             let (a, b) = (self.pos[k], self.pos[k + 1]);
             let lo = a.min(b) - DVec3::splat(reach);
             let hi = a.max(b) + DVec3::splat(reach);
-            let cands = &mut self.candidates;
+            let cands = &mut self.scratch.candidates;
             let radius = self.radius;
             grid.for_each_in_box(lo, hi, |i| {
                 let (_, q) = closest_on_segment(a, b, g.pos[i]);
@@ -277,9 +292,11 @@ impl Tether {
                 }
             });
         }
-        self.candidates.sort_unstable_by_key(|c| (c.grain, c.rod));
+        self.scratch
+            .candidates
+            .sort_unstable_by_key(|c| (c.grain, c.rod));
         let mut j = 0;
-        for c in self.candidates.iter_mut() {
+        for c in self.scratch.candidates.iter_mut() {
             while j < self.contacts.len()
                 && (self.contacts[j].grain, self.contacts[j].rod) < (c.grain, c.rod)
             {
@@ -291,7 +308,7 @@ impl Tether {
                 c.xi = self.contacts[j].xi;
             }
         }
-        std::mem::swap(&mut self.contacts, &mut self.candidates);
+        std::mem::swap(&mut self.contacts, &mut self.scratch.candidates);
     }
 
     /// Advances the tether over one world step `dt` (s) in `substeps` substeps; adds
@@ -311,6 +328,7 @@ impl Tether {
         sleep: &mut Sleep,
     ) {
         let n = self.rods();
+        self.scratch.fit(n);
         for e in 0..2 {
             if let Some((p, v)) = self.anchor_state(e, bodies) {
                 let node = if e == 0 { 0 } else { n };
@@ -321,14 +339,14 @@ impl Tether {
             }
         }
         self.find_candidates(g, grid, slack);
-        self.local.clear();
-        self.local_of.clear();
+        self.scratch.local.clear();
+        self.scratch.local_of.clear();
         for pc in &self.contacts {
             let i = pc.grain as usize;
-            let k = match self.local.iter().position(|l| l.grain == pc.grain) {
+            let k = match self.scratch.local.iter().position(|l| l.grain == pc.grain) {
                 Some(k) => k,
                 None => {
-                    self.local.push(LocalGrain {
+                    self.scratch.local.push(LocalGrain {
                         grain: pc.grain,
                         pos: g.pos[i],
                         vel: g.vel[i],
@@ -343,10 +361,10 @@ impl Tether {
                         dw: DVec3::ZERO,
                         touched: false,
                     });
-                    self.local.len() - 1
+                    self.scratch.local.len() - 1
                 }
             };
-            self.local_of.push(k as u32);
+            self.scratch.local_of.push(k as u32);
         }
         let h = dt / self.substeps as f64;
         let share = h / dt;
@@ -354,7 +372,10 @@ impl Tether {
         let (k, cdamp) = (self.stiffness, self.damping);
         let gamma = 1.0 / (h * (k * h + cdamp));
         for _ in 0..self.substeps {
-            self.node_acc.iter_mut().for_each(|a| *a = DVec3::ZERO);
+            self.scratch
+                .node_acc
+                .iter_mut()
+                .for_each(|a| *a = DVec3::ZERO);
             // Grain–rod contacts, grains moving kinematically within the step.
             let mut touching = 0;
             let end_w = [
@@ -370,9 +391,9 @@ impl Tether {
                     end_w[1]
                 }
             };
-            for (pc, &k) in self.contacts.iter_mut().zip(&self.local_of) {
+            for (pc, &k) in self.contacts.iter_mut().zip(&self.scratch.local_of) {
                 let (i, r) = (pc.grain as usize, pc.rod as usize);
-                let lg = &mut self.local[k as usize];
+                let lg = &mut self.scratch.local[k as usize];
                 let p = lg.pos;
                 let (sig, q) = closest_on_segment(self.pos[r], self.pos[r + 1], p);
                 let d = p - q;
@@ -387,39 +408,43 @@ impl Tether {
                 let dist = d2.sqrt();
                 let nrm = d * (1.0 / dist);
                 let overlap = reach - dist;
-                let ci = ri - 0.5 * overlap;
                 let v_q = (1.0 - sig) * self.vel[r] + sig * self.vel[r + 1];
                 let (wa, wb) = (
                     node_w(self.inv_mass[r], r),
                     node_w(self.inv_mass[r + 1], r + 1),
                 );
                 let inv_mq = (1.0 - sig) * (1.0 - sig) * wa + sig * sig * wb;
-                let contact = Contact {
-                    overlap,
-                    normal: nrm,
-                    r_eff: ri,
-                    m_eff: 1.0 / (g.inv_mass[i] + inv_mq),
-                    v_rel: lg.vel
-                        - v_q
-                        - c.velocity_levers(ri, 0.0, ci, 0.0).0 * lg.omega.cross(nrm),
+                // The grain as it moves within the substeps, against the rod's
+                // contact point (a flat of the rod's interpolated mass).
+                let grain = Side {
+                    vel: lg.vel,
+                    omega: lg.omega,
+                    ..grain_side(g, i)
                 };
-                let f = contact_force(c, &contact, &mut pc.xi, h);
-                let torque = -ci * nrm.cross(f.tangential);
+                let l = contact_site(
+                    c,
+                    &grain,
+                    &Side::flat(v_q, inv_mq),
+                    nrm,
+                    overlap,
+                    &mut pc.xi,
+                    h,
+                );
                 lg.touched = true;
-                lg.dv += h * g.inv_mass[i] * f.force;
-                lg.dw += h * g.inv_inertia[i] * torque;
-                g.force[i] += share * f.force;
-                g.torque[i] += share * torque;
-                g.roll[i] += share * c.rolling_friction * f.normal_elastic * ci;
-                self.node_acc[r] -= (1.0 - sig) * f.force;
-                self.node_acc[r + 1] -= sig * f.force;
+                lg.dv += h * g.inv_mass[i] * l.force;
+                lg.dw += h * g.inv_inertia[i] * l.torque_a;
+                g.force[i] += share * l.force;
+                g.torque[i] += share * l.torque_a;
+                g.roll[i] += share * l.roll_a;
+                self.scratch.node_acc[r] -= (1.0 - sig) * l.force;
+                self.scratch.node_acc[r + 1] -= sig * l.force;
                 stats.record(overlap, ri, i);
                 sleep.touch(i);
             }
             self.touching = touching;
             // The touching grains: kick by the other forces and this substep's
             // contacts, then drift.
-            for lg in &mut self.local {
+            for lg in &mut self.scratch.local {
                 lg.vel += h * lg.acc + lg.dv;
                 lg.omega += lg.dw;
                 lg.pos += h * lg.vel;
@@ -428,7 +453,7 @@ impl Tether {
             }
             // Free nodes: v* = v + h (g + f/m). Anchored ends pass contact forces on.
             for j in 0..=n {
-                let f = self.node_acc[j] + self.node_force[j];
+                let f = self.scratch.node_acc[j] + self.node_force[j];
                 if self.inv_mass[j] > 0.0 {
                     self.vel[j] += h * (gravity + f * self.inv_mass[j]);
                 } else {
@@ -458,7 +483,7 @@ impl Tether {
     /// substeps took it: the world's integration gave it the same velocity, from the
     /// time-averaged force, but would move it by its end-of-step velocity alone.
     pub fn place_touching_grains(&self, g: &mut Grains, sleep: &Sleep) {
-        for lg in &self.local {
+        for lg in &self.scratch.local {
             let i = lg.grain as usize;
             if lg.touched && sleep.is_awake(i) {
                 g.pos[i] = lg.pos;
@@ -496,13 +521,13 @@ impl Tether {
             let e = self.pos[r + 1] - self.pos[r];
             let len = e.length();
             let dir = e * (1.0 / len);
-            self.dirs[r] = dir;
+            self.scratch.dirs[r] = dir;
             let cval = len - self.rest_length;
             let jv = dir.dot(self.vel[r + 1] - self.vel[r]);
-            self.rhs[r] = -(k * cval / (k * h + c)) - jv;
+            self.scratch.rhs[r] = -(k * cval / (k * h + c)) - jv;
         }
         for r in 0..n {
-            let dir = self.dirs[r];
+            let dir = self.scratch.dirs[r];
             let wa = if self.inv_mass[r] > 0.0 {
                 self.inv_mass[r]
             } else if r == 0 {
@@ -517,28 +542,30 @@ impl Tether {
             } else {
                 0.0
             };
-            self.diag[r] = wa + wb + gamma;
+            self.scratch.diag[r] = wa + wb + gamma;
             // Coupling with rod r + 1 through node r + 1.
-            self.off[r] = if r + 1 < n {
-                -self.inv_mass[r + 1] * dir.dot(self.dirs[r + 1])
+            self.scratch.off[r] = if r + 1 < n {
+                -self.inv_mass[r + 1] * dir.dot(self.scratch.dirs[r + 1])
             } else {
                 0.0
             };
         }
         // Thomas algorithm on the symmetric tridiagonal system.
         for r in 1..n {
-            let m = self.off[r - 1] / self.diag[r - 1];
-            self.diag[r] -= m * self.off[r - 1];
-            self.rhs[r] -= m * self.rhs[r - 1];
+            let m = self.scratch.off[r - 1] / self.scratch.diag[r - 1];
+            self.scratch.diag[r] -= m * self.scratch.off[r - 1];
+            self.scratch.rhs[r] -= m * self.scratch.rhs[r - 1];
         }
-        self.rhs[n - 1] /= self.diag[n - 1];
+        self.scratch.rhs[n - 1] /= self.scratch.diag[n - 1];
         for r in (0..n - 1).rev() {
-            self.rhs[r] = (self.rhs[r] - self.off[r] * self.rhs[r + 1]) / self.diag[r];
+            self.scratch.rhs[r] = (self.scratch.rhs[r]
+                - self.scratch.off[r] * self.scratch.rhs[r + 1])
+                / self.scratch.diag[r];
         }
         // Apply P_r: node r gets −P n_r, node r + 1 gets +P n_r.
         for r in 0..n {
-            let imp = self.rhs[r] * self.dirs[r];
-            self.tension[r] = -self.rhs[r] / h;
+            let imp = self.scratch.rhs[r] * self.scratch.dirs[r];
+            self.tension[r] = -self.scratch.rhs[r] / h;
             for (node, j) in [(r, -imp), (r + 1, imp)] {
                 if self.inv_mass[node] > 0.0 {
                     self.vel[node] += self.inv_mass[node] * j;

@@ -2,8 +2,15 @@
 //! it exceeds the Rayleigh limit or resolves a binary Hertz contact at the scenario's
 //! largest speed in fewer than the required number of steps.
 
+use crate::grains::Grains;
 use crate::material::PairConstants;
-use crate::params::InvalidField;
+use crate::pair_table::Constants;
+use crate::params::{InvalidField, Scenario};
+use glam::DVec3;
+
+/// The slowest impact the step is chosen for (m/s): a scenario at rest still
+/// resolves contacts at this speed.
+pub const MIN_IMPACT_SPEED_M_S: f64 = 0.05;
 
 /// One pair type to check: its constants, effective radius (m) and mass (kg).
 #[derive(Clone, Copy, Debug)]
@@ -76,4 +83,87 @@ pub fn choose(
         rayleigh,
         shortest_contact: shortest,
     })
+}
+
+/// Radius (m) and mass (kg) of the smallest grain (of the scenario's size when
+/// there are none yet).
+pub fn smallest_grain(s: &Scenario, g: &Grains) -> (f64, f64) {
+    if g.is_empty() {
+        let r = 0.5 * s.grains.diameter_m * (1.0 - s.grains.diameter_spread);
+        (r, s.grains.material.sphere_mass(r))
+    } else {
+        let i = (0..g.len())
+            .min_by(|&a, &b| g.radius[a].total_cmp(&g.radius[b]))
+            .unwrap_or(0);
+        (g.radius[i], s.grains.material.sphere_mass(g.radius[i]))
+    }
+}
+
+/// The largest impact speed the step must resolve (m/s).
+pub fn max_speed(s: &Scenario, g: &Grains) -> f64 {
+    let grain_speed = g.vel.iter().map(|v| v.length()).fold(0.0, f64::max);
+    let det_speed = if s.detectors.enabled {
+        // The fastest material point of either detector: centre speed plus
+        // |ω| r.
+        let d = &s.detectors;
+        (0..2)
+            .map(|k| {
+                DVec3::from_array(d.velocity(k)).length()
+                    + DVec3::from_array(d.angular_velocity(k)).length() * d.radius_m
+            })
+            .fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    s.time_step
+        .max_speed_m_s
+        .unwrap_or(grain_speed.max(det_speed).max(MIN_IMPACT_SPEED_M_S))
+}
+
+/// The step for scenario `s` with grains `g` and pair constants `c`: the checks
+/// of every pair type present, then [`choose`].
+pub fn for_scenario(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
+    let (r, m) = smallest_grain(s, g);
+    let speed = max_speed(s, g);
+    let mut checks = vec![PairCheck {
+        name: "grain–grain",
+        constants: c.grain_grain,
+        r_eff: 0.5 * r,
+        m_eff: 0.5 * m,
+    }];
+    if s.groove.walls {
+        checks.push(PairCheck {
+            name: "grain–wall",
+            constants: c.grain_wall,
+            r_eff: r,
+            m_eff: m,
+        });
+    }
+    if s.detectors.enabled {
+        // Detector–detector (aluminium on aluminium) needs no check: it is
+        // sub-cycled (`detector_detector_contact`).
+        let (rd, md) = (s.detectors.radius_m, s.detectors.mass_kg);
+        checks.push(PairCheck {
+            name: "grain–detector",
+            constants: c.grain_detector,
+            r_eff: r * rd / (r + rd),
+            m_eff: m * md / (m + md),
+        });
+        if s.groove.walls {
+            checks.push(PairCheck {
+                name: "detector–wall",
+                constants: c.detector_wall,
+                r_eff: rd,
+                m_eff: md,
+            });
+        }
+    }
+    choose(
+        s.time_step.dt_s,
+        s.time_step.rayleigh_fraction,
+        s.grains.material.rayleigh_step(r),
+        speed,
+        s.time_step.min_steps_per_contact,
+        &checks,
+    )
 }

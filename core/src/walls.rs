@@ -5,9 +5,9 @@
 //! effective moduli, is `groove.wall_material` (by default the grains' own E and ν,
 //! as LAMMPS's granular walls; or rigid; or a material of its own).
 
-use crate::contacts::ContactStats;
+use crate::contact_site::{contact_site, Side};
+use crate::contacts::{grain_side, ContactStats};
 use crate::grains::Grains;
-use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::sleep::Sleep;
 use glam::DVec3;
@@ -168,21 +168,16 @@ fn wall_load(
     xi: &mut DVec3,
     dt: f64,
 ) -> (DVec3, DVec3, f64) {
-    let n = plane.normal;
-    let ci = g.radius[i] - 0.5 * overlap;
-    let k = Contact {
+    let l = contact_site(
+        c,
+        &grain_side(g, i),
+        &Side::WALL,
+        plane.normal,
         overlap,
-        normal: n,
-        r_eff: g.radius[i],
-        m_eff: 1.0 / g.inv_mass[i],
-        v_rel: g.vel[i] - c.velocity_levers(g.radius[i], 0.0, ci, 0.0).0 * g.omega[i].cross(n),
-    };
-    let f = contact_force(c, &k, xi, dt);
-    (
-        f.force,
-        -ci * n.cross(f.tangential),
-        c.rolling_friction * f.normal_elastic * ci,
-    )
+        xi,
+        dt,
+    );
+    (l.force, l.torque_a, l.roll_a)
 }
 
 /// Grain–wall Hertz–Mindlin contacts of the awake grains: adds forces, torques and

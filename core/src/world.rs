@@ -5,104 +5,20 @@ use crate::contacts::{frozen_grain_load, grain_grain_contacts, ContactStats};
 use crate::detector_contacts::{
     detector_detector_contact, detector_wall_contacts, grain_detector_contacts, DetectorHistory,
 };
-use crate::grains::{ContactRecord, GrainRecord, Grains};
-use crate::hash::StateHasher;
+use crate::grains::{GrainRecord, Grains};
 use crate::integrate::{integrate_grains, Quiet};
-use crate::material::{Material, PairConstants, PairProps, Partner};
 use crate::neighbour_grid::NeighbourList;
-use crate::params::{InvalidField, Scenario, WallKind, WallMaterial, WallName};
+use crate::params::{InvalidField, Scenario, WallName};
 use crate::rigid_body::RigidBody;
 use crate::rolling_friction::static_rolling;
 use crate::sleep::Sleep;
-use crate::tether::{Anchor, Tether};
-use crate::time_step::{self, PairCheck, StepChoice};
+use crate::tether::Tether;
+use crate::time_step::{self, StepChoice};
 use crate::walls::{frozen_wall_load, grain_wall_contacts, groove_planes, Walls};
 use glam::DVec3;
-use thiserror::Error;
 
-/// Why a step was refused: the state is no longer physical.
-#[derive(Clone, Debug, PartialEq, Error)]
-pub enum StepError {
-    /// A position or velocity became NaN or infinite.
-    #[error("unstable at t = {time_s:.6} s (step {step}): {what} is not finite near ({x:.4}, {y:.4}, {z:.4}) m")]
-    NonFinite {
-        /// Simulated time of the failed step (s).
-        time_s: f64,
-        /// Index of the failed step.
-        step: u64,
-        /// What went bad ("grain 12", "detector a" …).
-        what: String,
-        /// Last finite position (m).
-        x: f64,
-        /// Last finite position (m).
-        y: f64,
-        /// Last finite position (m).
-        z: f64,
-    },
-    /// Two bodies overlap by more than the allowed fraction of a radius.
-    #[error("unstable at t = {time_s:.6} s (step {step}): overlap {percent:.2}% of a radius (limit {limit:.1}%) at grain {grain} near ({x:.4}, {y:.4}, {z:.4}) m; reduce the time step or the speeds")]
-    Overlap {
-        /// Simulated time (s).
-        time_s: f64,
-        /// Step index.
-        step: u64,
-        /// Overlap in percent of the smaller radius.
-        percent: f64,
-        /// The allowed percentage.
-        limit: f64,
-        /// Grain index.
-        grain: usize,
-        /// Grain position (m).
-        x: f64,
-        /// Grain position (m).
-        y: f64,
-        /// Grain position (m).
-        z: f64,
-    },
-}
-
-/// Contact constants of every pair type, derived once from the scenario.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Constants {
-    /// Grain–grain.
-    pub grain_grain: PairConstants,
-    /// Grain–wall.
-    pub grain_wall: PairConstants,
-    /// Grain–detector (P–D).
-    pub grain_detector: PairConstants,
-    /// Grain–tether (P–T): the rod is the transition layer of infinite radius.
-    pub grain_tether: PairConstants,
-    /// Detector–wall (the wall carries the grains' modulus).
-    pub detector_wall: PairConstants,
-    /// Detector–detector.
-    pub detector_detector: PairConstants,
-}
-
-impl Constants {
-    /// From the scenario's materials and pair table.
-    pub fn new(s: &Scenario) -> Self {
-        let gm = s.grains.material;
-        let dm = s.detectors.material;
-        let tm = s.tether.material;
-        let wall = match s.groove.wall_material {
-            WallMaterial::Named(WallKind::Grains) => Partner::Body(gm),
-            WallMaterial::Named(WallKind::Rigid) => Partner::Rigid,
-            WallMaterial::Material(m) => Partner::Body(m),
-        };
-        let conv = &s.conventions;
-        let pair = |a: &Material, b: Partner, p: &PairProps| {
-            PairConstants::new(a, b, p).with_conventions(conv)
-        };
-        Constants {
-            grain_grain: pair(&gm, Partner::Body(gm), &s.pairs.grain_grain),
-            grain_wall: pair(&gm, wall, &s.pairs.grain_wall),
-            grain_detector: pair(&gm, Partner::Body(dm), &s.pairs.grain_detector),
-            grain_tether: pair(&gm, Partner::Body(tm), &s.pairs.grain_tether),
-            detector_wall: pair(&dm, wall, &s.pairs.detector_wall),
-            detector_detector: pair(&dm, Partner::Body(dm), &s.pairs.detector_detector),
-        }
-    }
-}
+pub use crate::pair_table::Constants;
+pub use crate::step_error::StepError;
 
 /// Everything that is simulated.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -182,7 +98,7 @@ impl World {
         };
         let walls = Walls::new(planes, ids, grains.len());
         let constants = Constants::new(scenario);
-        let step_choice = Self::choose_step(scenario, &grains, &constants)?;
+        let step_choice = time_step::for_scenario(scenario, &grains, &constants)?;
         let r_min = if grains.is_empty() {
             0.5 * scenario.grains.diameter_m
         } else {
@@ -220,177 +136,19 @@ impl World {
         Ok(w)
     }
 
-    /// Detectors just above the bed, `start_from_rear_wall_m` from x = 0, symmetric in
-    /// Z about the groove's centre line with the tether straight between them.
-    fn build_detectors(
-        s: &Scenario,
-        g: &Grains,
-        c: &Constants,
-        dt: f64,
-    ) -> (Vec<RigidBody>, Option<Tether>) {
-        let d = &s.detectors;
-        if !d.enabled {
-            return (Vec::new(), None);
-        }
-        let half = 0.5 * s.detector_centre_distance();
-        let zc = 0.5 * s.groove.width_z_m;
-        let inertia = glam::DMat3::from_cols_array_2d(&d.inertia_kg_m2);
-        let x = d.start_from_rear_wall_m;
-        // The lowest centre height at which the sphere clears every grain below it,
-        // plus the gap.
-        let clear_height = |z: f64| {
-            (0..g.len())
-                .filter_map(|i| {
-                    let reach = d.radius_m + g.radius[i];
-                    let dh2 = (g.pos[i].x - x).powi(2) + (g.pos[i].z - z).powi(2);
-                    (dh2 < reach * reach).then(|| g.pos[i].y + (reach * reach - dh2).sqrt())
-                })
-                .fold(d.radius_m, f64::max)
-        };
-        let bodies: Vec<RigidBody> = [zc - half, zc + half]
-            .iter()
-            .enumerate()
-            .map(|(k, &z)| {
-                let mut b = RigidBody::new(
-                    d.mass_kg,
-                    inertia,
-                    d.radius_m,
-                    DVec3::new(x, clear_height(z) + d.start_gap_m, z),
-                    DVec3::from_array(d.velocity(k)),
-                );
-                // The pose starts unrotated, so body and world frames agree.
-                b.set_body_angular_velocity(DVec3::from_array(d.angular_velocity(k)));
-                b.control_force = DVec3::from_array(d.control_force(k));
-                b
-            })
-            .collect();
-        let t = &s.tether;
-        let tether = t.enabled.then(|| {
-            let (pa, pb) = (
-                DVec3::new(0.0, 0.0, d.radius_m),
-                DVec3::new(0.0, 0.0, -d.radius_m),
-            );
-            let (va, vb) = (
-                bodies[0].point_velocity(bodies[0].position() + pa),
-                bodies[1].point_velocity(bodies[1].position() + pb),
-            );
-            let mut te = Tether::straight(
-                bodies[0].position() + pa,
-                bodies[1].position() + pb,
-                t.segments,
-                t.diameter_m,
-                t.material.youngs_modulus_pa,
-                t.material.density_kg_m3,
-                t.damping_s,
-                va,
-                [Anchor::Body(0, pa), Anchor::Body(1, pb)],
-            );
-            // Each node starts with the velocity interpolated along the tether
-            // between its two attachment points (the same everywhere when the
-            // detectors share their initial state).
-            let last = (te.vel.len() - 1).max(1) as f64;
-            for (k, v) in te.vel.iter_mut().enumerate() {
-                *v = va + (vb - va) * (k as f64 / last);
-            }
-            te.substeps = Self::tether_substeps(s, g, c, &te, dt);
-            te
-        });
-        (bodies, tether)
-    }
-
-    /// Substeps per world step so that a grain–rod contact at the largest speed spans
-    /// `min_steps_per_contact` substeps (the rod node's mass against the grain's).
-    fn tether_substeps(s: &Scenario, g: &Grains, c: &Constants, t: &Tether, dt: f64) -> usize {
-        let (r, m) = Self::smallest_grain(s, g);
-        let m_eff = 1.0 / (1.0 / m + 1.0 / t.rod_mass());
-        let tc = c
-            .grain_tether
-            .hertz_contact_duration(r, m_eff, Self::max_speed(s, g));
-        let h = tc / s.time_step.min_steps_per_contact;
-        ((dt / h).ceil() as usize).clamp(1, 1000)
-    }
-
-    fn smallest_grain(s: &Scenario, g: &Grains) -> (f64, f64) {
-        if g.is_empty() {
-            let r = 0.5 * s.grains.diameter_m * (1.0 - s.grains.diameter_spread);
-            (r, s.grains.material.sphere_mass(r))
-        } else {
-            let i = (0..g.len())
-                .min_by(|&a, &b| g.radius[a].total_cmp(&g.radius[b]))
-                .unwrap_or(0);
-            (g.radius[i], s.grains.material.sphere_mass(g.radius[i]))
-        }
-    }
-
-    /// The largest impact speed the step must resolve (m/s).
-    fn max_speed(s: &Scenario, g: &Grains) -> f64 {
-        let grain_speed = g.vel.iter().map(|v| v.length()).fold(0.0, f64::max);
-        let det_speed = if s.detectors.enabled {
-            // The fastest material point of either detector: centre speed plus
-            // |ω| r.
-            let d = &s.detectors;
-            (0..2)
-                .map(|k| {
-                    DVec3::from_array(d.velocity(k)).length()
-                        + DVec3::from_array(d.angular_velocity(k)).length() * d.radius_m
-                })
-                .fold(0.0, f64::max)
-        } else {
-            0.0
-        };
-        s.time_step
-            .max_speed_m_s
-            .unwrap_or(grain_speed.max(det_speed).max(0.05))
-    }
-
-    fn choose_step(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
-        let (r, m) = Self::smallest_grain(s, g);
-        let speed = Self::max_speed(s, g);
-        let mut checks = vec![PairCheck {
-            name: "grain–grain",
-            constants: c.grain_grain,
-            r_eff: 0.5 * r,
-            m_eff: 0.5 * m,
-        }];
-        if s.groove.walls {
-            checks.push(PairCheck {
-                name: "grain–wall",
-                constants: c.grain_wall,
-                r_eff: r,
-                m_eff: m,
-            });
-        }
-        if s.detectors.enabled {
-            // Detector–detector (aluminium on aluminium) needs no check: it is
-            // sub-cycled (`detector_detector_contact`).
-            let (rd, md) = (s.detectors.radius_m, s.detectors.mass_kg);
-            checks.push(PairCheck {
-                name: "grain–detector",
-                constants: c.grain_detector,
-                r_eff: r * rd / (r + rd),
-                m_eff: m * md / (m + md),
-            });
-            if s.groove.walls {
-                checks.push(PairCheck {
-                    name: "detector–wall",
-                    constants: c.detector_wall,
-                    r_eff: rd,
-                    m_eff: md,
-                });
-            }
-        }
-        time_step::choose(
-            s.time_step.dt_s,
-            s.time_step.rayleigh_fraction,
-            s.grains.material.rayleigh_step(r),
-            speed,
-            s.time_step.min_steps_per_contact,
-            &checks,
-        )
-    }
-
-    /// Advances the world by one time step. On error the world is left as it was
-    /// found by the failing check; outputs recorded before stay valid.
+    /// Advances the world by one time step.
+    ///
+    /// On error the world is left part-advanced, and must not be stepped again
+    /// (restore a clone or a checkpoint; `Run` keeps every sample recorded before).
+    /// `time_s` and `steps` are those of the start of the failed step, and:
+    /// - after an overlap (stage 7): grains are where they were, with this step's
+    ///   forces gathered but not applied; the detectors' momenta have been kicked
+    ///   (stage 4), the tether has taken its substeps (stage 5), and grains may have
+    ///   woken (stage 6);
+    /// - after a non-finite grain (stage 8): as above, and the awake grains before
+    ///   the failing one in `sleep.awake_list` have moved;
+    /// - after a non-finite detector or tether node (stage 9): every grain has moved,
+    ///   and the detectors before the failing one have drifted.
     pub fn step(&mut self) -> Result<(), StepError> {
         let mut stats = ContactStats::default();
         self.wake_on_gravity_change();
@@ -582,14 +340,12 @@ impl World {
             d.drift(self.dt);
             if !d.is_finite() {
                 let p = before;
-                return Err(StepError::NonFinite {
-                    time_s: self.time_s + self.dt,
-                    step: self.steps,
-                    what: format!("detector {}", if k == 0 { "a" } else { "b" }),
-                    x: p.x,
-                    y: p.y,
-                    z: p.z,
-                });
+                return Err(StepError::non_finite(
+                    self.time_s + self.dt,
+                    self.steps,
+                    format!("detector {}", if k == 0 { "a" } else { "b" }),
+                    p,
+                ));
             }
         }
         if let Some(t) = &self.tether {
@@ -603,14 +359,12 @@ impl World {
                         let c = self.detectors.iter().map(|d| d.position());
                         c.fold(DVec3::ZERO, |a, b| a + b) / self.detectors.len().max(1) as f64
                     });
-                return Err(StepError::NonFinite {
-                    time_s: self.time_s + self.dt,
-                    step: self.steps,
-                    what: format!("tether node {j}"),
-                    x: near.x,
-                    y: near.y,
-                    z: near.z,
-                });
+                return Err(StepError::non_finite(
+                    self.time_s + self.dt,
+                    self.steps,
+                    format!("tether node {j}"),
+                    near,
+                ));
             }
         }
         Ok(())
@@ -633,14 +387,12 @@ impl World {
             quiet,
         ) {
             let p = self.grains.pos[i];
-            return Err(StepError::NonFinite {
-                time_s: self.time_s + self.dt,
-                step: self.steps,
-                what: format!("grain {i}"),
-                x: p.x,
-                y: p.y,
-                z: p.z,
-            });
+            return Err(StepError::non_finite(
+                self.time_s + self.dt,
+                self.steps,
+                format!("grain {i}"),
+                p,
+            ));
         }
         // The grains that touched the tether end the step where its substeps took
         // them (with the same velocity the world gave them).
@@ -728,34 +480,6 @@ impl World {
         }
     }
 
-    /// The tangential histories of every live grain–grain and grain–wall contact.
-    pub fn contact_records(&self) -> Vec<ContactRecord> {
-        let mut out = Vec::new();
-        let l = &self.neighbours;
-        for i in 0..self.grains.len().min(l.start.len().saturating_sub(1)) {
-            for k in l.start[i] as usize..l.start[i + 1] as usize {
-                if l.history[k] != DVec3::ZERO {
-                    out.push(ContactRecord {
-                        i: i as u32,
-                        j: l.partner[k] as i64,
-                        xi: l.history[k],
-                    });
-                }
-            }
-        }
-        let nw = self.walls.planes.len();
-        for (n, xi) in self.walls.history.iter().enumerate() {
-            if *xi != DVec3::ZERO {
-                out.push(ContactRecord {
-                    i: (n / nw) as u32,
-                    j: -1 - self.walls.ids[n % nw] as i64,
-                    xi: *xi,
-                });
-            }
-        }
-        out
-    }
-
     /// Fixes the grains `ids` in place for good (the bed CSV's `fixed` column): their
     /// velocities are zeroed and they are never integrated (see [`Sleep::fix`]).
     /// Adding or removing grains afterwards resets the sleep state, and with it this.
@@ -769,149 +493,5 @@ impl World {
             self.grains.inv_inertia[i] = 0.0;
             self.sleep.fix(i);
         }
-    }
-
-    /// Restores saved tangential histories (see [`World::contact_records`]); a record
-    /// whose pair is not in contact range is refused with its row.
-    pub fn restore_contacts(&mut self, records: &[ContactRecord]) -> Result<(), String> {
-        let n = self.grains.len();
-        let nw = self.walls.planes.len();
-        for (row, c) in records.iter().enumerate() {
-            let i = c.i as usize;
-            if i >= n {
-                return Err(format!(
-                    "contact row {}: grain {i} is not in the bed ({n} grains)",
-                    row + 1
-                ));
-            }
-            if c.j < 0 {
-                let id = -1 - c.j;
-                if id >= WallName::ALL.len() as i64 {
-                    return Err(format!(
-                        "contact row {}: wall {id} does not exist (walls 0–{})",
-                        row + 1,
-                        WallName::ALL.len() - 1
-                    ));
-                }
-                // A history against a wall this run does not have is dropped: the
-                // wall is gone.
-                let Some(w) = self.walls.ids.iter().position(|&k| k as i64 == id) else {
-                    continue;
-                };
-                self.walls.history[i * nw + w] = c.xi;
-                self.walls.live[i] |= 1 << w;
-                continue;
-            }
-            let l = &mut self.neighbours;
-            let (s, e) = (l.start[i] as usize, l.start[i + 1] as usize);
-            match l.partner[s..e].binary_search(&(c.j as u32)) {
-                Ok(k) => l.history[s + k] = c.xi,
-                Err(_) => {
-                    return Err(format!(
-                        "contact row {}: grains {i} and {} are not neighbours",
-                        row + 1,
-                        c.j
-                    ))
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// Share of the grains awake (0–1).
-    pub fn awake_fraction(&self) -> f64 {
-        self.sleep.awake_fraction()
-    }
-
-    /// Kinetic energy of everything that moves (J).
-    pub fn kinetic_energy(&self) -> f64 {
-        self.grains.kinetic_energy()
-            + self
-                .detectors
-                .iter()
-                .map(|d| d.kinetic_energy())
-                .sum::<f64>()
-            + self.tether.as_ref().map_or(0.0, |t| t.kinetic_energy())
-    }
-
-    /// FNV-1a hash of the bit patterns of the full dynamic state: grains, every
-    /// contact history, detectors and tether.
-    pub fn state_hash(&self) -> u64 {
-        let mut h = StateHasher::new();
-        h.f64(self.time_s);
-        let g = &self.grains;
-        for i in 0..g.len() {
-            h.vec(g.pos[i]);
-            h.vec(g.vel[i]);
-            h.vec(g.omega[i]);
-        }
-        for x in &self.neighbours.history {
-            h.vec(*x);
-        }
-        for x in &self.walls.history {
-            h.vec(*x);
-        }
-        for d in &self.detectors {
-            h.vec(d.position());
-            h.vec(d.momentum);
-            h.vec(d.angular_momentum);
-            h.f64(d.pose.real.x);
-            h.f64(d.pose.real.y);
-            h.f64(d.pose.real.z);
-            h.f64(d.pose.real.w);
-        }
-        for dh in &self.detector_history {
-            for (j, xi) in &dh.grains {
-                h.f64(*j as f64);
-                h.vec(*xi);
-            }
-            for xi in &dh.walls {
-                h.vec(*xi);
-            }
-        }
-        h.vec(self.detector_pair_xi);
-        for ((a, q), p) in self
-            .sleep
-            .awake
-            .iter()
-            .zip(&self.sleep.quiet)
-            .zip(&self.sleep.quiet_from)
-        {
-            h.f64(*a as f64);
-            h.f64(*q as f64);
-            h.vec(*p);
-        }
-        if let Some(t) = &self.tether {
-            for (p, v) in t.pos.iter().zip(&t.vel) {
-                h.vec(*p);
-                h.vec(*v);
-            }
-            for c in t.contacts() {
-                h.f64(c.grain as f64);
-                h.f64(c.rod as f64);
-                h.vec(c.xi);
-            }
-        }
-        h.finish()
-    }
-}
-
-impl World {
-    /// Bytes held by the grains, the neighbour list and the wall histories.
-    pub fn memory_bytes(&self) -> usize {
-        let v3 = std::mem::size_of::<DVec3>();
-        let g = &self.grains;
-        g.pos.capacity() * v3 * 5
-            + (g.roll.capacity()
-                + g.radius.capacity()
-                + g.inv_mass.capacity()
-                + g.inv_inertia.capacity())
-                * 8
-            + self.neighbours.memory_bytes()
-            + self.walls.history.capacity() * v3
-            + self.walls.live.capacity()
-            + self.walls.candidates.capacity() * 4
-            + self.sleep.awake.capacity() * 6
-            + self.sleep.awake_list.capacity() * 4
     }
 }

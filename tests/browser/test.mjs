@@ -1,6 +1,8 @@
 // Browser end-to-end test of the tetherdem web demo: drives the served www/ page in Debian's
 // Chromium through playwright-core. Usage: node tests/browser/test.mjs http://127.0.0.1:PORT/
-// Prints `ok - name` / `not ok - name: reason` per check, then `browser: N passed, M failed`.
+// Prints `ok - name` / `not ok - name: reason` per check (`# figure - name` for a
+// measurement, which prints its figures but is not counted as a test), then
+// `browser: N passed, M failed`.
 import { chromium } from 'playwright-core';
 import { mkdir, readFile, stat } from 'node:fs/promises';
 import { dirname, join } from 'node:path';
@@ -35,6 +37,21 @@ async function check(name, ms, fn) {
     await withTimeout(Promise.resolve().then(fn), ms, name);
     passed += 1;
     console.log(`ok - ${name}`);
+  } catch (err) {
+    failed += 1;
+    const reason = String((err && err.message) || err).split('\n')[0];
+    console.log(`not ok - ${name}: ${reason}`);
+  }
+}
+
+/**
+ * Runs one named measurement, bounded by `ms`: it prints its figures but is not a
+ * test, so it does not count as passed; one that cannot measure counts as failed.
+ */
+async function figure(name, ms, fn) {
+  try {
+    await withTimeout(Promise.resolve().then(fn), ms, name);
+    console.log(`# figure - ${name}`);
   } catch (err) {
     failed += 1;
     const reason = String((err && err.message) || err).split('\n')[0];
@@ -290,7 +307,7 @@ async function main() {
     });
 
     // j. A full-page screenshot for people to look at.
-    await check('full-page screenshot saved to tests/browser/out/demo.png', 20_000, async () => {
+    await figure('full-page screenshot saved to tests/browser/out/demo.png', 20_000, async () => {
       await mkdir(OUT_DIR, { recursive: true });
       const path = join(OUT_DIR, 'demo.png');
       await page.screenshot({ path, fullPage: true, timeout: 15_000 });
@@ -301,13 +318,13 @@ async function main() {
     //    Counted inside the page over 10 s of wall time; fails only when no numbers come out.
     //    At 1× the page holds the run to the wall clock, so 1.0 means it keeps up; the
     //    second measurement at 4× shows the headroom (how fast the core can go here).
-    await check('performance measurement (10 s)', 35_000, async () => {
+    await figure('performance measurement (10 s)', 35_000, async () => {
       const m = await measure(page, '');
       console.log(`demo_realtime_factor=${m.rtf.toFixed(3)} fps=${m.fps.toFixed(1)}`);
       console.log(`# page-reported realtime_factor=${m.pageRtf} fps=${m.pageFps} (over ${m.wall.toFixed(2)} s)`);
       assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
     });
-    await check('headroom measurement at 4× (10 s)', 35_000, async () => {
+    await figure('headroom measurement at 4× (10 s)', 35_000, async () => {
       const m = await measure(page, 'speed=4');
       console.log(`# headroom at speed=4: realtime_factor=${m.rtf.toFixed(3)} fps=${m.fps.toFixed(1)}`);
       assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);

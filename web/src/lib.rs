@@ -8,9 +8,19 @@
 //! `Result<_, JsValue>` with a readable message.
 
 use serde::{Deserialize, Serialize};
+use tetherdem::bed_csv::{parse_bed, parse_contacts};
 use tetherdem::run::{Run, Sample, CSV_HEADER};
 use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
+
+/// The range of the page's Vx slider (mm/s).
+pub const VX_RANGE_MM_S: [f64; 2] = [0.0, 400.0];
+/// The range of the page's Vy slider (mm/s); negative is down.
+pub const VY_RANGE_MM_S: [f64; 2] = [-300.0, 0.0];
+/// The sliders' step (mm/s).
+pub const SLIDER_STEP_MM_S: f64 = 10.0;
+/// Simulated time between the marks on the page's tracks (s).
+pub const MARK_INTERVAL_S: f64 = 5.0;
 
 /// The settings the page controls.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -37,17 +47,15 @@ impl Default for DemoParams {
 impl DemoParams {
     /// Checks the ranges of the page's controls.
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.vx_mm_s.is_finite() && (0.0..=400.0).contains(&self.vx_mm_s)) {
-            return Err(format!(
-                "invalid setting: vx_mm_s = {}; allowed: 0 to 400 mm/s",
-                self.vx_mm_s
-            ));
-        }
-        if !(self.vy_mm_s.is_finite() && (-300.0..=0.0).contains(&self.vy_mm_s)) {
-            return Err(format!(
-                "invalid setting: vy_mm_s = {}; allowed: −300 to 0 mm/s",
-                self.vy_mm_s
-            ));
+        for (name, v, [lo, hi]) in [
+            ("vx_mm_s", self.vx_mm_s, VX_RANGE_MM_S),
+            ("vy_mm_s", self.vy_mm_s, VY_RANGE_MM_S),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(format!(
+                    "invalid setting: {name} = {v}; allowed: {lo} to {hi} mm/s"
+                ));
+            }
         }
         Ok(())
     }
@@ -74,6 +82,94 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
 /// Floats per grain in the frame buffer: x, y, z (m), radius (m), speed (m/s).
 pub const FRAME_STRIDE: usize = 5;
 
+/// The values of one sample of [`Demo::samples_since`], in order.
+pub const SAMPLE_FIELDS: [&str; 9] = [
+    "t_s",
+    "a_x_m",
+    "a_y_m",
+    "a_z_m",
+    "b_x_m",
+    "b_y_m",
+    "b_z_m",
+    "force_a_n",
+    "force_b_n",
+];
+
+/// Where each quantity starts in [`Demo::detectors`]: both centres (m), both
+/// attitudes (w, x, y, z) and both radii (m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DetectorLayout {
+    /// Index of detector a's centre x; b's follows 3 values later.
+    pub centre: usize,
+    /// Index of a's attitude w; b's follows 4 values later.
+    pub attitude: usize,
+    /// Index of a's radius; b's is next.
+    pub radius: usize,
+    /// Values in all.
+    pub len: usize,
+}
+
+/// The layout of [`Demo::detectors`].
+pub const DETECTOR_LAYOUT: DetectorLayout = DetectorLayout {
+    centre: 0,
+    attitude: 6,
+    radius: 14,
+    len: 16,
+};
+
+/// What the page needs to know of the core: buffer layouts, the controls' limits
+/// and defaults, and the scenario's fixed numbers. The page reads it rather than
+/// copying it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Contract {
+    /// Floats per grain in the frame buffer.
+    pub frame_stride: usize,
+    /// Values per sample, and their names (with units).
+    pub sample_fields: Vec<String>,
+    /// The layout of the detectors' buffer.
+    pub detectors: DetectorLayout,
+    /// The Vx and Vy sliders' ranges (mm/s) and step (mm/s).
+    pub vx_range_mm_s: [f64; 2],
+    /// See `vx_range_mm_s`.
+    pub vy_range_mm_s: [f64; 2],
+    /// See `vx_range_mm_s`.
+    pub slider_step_mm_s: f64,
+    /// The default settings.
+    pub defaults: DemoParams,
+    /// Simulated time between track marks (s).
+    pub mark_interval_s: f64,
+    /// Rods of the tether (its buffer has rods + 1 nodes).
+    pub tether_rods: usize,
+    /// Time between samples (s).
+    pub output_interval_s: f64,
+    /// The study's duration (s).
+    pub study_duration_s: f64,
+}
+
+/// The page's contract (see [`Contract`]).
+pub fn page_contract() -> Contract {
+    let s = DemoParams::default().scenario();
+    Contract {
+        frame_stride: FRAME_STRIDE,
+        sample_fields: SAMPLE_FIELDS.iter().map(|f| f.to_string()).collect(),
+        detectors: DETECTOR_LAYOUT,
+        vx_range_mm_s: VX_RANGE_MM_S,
+        vy_range_mm_s: VY_RANGE_MM_S,
+        slider_step_mm_s: SLIDER_STEP_MM_S,
+        defaults: DemoParams::default(),
+        mark_interval_s: MARK_INTERVAL_S,
+        tether_rods: s.tether.segments,
+        output_interval_s: s.output_interval_s,
+        study_duration_s: Scenario::preset(Scale::Reduced).duration_s,
+    }
+}
+
+/// The page's contract as a JS object.
+#[wasm_bindgen]
+pub fn contract() -> Result<JsValue, JsValue> {
+    serde_wasm_bindgen::to_value(&page_contract()).map_err(js_err)
+}
+
 /// One demo: a bed, the current settings, and the run on them.
 #[wasm_bindgen]
 pub struct Demo {
@@ -86,12 +182,20 @@ pub struct Demo {
 
 #[wasm_bindgen]
 impl Demo {
-    /// A demo on `bed` (10 values per grain: x,y,z,radius,vx,vy,vz,wx,wy,wz, SI)
-    /// with settings `params` ({vx_mm_s, vy_mm_s, tethered}; undefined for OC 2).
+    /// A demo on the bed CSV text `bed_csv` (header `x,y,z,radius[,vx..wz]`, SI)
+    /// with its saved contact histories `contacts_csv` (the text of
+    /// `bed.contacts.csv`, or empty for none; they start the bed in its frictional
+    /// equilibrium) and settings `params` ({vx_mm_s, vy_mm_s, tethered}; undefined
+    /// for OC 2).
     #[wasm_bindgen(constructor)]
-    pub fn new(bed: &[f64], params: JsValue) -> Result<Demo, JsValue> {
+    pub fn new(bed_csv: &str, contacts_csv: &str, params: JsValue) -> Result<Demo, JsValue> {
         console_error_panic_hook::set_once();
-        let bed = GrainRecord::from_flat(bed).map_err(js_err)?;
+        let (bed, _) = parse_bed(bed_csv).map_err(|e| js_err(format!("bed.csv, {e}")))?;
+        let contacts = if contacts_csv.trim().is_empty() {
+            Vec::new()
+        } else {
+            parse_contacts(contacts_csv).map_err(|e| js_err(format!("bed.contacts.csv, {e}")))?
+        };
         let params = if params.is_undefined() || params.is_null() {
             DemoParams::default()
         } else {
@@ -99,10 +203,10 @@ impl Demo {
         };
         params.validate().map_err(js_err)?;
         tetherdem::bed::check_grains(&params.scenario(), &bed).map_err(js_err)?;
-        let run = Run::new(&params.scenario(), &bed).map_err(js_err)?;
+        let run = Run::with_contacts(&params.scenario(), &bed, &contacts).map_err(js_err)?;
         Ok(Demo {
             bed,
-            contacts: Vec::new(),
+            contacts,
             params,
             run,
             frame: Vec::new(),
@@ -129,38 +233,6 @@ impl Demo {
     pub fn reset(&mut self) -> Result<(), JsValue> {
         self.run = Run::with_contacts(&self.params.scenario(), &self.bed, &self.contacts)
             .map_err(js_err)?;
-        Ok(())
-    }
-
-    /// Sets the bed's saved contact histories (5 values per contact: i, j, ξx, ξy, ξz
-    /// as in `bed.contacts.csv`, SI; j < 0 is wall −1 − j) and restarts from t = 0, so
-    /// the bed starts in its frictional equilibrium and its grains asleep.
-    pub fn set_contacts(&mut self, flat: &[f64]) -> Result<(), JsValue> {
-        if flat.len() % 5 != 0 {
-            return Err(js_err(format!(
-                "contacts need 5 values each (i,j,xi_x_m,xi_y_m,xi_z_m), got {}",
-                flat.len()
-            )));
-        }
-        let mut contacts = Vec::with_capacity(flat.len() / 5);
-        for (row, v) in flat.chunks_exact(5).enumerate() {
-            if !v.iter().all(|x| x.is_finite())
-                || v[0] < 0.0
-                || v[0].fract() != 0.0
-                || v[1].fract() != 0.0
-            {
-                return Err(js_err(format!("contact {row}: bad values {v:?}")));
-            }
-            contacts.push(ContactRecord {
-                i: v[0] as u32,
-                j: v[1] as i64,
-                xi: tetherdem::DVec3::new(v[2], v[3], v[4]),
-            });
-        }
-        let run =
-            Run::with_contacts(&self.params.scenario(), &self.bed, &contacts).map_err(js_err)?;
-        self.contacts = contacts;
-        self.run = run;
         Ok(())
     }
 
@@ -231,7 +303,7 @@ impl Demo {
     }
 
     /// Detectors: centre of a, centre of b (m), then the attitudes of a and b as
-    /// quaternions (w, x, y, z) and their radii (m): 16 values.
+    /// quaternions (w, x, y, z) and their radii (m), as [`DETECTOR_LAYOUT`] says.
     pub fn detectors(&self) -> Vec<f64> {
         let mut out = Vec::with_capacity(16);
         for d in &self.run.world.detectors {
@@ -259,8 +331,8 @@ impl Demo {
         self.run.samples.len()
     }
 
-    /// Samples from index `from` on, 9 values each: t (s), a x y z, b x y z (m),
-    /// connection force on a and b (N).
+    /// Samples from index `from` on, [`SAMPLE_FIELDS`] each: t (s), a x y z,
+    /// b x y z (m), connection force on a and b (N).
     pub fn samples_since(&self, from: usize) -> Vec<f64> {
         let s: &[Sample] = self.run.samples.get(from..).unwrap_or(&[]);
         s.iter()
@@ -297,18 +369,18 @@ impl Demo {
     }
 }
 
-/// Steps a bed (10 values per grain) `steps` times in a box of side `side` (m) with
+/// Steps a bed (its CSV text) `steps` times in a box of side `side` (m) with
 /// walls, gravity `gravity` (m/s²) along −Y and step `dt` (s), as `tetherdem bench`
 /// does; returns the grain count. The caller times it.
 #[wasm_bindgen]
 pub fn bench_steps(
-    bed: &[f64],
+    bed_csv: &str,
     side: f64,
     steps: u32,
     gravity: f64,
     dt: f64,
 ) -> Result<usize, JsValue> {
-    let grains = GrainRecord::from_flat(bed).map_err(js_err)?;
+    let (grains, _) = parse_bed(bed_csv).map_err(js_err)?;
     let s = Scenario::bench_box(side, gravity, dt);
     let mut w = tetherdem::World::new(&s, &grains).map_err(js_err)?;
     for _ in 0..steps {

@@ -2,17 +2,17 @@
 //! read state, refuse bad settings, and the golden hash that the native test asserts.
 
 use tetherdem::golden::REDUCED_OC2_HASH;
-use tetherdem_web::{golden_hash, Demo, DemoParams, FRAME_STRIDE};
+use tetherdem_web::{golden_hash, page_contract, Demo, DemoParams, DETECTOR_LAYOUT, FRAME_STRIDE};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
 
-/// A small loose bed under the detectors' start: 10 values per grain.
-fn bed() -> Vec<f64> {
-    let mut v = Vec::new();
+/// A small loose bed under the detectors' start, as bed CSV text.
+fn bed() -> String {
+    let mut v = String::from("x,y,z,radius,vx,vy,vz,wx,wy,wz\n");
     for i in 0..20 {
         for k in 0..16 {
             let (x, z) = (0.1 + 0.06 * i as f64, 0.1 + 0.06 * k as f64);
-            v.extend_from_slice(&[x, 0.025, z, 0.025, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+            v.push_str(&format!("{x},0.025,{z},0.025,0,0,0,0,0,0\n"));
         }
     }
     v
@@ -30,7 +30,7 @@ fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
 /// Construct, step, read the grain buffer, the detectors, the tether and the samples.
 #[wasm_bindgen_test]
 fn construct_step_and_read_state() {
-    let mut d = Demo::new(&bed(), JsValue::UNDEFINED).expect("constructs");
+    let mut d = Demo::new(&bed(), "", JsValue::UNDEFINED).expect("constructs");
     assert_eq!(d.grain_count(), 320);
     let steps = d.advance(0.2, 10_000).expect("steps");
     assert!(
@@ -42,7 +42,18 @@ fn construct_step_and_read_state() {
     assert_eq!(len, 320 * FRAME_STRIDE);
     assert!(!d.frame_ptr().is_null());
     let det = d.detectors();
-    assert_eq!(det.len(), 16);
+    assert_eq!(det.len(), DETECTOR_LAYOUT.len);
+    let c = page_contract();
+    assert_eq!(
+        det[DETECTOR_LAYOUT.radius], 0.1,
+        "detector a's radius where the layout says"
+    );
+    assert_eq!(
+        d.tether().len(),
+        3 * (c.tether_rods + 1),
+        "tether nodes as the contract says"
+    );
+    assert_eq!(c.sample_fields.len(), 9);
     assert!(det[0] > 0.3, "detector a moved forward: x = {}", det[0]);
     assert_eq!(d.tether().len(), 11 * 3, "tether buffer");
     assert!(d.sample_count() >= 4, "{} samples", d.sample_count());
@@ -59,7 +70,7 @@ fn construct_step_and_read_state() {
 /// invalid settings are refused with a readable message and the run goes on.
 #[wasm_bindgen_test]
 fn set_params_restarts_and_refuses_bad_values() {
-    let mut d = Demo::new(&bed(), params(300.0, -100.0, true)).expect("constructs");
+    let mut d = Demo::new(&bed(), "", params(300.0, -100.0, true)).expect("constructs");
     d.advance(0.1, 10_000).expect("steps");
     d.set_params(params(150.0, -50.0, false)).expect("valid");
     assert_eq!(d.time_s(), 0.0, "t = {} after set_params", d.time_s());
@@ -79,7 +90,26 @@ fn set_params_restarts_and_refuses_bad_values() {
         .expect_err("out of range");
     let msg = err.as_string().unwrap_or_default();
     assert!(msg.contains("vx_mm_s") && msg.contains("0 to 400"), "{msg}");
-    assert!(Demo::new(&[1.0, 2.0], JsValue::UNDEFINED).is_err());
+    // A bed without its header, or contacts with a wrong one, are refused, naming
+    // the file and the line.
+    let e = Demo::new("1,2,3,0.1\n", "", JsValue::UNDEFINED)
+        .err()
+        .expect("no header");
+    assert!(
+        e.as_string()
+            .unwrap_or_default()
+            .contains("bed.csv, line 1"),
+        "{e:?}"
+    );
+    let e = Demo::new(&bed(), "a,b\n", JsValue::UNDEFINED)
+        .err()
+        .expect("bad contacts");
+    assert!(
+        e.as_string()
+            .unwrap_or_default()
+            .contains("bed.contacts.csv"),
+        "{e:?}"
+    );
     // The refused setting left the run as it was (t = 0 after the restart above).
     let h0 = d.state_hash();
     d.advance(0.1, 10_000).expect("steps");

@@ -1,5 +1,5 @@
-//! `tetherdem bench`: the shared benchmark bed stepped in a box, as
-//! `../shared/bench/lammps_bench.py` steps it in LAMMPS.
+//! `tetherdem bench`: a bench bed stepped in a box, as `core/bench/lammps_bench.py`
+//! steps it in LAMMPS (see `core/bench/throughput.sh`).
 
 use crate::common::{cpu_seconds, peak_rss_bytes, CliResult};
 use clap::Args;

@@ -11,7 +11,7 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Sample;
-use tetherdem::OperatingCondition;
+use tetherdem::{OperatingCondition, COMPARISONS};
 
 /// Arguments of `tetherdem compare`.
 #[derive(Args)]
@@ -24,9 +24,6 @@ pub struct CompareArgs {
     #[arg(long, default_value = "out/paper")]
     out: PathBuf,
 }
-
-/// The three comparisons of MODEL.md: (id, (untethered OC, tethered OC)).
-pub const COMPARISONS: [(u8, (u8, u8)); 3] = [(1, (1, 2)), (2, (3, 4)), (3, (5, 6))];
 
 /// Merges the shards found in `a.dirs`.
 pub fn compare(a: CompareArgs) -> CliResult<()> {

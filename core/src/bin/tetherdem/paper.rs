@@ -56,32 +56,19 @@ pub fn checkpoint_every(scale: Scale, given: Option<f64>) -> CliResult<f64> {
     Ok(t)
 }
 
-/// Arguments of `tetherdem paper`.
-#[derive(Args)]
-pub struct PaperArgs {
+/// The options of a study that `paper` and `sweep` share.
+#[derive(Args, Clone)]
+pub struct StudyFlags {
     /// Scale of the beds.
     #[arg(long, value_enum, default_value = "reduced")]
     scale: ScaleArg,
     /// Operating conditions to run, e.g. 1,2 or 1-6.
     #[arg(long, default_value = "1-6")]
-    oc: String,
-    /// Number of beds (seeds 1..=K); metrics are then means with standard deviations.
-    #[arg(long, default_value_t = 1, conflicts_with = "seed")]
-    seeds: u64,
-    /// One bed seed K. With a single --oc, the run is one shard: its time series and
-    /// manifest.json go to --out and nothing else is written (but the bed cache).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Output folder.
-    #[arg(long, default_value = "out/paper")]
-    out: PathBuf,
+    pub oc: String,
     /// Folder of prepared beds, keyed by their parameters and seed; several jobs can
     /// share it.
     #[arg(long, default_value = "out/bed-cache")]
     cache: PathBuf,
-    /// Write ParaView frames every T simulated seconds (first seed only).
-    #[arg(long)]
-    vtk_every: Option<f64>,
     /// Simulated duration (s), overriding the preset's 20 s.
     #[arg(long)]
     duration: Option<f64>,
@@ -95,6 +82,49 @@ pub struct PaperArgs {
     /// scale, 5 s at the reduced scale).
     #[arg(long)]
     checkpoint_every: Option<f64>,
+}
+
+impl StudyFlags {
+    /// The parallel runs: `--jobs`, or the machine's cores.
+    pub fn workers(&self) -> usize {
+        self.jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    }
+
+    /// The study options these flags give (checked), with no scenario overrides and
+    /// no ParaView frames.
+    pub fn options(&self) -> CliResult<StudyOptions> {
+        let scale = Scale::from(self.scale);
+        Ok(StudyOptions {
+            scale,
+            duration_s: self.duration,
+            no_sleep: self.no_sleep,
+            checkpoint_every_s: checkpoint_every(scale, self.checkpoint_every)?,
+            vtk_every_s: None,
+            cache: absolute(&self.cache),
+            overrides: Vec::new(),
+        })
+    }
+}
+
+/// Arguments of `tetherdem paper`.
+#[derive(Args)]
+pub struct PaperArgs {
+    #[command(flatten)]
+    study: StudyFlags,
+    /// Number of beds (seeds 1..=K); metrics are then means with standard deviations.
+    #[arg(long, default_value_t = 1, conflicts_with = "seed")]
+    seeds: u64,
+    /// One bed seed K. With a single --oc, the run is one shard: its time series and
+    /// manifest.json go to --out and nothing else is written (but the bed cache).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Output folder.
+    #[arg(long, default_value = "out/paper")]
+    out: PathBuf,
+    /// Write ParaView frames every T simulated seconds (first seed only).
+    #[arg(long)]
+    vtk_every: Option<f64>,
     /// Continue the shard or study in DIR from its last checkpoints (shards already
     /// done are kept). Its options come from its manifests; --jobs still applies.
     #[arg(long, value_name = "DIR")]
@@ -150,14 +180,11 @@ pub fn parse_ocs(spec: &str) -> CliResult<Vec<u8>> {
 /// Runs the selected conditions and writes every output.
 pub fn paper(a: PaperArgs) -> CliResult<()> {
     signals::install()?;
-    let workers = a
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let workers = a.study.workers();
     if let Some(dir) = &a.resume {
         return resume(dir, workers);
     }
-    let scale = Scale::from(a.scale);
-    let ocs = parse_ocs(&a.oc)?;
+    let ocs = parse_ocs(&a.study.oc)?;
     check_seeds(a.seeds)?;
     let seeds: Vec<u64> = match a.seed {
         Some(0) => return Err("invalid --seed 0: allowed: 1 or more".into()),
@@ -169,15 +196,9 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
             return Err(format!("invalid --vtk-every {t}: allowed: > 0 s"));
         }
     }
-    let checkpoint_every_s = checkpoint_every(scale, a.checkpoint_every)?;
     let options = StudyOptions {
-        scale,
-        duration_s: a.duration,
-        no_sleep: a.no_sleep,
-        checkpoint_every_s,
         vtk_every_s: a.vtk_every,
-        cache: absolute(&a.cache),
-        overrides: Vec::new(),
+        ..a.study.options()?
     };
     // Validate every condition before anything is written.
     for &oc in &ocs {

@@ -8,7 +8,7 @@ use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
 use tetherdem::io::{
     contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
 };
-use tetherdem::run::{Sample, CSV_HEADER};
+use tetherdem::run::Run;
 use tetherdem::World;
 
 /// Arguments of `tetherdem run`.
@@ -96,10 +96,10 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             (b.grains, b.contacts, Vec::new())
         }
     };
-    let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
-    w.fix_grains(&fixed);
-    w.restore_contacts(&contacts)
-        .map_err(|e| format!("bed contacts: {e}"))?;
+    // Through `Run`, so detectors.csv and events.csv mean what `paper`'s outputs
+    // mean (the peak force is the peak since the last row).
+    let mut run = Run::with_contacts(&s, &grains, &contacts).map_err(|e| e.to_string())?;
+    run.world.fix_grains(&fixed);
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
     let ts_path = a.out.join("timeseries.csv");
     let file =
@@ -122,54 +122,56 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             w.stats.max_overlap_ratio
         )
     };
-    row(&w, &mut ts).map_err(io)?;
-    let steps = (s.duration_s / w.dt).round() as u64;
-    let every = ((s.output_interval_s / w.dt).round() as u64).max(1);
+    row(&run.world, &mut ts).map_err(io)?;
     let mut pb = Progress::new(None, s.duration_s, "run");
-    let mut last_good = w.grains.records();
+    let mut last_good = run.world.grains.records();
     let mut last_good_t = 0.0;
-    // With detectors, their track in the columns of `tetherdem paper`'s oc files.
-    let det_path = a.out.join("detectors.csv");
-    let mut det_rows =
-        (!w.detectors.is_empty()).then(|| format!("{CSV_HEADER}\n{}\n", Sample::of(&w).csv_row()));
-    let write_det = |rows: &Option<String>| -> CliResult<()> {
-        match rows {
-            Some(text) => {
-                std::fs::write(&det_path, text).map_err(|e| format!("{}: {e}", det_path.display()))
-            }
-            None => Ok(()),
+    let has_detectors = !run.world.detectors.is_empty();
+    // With detectors, their track in the columns of `paper`'s oc files, and their
+    // bounce and wall events.
+    let write_detectors = |run: &Run| -> CliResult<()> {
+        if !has_detectors {
+            return Ok(());
         }
+        for (name, text) in [
+            ("detectors.csv", run.csv()),
+            ("events.csv", run.events.csv()),
+        ] {
+            let p = a.out.join(name);
+            std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+        Ok(())
     };
-    for k in 1..=steps {
-        if let Err(e) = w.step() {
+    while !run.finished() {
+        let rows = run.samples.len();
+        if let Err(e) = run.step() {
             pb.abandon();
             ts.flush().map_err(io)?;
             let p = a.out.join("grains_last_good.csv");
             write_bed_with_fixed(&p, &last_good, &fixed).map_err(|e| e.to_string())?;
-            write_det(&det_rows)?;
+            write_detectors(&run)?;
             return Err(format!(
                 "{e}\n  time series up to t = {last_good_t:.4} s kept in {}; grains at that time in {}",
                 ts_path.display(),
                 p.display()
             ));
         }
-        if k % every == 0 || k == steps {
-            row(&w, &mut ts).map_err(io)?;
-            last_good = w.grains.records();
-            last_good_t = w.time_s;
-            if let Some(rows) = &mut det_rows {
-                rows.push_str(&Sample::of(&w).csv_row());
-                rows.push('\n');
-            }
+        if run.samples.len() > rows {
+            row(&run.world, &mut ts).map_err(io)?;
+            last_good = run.world.grains.records();
+            last_good_t = run.world.time_s;
+            let w = &run.world;
             pb.set(w.time_s, w.sleep.enabled.then(|| w.awake_fraction()));
         }
     }
     pb.finish();
     ts.flush().map_err(io)?;
+    let w = &run.world;
+    let steps = w.steps;
     let gf = a.out.join("grains_final.csv");
     write_bed_with_fixed(&gf, &w.grains.records(), &fixed).map_err(|e| e.to_string())?;
     write_contacts(&contacts_path(&gf), &w.contact_records()).map_err(|e| e.to_string())?;
-    write_det(&det_rows)?;
+    write_detectors(&run)?;
     println!(
         "ran {} grains for {:.3} s in {steps} steps of {:.3e} s\n  {}\n  {}",
         w.grains.len(),
@@ -178,8 +180,12 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         gf.display(),
         ts_path.display()
     );
-    if det_rows.is_some() {
-        println!("  {}", det_path.display());
+    if has_detectors {
+        println!(
+            "  {}\n  {}",
+            a.out.join("detectors.csv").display(),
+            a.out.join("events.csv").display()
+        );
     }
     Ok(())
 }

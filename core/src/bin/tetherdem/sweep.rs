@@ -4,15 +4,13 @@
 //! `sweep.csv`, `sweep.md` and one SVG per swept key of every metric against it.
 
 use crate::common::CliResult;
-use crate::paper::{
-    absolute, check_seeds, checkpoint_every, parse_ocs, run_study, write_study, ScaleArg, Study,
-};
+use crate::paper::{check_seeds, parse_ocs, run_study, write_study, Study, StudyFlags};
 use crate::shard::StudyOptions;
 use clap::Args;
 use plotters::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use tetherdem::{OperatingCondition, Scale};
+use tetherdem::OperatingCondition;
 
 /// Arguments of `tetherdem sweep`.
 #[derive(Args)]
@@ -21,33 +19,14 @@ pub struct SweepArgs {
     /// scenario file, e.g. tether.diameter_m=0.002,0.004,0.008); repeat for a grid.
     #[arg(long = "set", value_name = "KEY=V1,V2,...", required = true)]
     sets: Vec<String>,
-    /// Scale of the beds.
-    #[arg(long, value_enum, default_value = "reduced")]
-    scale: ScaleArg,
-    /// Operating conditions to run at every point, e.g. 1,2 or 1-6.
-    #[arg(long, default_value = "1-6")]
-    oc: String,
+    #[command(flatten)]
+    study: StudyFlags,
     /// Number of beds (seeds 1..=K) at every point.
     #[arg(long, default_value_t = 1)]
     seeds: u64,
-    /// Simulated duration (s), overriding the preset's 20 s.
-    #[arg(long)]
-    duration: Option<f64>,
     /// Output folder.
     #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
-    /// Folder of prepared beds.
-    #[arg(long, default_value = "out/bed-cache")]
-    cache: PathBuf,
-    /// Parallel runs (default: the machine's cores).
-    #[arg(long)]
-    jobs: Option<usize>,
-    /// Integrate every grain in every step.
-    #[arg(long)]
-    no_sleep: bool,
-    /// Simulated seconds between checkpoints, 0 for none (default: as `paper`).
-    #[arg(long)]
-    checkpoint_every: Option<f64>,
     /// Continue a sweep stopped part-way in --out (same options): runs done are
     /// kept, the others resume from their checkpoints.
     #[arg(long)]
@@ -150,20 +129,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         .iter()
         .map(|s| parse_set(s))
         .collect::<CliResult<_>>()?;
-    let scale = Scale::from(a.scale);
-    let ocs = parse_ocs(&a.oc)?;
+    let ocs = parse_ocs(&a.study.oc)?;
     check_seeds(a.seeds)?;
-    let checkpoint_every_s = checkpoint_every(scale, a.checkpoint_every)?;
     let points = grid(&axes);
-    let base = StudyOptions {
-        scale,
-        duration_s: a.duration,
-        no_sleep: a.no_sleep,
-        checkpoint_every_s,
-        vtk_every_s: None,
-        cache: absolute(&a.cache),
-        overrides: Vec::new(),
-    };
+    let base = a.study.options()?;
     // Every point and condition is checked before anything runs or is written.
     for p in &points {
         let opts = StudyOptions {
@@ -182,9 +151,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             })?;
         }
     }
-    let workers = a
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let workers = a.study.workers();
     let started = std::time::Instant::now();
     let mut failures = Vec::new();
     for (i, p) in points.iter().enumerate() {

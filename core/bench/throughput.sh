@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
-# Throughput benchmark on the shared bench bed, side by side and alternating in one
-# session: the reference DEM code (LAMMPS, GRANULAR package, serial), the native
-# `tetherdem bench`, and the same core as wasm under Node (release, wasm-opt). Prints
-# every run, then the medians and the ratios tetherdem/LAMMPS and wasm/native.
-# Usage: bash web/bench.sh [ROUNDS (default 3)] [--no-lammps]
+# Throughput benchmark on the bench bed, side by side and alternating in one session:
+# the reference DEM code (LAMMPS, GRANULAR package, serial; installed on first use by
+# lammps.sh), the native `tetherdem bench`, and the same core as wasm under Node
+# (release, wasm-opt). Prints every run, then the medians and the ratios
+# tetherdem/LAMMPS and wasm/native. The bed (about 7,000 grains of 20 mm under
+# 9.81 m/s², bench_bed.toml) is prepared once with `tetherdem bed` (about 4 minutes)
+# into target/bench/.
+# Usage: bash core/bench/throughput.sh [ROUNDS (default 3)] [--no-lammps]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 rounds=${1:-3}
 lammps=1
 for a in "$@"; do [ "$a" = "--no-lammps" ] && lammps=0; done
 
-bed=../shared/bench/bed_7600.csv
+bed=target/bench/bed.csv
 args=(0.42 2000 9.81 5e-5)
 
 bash web/tools.sh
@@ -21,13 +24,18 @@ wasm-bindgen --target nodejs --no-typescript --out-dir "$pkg" \
   target/wasm32-unknown-unknown/release/tetherdem_web.wasm
 bash web/wasm-opt.sh "$pkg/tetherdem_web_bg.wasm"
 
+if [ ! -s "$bed" ]; then
+  mkdir -p target/bench
+  target/release/tetherdem bed core/bench/bench_bed.toml --out "$bed"
+fi
+
 log=$(mktemp)
 mem=$(mktemp)
 trap 'rm -f "$log" "$mem"' EXIT
 rate() { grep -o 'particle_steps_per_cpu_s=[0-9.e+]*' | cut -d= -f2; }
 for r in $(seq "$rounds"); do
   if [ "$lammps" = 1 ]; then
-    x=$(bash ../shared/bench/lammps_bench.sh "$bed" "${args[@]}" 2>/dev/null | rate)
+    x=$(bash core/bench/lammps.sh core/bench/lammps_bench.py "$bed" "${args[@]}" 2>/dev/null | rate)
     echo "round $r lammps $x" | tee -a "$log"
   fi
   x=$(target/release/tetherdem bench --bed "$bed" --side "${args[0]}" --steps "${args[1]}" \

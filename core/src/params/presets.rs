@@ -1,0 +1,162 @@
+//! The presets (reduced and full scale), the shared benchmark box, and MODEL.md's six
+//! operating conditions.
+
+use super::*;
+
+/// The two scales of the study.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// The default: at most a few thousand grains, the same materials (see
+    /// [`Scenario::preset`]).
+    Reduced,
+    /// MODEL.md at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (about 162,000).
+    Full,
+}
+
+impl Scale {
+    /// Lower-case name, as on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scale::Reduced => "reduced",
+            Scale::Full => "full",
+        }
+    }
+}
+
+/// One of MODEL.md's six operating conditions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OperatingCondition {
+    /// 1 to 6.
+    pub id: u8,
+    /// Whether the tether is present.
+    pub tethered: bool,
+    /// Forward speed (m/s).
+    pub vx_m_s: f64,
+    /// Vertical speed (m/s), negative downwards.
+    pub vy_m_s: f64,
+}
+
+/// OC 1–6 of MODEL.md: odd without tether, even with; Vx = 300, 200, 100 mm/s by
+/// pair; Vy = −100 mm/s.
+pub const OPERATING_CONDITIONS: [OperatingCondition; 6] = {
+    const fn oc(id: u8, tethered: bool, vx: f64) -> OperatingCondition {
+        OperatingCondition {
+            id,
+            tethered,
+            vx_m_s: vx,
+            vy_m_s: -0.1,
+        }
+    }
+    [
+        oc(1, false, 0.3),
+        oc(2, true, 0.3),
+        oc(3, false, 0.2),
+        oc(4, true, 0.2),
+        oc(5, false, 0.1),
+        oc(6, true, 0.1),
+    ]
+};
+
+/// The three comparisons of MODEL.md, each an untethered and a tethered run at one
+/// speed: (id, (untethered OC, tethered OC)).
+pub const COMPARISONS: [(u8, (u8, u8)); 3] = [(1, (1, 2)), (2, (3, 4)), (3, (5, 6))];
+
+impl OperatingCondition {
+    /// The condition with id `id` (1–6).
+    pub fn get(id: u8) -> Result<OperatingCondition, InvalidField> {
+        OPERATING_CONDITIONS
+            .iter()
+            .find(|o| o.id == id)
+            .copied()
+            .ok_or_else(|| InvalidField {
+                field: "oc".into(),
+                value: id.to_string(),
+                allowed: "1 to 6".into(),
+            })
+    }
+}
+
+impl Scenario {
+    /// A preset.
+    ///
+    /// `Full` is MODEL.md as written. `Reduced` keeps every material, pair property,
+    /// the detectors, the tether, gravity and the 20 s duration, and changes only the
+    /// bed so that it has about 1,600 grains and runs in real time in a browser:
+    /// - grain diameter 50 mm instead of 20 mm (2.5×), so the Rayleigh step, and the
+    ///   time step with it, is 2.5× longer;
+    /// - groove 1.4 m (X) × 1.1 m (Z) instead of 2 m × 2 m: the detectors sit 0.1 m
+    ///   from the side walls and have 1 m of bed ahead of them;
+    /// - bed depth 0.15 m (three grain layers) instead of 0.3 m;
+    /// - time step 0.25 of the Rayleigh step instead of 0.2 (still ≥ 10 steps per
+    ///   binary contact at the scenario's largest speed).
+    ///
+    /// The tether (4 mm) still meets grains much larger than itself, as in the full
+    /// bed, so its drag is still a capsule ploughing through a layer of spheres.
+    pub fn preset(scale: Scale) -> Scenario {
+        let mut s = Scenario {
+            name: scale.name().into(),
+            gravity_m_s2: [0.0, -0.01, 0.0],
+            duration_s: 20.0,
+            output_interval_s: 0.05,
+            time_step: TimeStepParams::default(),
+            groove: GrooveParams::default(),
+            grains: GrainParams::default(),
+            bed: BedParams::default(),
+            pairs: PairTable::default(),
+            detectors: DetectorParams::default(),
+            tether: TetherParams::default(),
+            sleep: SleepParams::default(),
+            conventions: Conventions::default(),
+        };
+        if scale == Scale::Reduced {
+            s.grains.diameter_m = 0.05;
+            s.groove.length_x_m = 1.4;
+            s.groove.width_z_m = 1.1;
+            s.bed.depth_m = 0.15;
+            s.time_step.rayleigh_fraction = 0.25;
+            s.bed.max_settle_time_s = 20.0;
+        }
+        s
+    }
+
+    /// The shared benchmark: grains of MODEL.md in a box of `side` × `side` (m) with
+    /// walls at x = 0, x = side, z = 0, z = side and the floor, gravity `gravity`
+    /// (m/s²) along −Y, step `dt` (s); no detectors.
+    pub fn bench_box(side: f64, gravity: f64, dt: f64) -> Scenario {
+        let mut s = Scenario::preset(Scale::Full);
+        s.name = "bench".into();
+        s.detectors.enabled = false;
+        s.tether.enabled = false;
+        s.groove.length_x_m = side;
+        s.groove.width_z_m = side;
+        s.gravity_m_s2 = [0.0, -gravity, 0.0];
+        s.time_step.dt_s = Some(dt);
+        s
+    }
+
+    /// The preset `scale` set up for operating condition `oc`.
+    pub fn for_condition(scale: Scale, oc: &OperatingCondition) -> Scenario {
+        let mut s = Scenario::preset(scale);
+        s.apply_condition(oc);
+        s
+    }
+
+    /// Sets the detectors' initial velocity and the tether from `oc`.
+    pub fn apply_condition(&mut self, oc: &OperatingCondition) {
+        self.detectors.enabled = true;
+        self.detectors.velocity_m_s = [oc.vx_m_s, oc.vy_m_s, 0.0];
+        self.tether.enabled = oc.tethered;
+        self.name = format!("{} OC{}", self.name, oc.id);
+    }
+
+    /// Gravity as a vector (m/s²).
+    pub fn gravity(&self) -> glam::DVec3 {
+        glam::DVec3::from_array(self.gravity_m_s2)
+    }
+
+    /// Distance between the detector centres: tether length + 2 radii (m).
+    pub fn detector_centre_distance(&self) -> f64 {
+        self.tether.length_m + 2.0 * self.detectors.radius_m
+    }
+}

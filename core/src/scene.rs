@@ -1,0 +1,185 @@
+//! Scene setup: the detectors placed just above the bed with the tether straight
+//! between them, the tether's substeps, and a bed's saved contact histories read out
+//! and put back.
+
+use crate::grains::{ContactRecord, Grains};
+use crate::pair_table::Constants;
+use crate::params::{Scenario, WallName};
+use crate::rigid_body::RigidBody;
+use crate::tether::{Anchor, Tether};
+use crate::time_step;
+use crate::world::World;
+use glam::DVec3;
+
+impl World {
+    /// Detectors just above the bed, `start_from_rear_wall_m` from x = 0, symmetric in
+    /// Z about the groove's centre line with the tether straight between them.
+    pub(crate) fn build_detectors(
+        s: &Scenario,
+        g: &Grains,
+        c: &Constants,
+        dt: f64,
+    ) -> (Vec<RigidBody>, Option<Tether>) {
+        let d = &s.detectors;
+        if !d.enabled {
+            return (Vec::new(), None);
+        }
+        let half = 0.5 * s.detector_centre_distance();
+        let zc = 0.5 * s.groove.width_z_m;
+        let inertia = glam::DMat3::from_cols_array_2d(&d.inertia_kg_m2);
+        let x = d.start_from_rear_wall_m;
+        // The lowest centre height at which the sphere clears every grain below it,
+        // plus the gap.
+        let clear_height = |z: f64| {
+            (0..g.len())
+                .filter_map(|i| {
+                    let reach = d.radius_m + g.radius[i];
+                    let dh2 = (g.pos[i].x - x).powi(2) + (g.pos[i].z - z).powi(2);
+                    (dh2 < reach * reach).then(|| g.pos[i].y + (reach * reach - dh2).sqrt())
+                })
+                .fold(d.radius_m, f64::max)
+        };
+        let bodies: Vec<RigidBody> = [zc - half, zc + half]
+            .iter()
+            .enumerate()
+            .map(|(k, &z)| {
+                let mut b = RigidBody::new(
+                    d.mass_kg,
+                    inertia,
+                    d.radius_m,
+                    DVec3::new(x, clear_height(z) + d.start_gap_m, z),
+                    DVec3::from_array(d.velocity(k)),
+                );
+                // The pose starts unrotated, so body and world frames agree.
+                b.set_body_angular_velocity(DVec3::from_array(d.angular_velocity(k)));
+                b.control_force = DVec3::from_array(d.control_force(k));
+                b
+            })
+            .collect();
+        let t = &s.tether;
+        let tether = t.enabled.then(|| {
+            let (pa, pb) = (
+                DVec3::new(0.0, 0.0, d.radius_m),
+                DVec3::new(0.0, 0.0, -d.radius_m),
+            );
+            let (va, vb) = (
+                bodies[0].point_velocity(bodies[0].position() + pa),
+                bodies[1].point_velocity(bodies[1].position() + pb),
+            );
+            let mut te = Tether::straight(
+                bodies[0].position() + pa,
+                bodies[1].position() + pb,
+                t.segments,
+                t.diameter_m,
+                t.material.youngs_modulus_pa,
+                t.material.density_kg_m3,
+                t.damping_s,
+                va,
+                [Anchor::Body(0, pa), Anchor::Body(1, pb)],
+            );
+            // Each node starts with the velocity interpolated along the tether
+            // between its two attachment points (the same everywhere when the
+            // detectors share their initial state).
+            let last = (te.vel.len() - 1).max(1) as f64;
+            for (k, v) in te.vel.iter_mut().enumerate() {
+                *v = va + (vb - va) * (k as f64 / last);
+            }
+            te.substeps = Self::tether_substeps(s, g, c, &te, dt);
+            te
+        });
+        (bodies, tether)
+    }
+
+    /// Substeps per world step so that a grain–rod contact at the largest speed spans
+    /// `min_steps_per_contact` substeps (the rod node's mass against the grain's).
+    pub(crate) fn tether_substeps(
+        s: &Scenario,
+        g: &Grains,
+        c: &Constants,
+        t: &Tether,
+        dt: f64,
+    ) -> usize {
+        let (r, m) = time_step::smallest_grain(s, g);
+        let m_eff = 1.0 / (1.0 / m + 1.0 / t.rod_mass());
+        let tc = c
+            .grain_tether
+            .hertz_contact_duration(r, m_eff, time_step::max_speed(s, g));
+        let h = tc / s.time_step.min_steps_per_contact;
+        ((dt / h).ceil() as usize).clamp(1, 1000)
+    }
+
+    /// The tangential histories of every live grain–grain and grain–wall contact.
+    pub fn contact_records(&self) -> Vec<ContactRecord> {
+        let mut out = Vec::new();
+        let l = &self.neighbours;
+        for i in 0..self.grains.len().min(l.start.len().saturating_sub(1)) {
+            for k in l.start[i] as usize..l.start[i + 1] as usize {
+                if l.history[k] != DVec3::ZERO {
+                    out.push(ContactRecord {
+                        i: i as u32,
+                        j: l.partner[k] as i64,
+                        xi: l.history[k],
+                    });
+                }
+            }
+        }
+        let nw = self.walls.planes.len();
+        for (n, xi) in self.walls.history.iter().enumerate() {
+            if *xi != DVec3::ZERO {
+                out.push(ContactRecord {
+                    i: (n / nw) as u32,
+                    j: -1 - self.walls.ids[n % nw] as i64,
+                    xi: *xi,
+                });
+            }
+        }
+        out
+    }
+
+    /// Restores saved tangential histories (see [`World::contact_records`]); a record
+    /// whose pair is not in contact range is refused with its row.
+    pub fn restore_contacts(&mut self, records: &[ContactRecord]) -> Result<(), String> {
+        let n = self.grains.len();
+        let nw = self.walls.planes.len();
+        for (row, c) in records.iter().enumerate() {
+            let i = c.i as usize;
+            if i >= n {
+                return Err(format!(
+                    "contact row {}: grain {i} is not in the bed ({n} grains)",
+                    row + 1
+                ));
+            }
+            if c.j < 0 {
+                let id = -1 - c.j;
+                if id >= WallName::ALL.len() as i64 {
+                    return Err(format!(
+                        "contact row {}: wall {id} does not exist (walls 0–{})",
+                        row + 1,
+                        WallName::ALL.len() - 1
+                    ));
+                }
+                // A history against a wall this run does not have is dropped: the
+                // wall is gone.
+                let Some(w) = self.walls.ids.iter().position(|&k| k as i64 == id) else {
+                    continue;
+                };
+                self.walls.history[i * nw + w] = c.xi;
+                self.walls.live[i] |= 1 << w;
+                continue;
+            }
+            let l = &mut self.neighbours;
+            let (s, e) = (l.start[i] as usize, l.start[i + 1] as usize);
+            match l.partner[s..e].binary_search(&(c.j as u32)) {
+                Ok(k) => l.history[s + k] = c.xi,
+                Err(_) => {
+                    return Err(format!(
+                        "contact row {}: grains {i} and {} are not neighbours",
+                        row + 1,
+                        c.j
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+}

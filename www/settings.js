@@ -1,0 +1,74 @@
+// tetherdem browser demo: the visitor's settings (Vx, Vy, tether, speed), read from
+// and written to the page address, and the controls that show them. Limits and
+// defaults come from the core's contract (the wasm `contract()`), not from here.
+
+export const SPEEDS = [0.25, 0.5, 1, 2, 4];
+const $ = (id) => document.getElementById(id);
+
+/** The default settings of `contract`. */
+export function defaults(contract) {
+  const d = contract.defaults;
+  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, speed: 1 };
+}
+
+/** Reads the settings from the URL; invalid values are clamped or refused, with a message. */
+export function settingsFromUrl(contract) {
+  const q = new URLSearchParams(location.search);
+  const s = defaults(contract);
+  const notes = [];
+  const num = (key, [lo, hi], unit) => {
+    if (!q.has(key)) return;
+    const text = q.get(key).trim();
+    const v = text === '' ? NaN : Number(text); // Number('') would be 0
+    if (!Number.isFinite(v)) {
+      notes.push(`${key}=${q.get(key)} is not a number; using ${s[key]} ${unit}.`);
+    } else if (v < lo || v > hi) {
+      const c = Math.min(hi, Math.max(lo, v));
+      notes.push(`${key}=${v} ${unit} is outside ${lo} to ${hi} ${unit}; clamped to ${c} ${unit}.`);
+      s[key] = c;
+    } else {
+      s[key] = v;
+    }
+  };
+  num('vx', contract.vx_range_mm_s, 'mm/s');
+  num('vy', contract.vy_range_mm_s, 'mm/s');
+  if (q.has('tether')) {
+    const t = q.get('tether');
+    if (t === '1' || t === 'true') s.tether = true;
+    else if (t === '0' || t === 'false') s.tether = false;
+    else notes.push(`tether=${t} is not 0 or 1; keeping the tether on.`);
+  }
+  if (q.has('speed')) {
+    const v = Number(q.get('speed'));
+    if (SPEEDS.includes(v)) s.speed = v;
+    else notes.push(`speed=${q.get('speed')} is not one of ${SPEEDS.join(', ')}; using 1×.`);
+  }
+  return { s, notes };
+}
+
+/** Records `settings` in the page address, so a view can be shared. */
+export function writeUrl(settings) {
+  const q = new URLSearchParams({ vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, speed: settings.speed });
+  history.replaceState(null, '', `${location.pathname}?${q}`);
+}
+
+/** Gives the sliders the contract's ranges and step, and the captions its numbers. */
+export function applyLimits(contract) {
+  $('mark-interval').textContent = String(contract.mark_interval_s);
+  for (const [id, [lo, hi]] of [['vx', contract.vx_range_mm_s], ['vy', contract.vy_range_mm_s]]) {
+    const el = $(id);
+    el.min = String(lo);
+    el.max = String(hi);
+    el.step = String(contract.slider_step_mm_s);
+  }
+}
+
+/** Shows `settings` in the controls. */
+export function syncControls(settings) {
+  $('vx').value = settings.vx;
+  $('vy').value = settings.vy;
+  $('tethered').checked = settings.tether;
+  $('speed').value = String(settings.speed);
+  $('vx-out').textContent = `${settings.vx} mm/s`;
+  $('vy-out').textContent = `${String(settings.vy).replace('-', '−')} mm/s`;
+}
