@@ -15,6 +15,10 @@ let asked = 0;       // the run last asked for (increments on every restart)
 let running = true;
 let settings = null;
 let samples = [];    // one array of contract.sample_fields per output interval
+let twinSamples = []; // the same for the untethered twin (compare mode)
+let drawn = 0;       // the frame last drawn (its seq)
+let summaryShown = false; // the end-of-study card was shown for this run
+let hiddenPaused = false; // the page is hidden, so the worker was told to idle
 let groove = [1.4, 1.1, 0.15];
 let grainCount = 0;
 let latest = null;   // the last frame of the current run
@@ -28,7 +32,25 @@ function showMessage(text) {
 }
 
 function params() {
-  return { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether };
+  return { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether, compare: settings.compare };
+}
+
+const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
+
+/** The study's metrics (as `tetherdem paper` defines them) in the panel and the card. */
+function showMetrics(m) {
+  const rows = m ? [
+    ['max deviation X / Y / Z', `${fmt(m.max_dev_mm.x)} / ${fmt(m.max_dev_mm.y)} / ${fmt(m.max_dev_mm.z)} mm`],
+    ['final ΔX a / b', `${fmt(m.final_dx_pct.a)} / ${fmt(m.final_dx_pct.b)} %`],
+    ['Z spread ratio a / b', `${fmt(m.z_spread_ratio.a, 2)} / ${fmt(m.z_spread_ratio.b, 2)}`],
+    ['peak connection force', `${fmt(m.peak_connection_force_n, 2)} N`],
+  ] : [];
+  ['m-dev', 'm-final', 'm-spread', 'm-force'].forEach((id, k) => { $(id).textContent = rows[k] ? rows[k][1] : '–'; });
+  $('summary-metrics').replaceChildren(...rows.flatMap(([k, v]) => {
+    const dt = document.createElement('dt'); dt.textContent = k;
+    const dd = document.createElement('dd'); dd.textContent = v;
+    return [dt, dd];
+  }));
 }
 
 /** Restarts the run with the current settings from the same bed. */
@@ -45,10 +67,20 @@ function onFrame(m) {
   if (m.runId !== asked) return;
   if (!latest || latest.runId !== m.runId) {
     samples = [];
+    twinSamples = [];
     perf.window = []; // rates restart with the run
+    summaryShown = false;
+    $('summary').hidden = true;
   }
   const n = contract.sample_fields.length;
   for (let i = 0; i < m.samples.length; i += n) samples.push(Array.from(m.samples.subarray(i, i + n)));
+  for (let i = 0; i < m.twinSamples.length; i += n) twinSamples.push(Array.from(m.twinSamples.subarray(i, i + n)));
+  showMetrics(m.metrics);
+  if (m.ended && !summaryShown) {
+    summaryShown = true;
+    $('summary').hidden = !m.compare;
+    if (m.compare) $('keep').focus();
+  }
   if (m.failed && !(latest && latest.failed)) {
     showMessage(`The run stopped: ${m.failed}. Its data up to then can still be downloaded; change a setting or press Reset.`);
   }
@@ -57,8 +89,11 @@ function onFrame(m) {
 
 function tick(now) {
   worker.postMessage({ type: 'frame' });
-  if (latest) {
-    const view = { contract, groove, samples, shade: settings.shade, tethered: settings.tether };
+  // Redraw only for a new frame: a paused, finished or hidden run costs nothing.
+  if (latest && latest.seq !== drawn) {
+    drawn = latest.seq;
+    const twin = latest.compare ? { detectors: latest.twinDetectors, samples: twinSamples } : null;
+    const view = { contract, groove, samples, twin, shade: settings.shade, tethered: settings.tether || settings.compare };
     drawTop($('top-view'), view, latest.frame, latest.detectors, latest.tether);
     drawOblique($('oblique-view'), view, latest.frame, latest.detectors, latest.tether);
     drawPlots(view);
@@ -76,9 +111,9 @@ function tick(now) {
       $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
       $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
     }
-    $('time').textContent = `${latest.time.toFixed(2)} s`;
+    $('time').textContent = `${latest.time.toFixed(2)} / ${contract.study_duration_s} s`;
     const lastSample = samples[samples.length - 1];
-    $('force').textContent = settings.tether && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
+    $('force').textContent = (settings.tether || settings.compare) && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
   }
   requestAnimationFrame(tick);
 }
@@ -94,6 +129,31 @@ function bindControls() {
   onSlider('vx', 'vx');
   onSlider('vy', 'vy');
   $('tethered').addEventListener('change', () => { settings.tether = $('tethered').checked; restart(); });
+  $('compare').addEventListener('change', () => {
+    settings.compare = $('compare').checked;
+    syncControls(settings);
+    restart();
+  });
+  for (const b of document.querySelectorAll('.presets button')) {
+    b.addEventListener('click', () => {
+      settings.vx = Number(b.dataset.vx);
+      settings.vy = Number(b.dataset.vy);
+      syncControls(settings);
+      restart();
+    });
+  }
+  $('step').addEventListener('click', () => {
+    worker.postMessage({ type: 'step', seconds: contract.output_interval_s });
+  });
+  $('keep').addEventListener('click', () => {
+    worker.postMessage({ type: 'keep' });
+    $('summary').hidden = true;
+  });
+  $('summary-close').addEventListener('click', () => { $('summary').hidden = true; });
+  document.addEventListener('visibilitychange', () => {
+    hiddenPaused = document.hidden;
+    worker.postMessage({ type: 'visible', value: !document.hidden });
+  });
   $('speed').addEventListener('change', () => {
     settings.speed = Number($('speed').value);
     worker.postMessage({ type: 'speed', value: settings.speed });
@@ -194,6 +254,16 @@ window.tetherdem = {
     // The parameters the core run in the worker actually has (not the page's controls).
     core: latest ? latest.params : null,
     failed: latest ? latest.failed : null,
+    compare: latest ? latest.compare : null,
+    ended: latest ? latest.ended : false,
+    metrics: latest ? latest.metrics : null,
+    state_hash: latest ? latest.stateHash : null,
+    twin_state_hash: latest ? latest.twinStateHash : null,
+    samples: samples.length,
+    twin_samples: twinSamples.length,
+    hidden: hiddenPaused,
+    // Whether the simulation thread itself was running at the last frame.
+    worker_running: latest ? latest.running : null,
   }),
 };
 ready.catch((e) => showMessage(`The demo could not start: ${e}`));

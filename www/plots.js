@@ -17,9 +17,13 @@ function tickLabel(v, step) {
   return v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9)));
 }
 
-function drawSeries(g, box, t, series, yLabel, fromZero = false) {
+/**
+ * One panel: `series` ({values, colour, dash}) against `t` (s) in `box`, time from 0
+ * to at least `tEnd` (s), the value axis shared by every series.
+ */
+function drawSeries(g, box, t, series, yLabel, fromZero = false, tEnd = 5) {
   const [x0, y0, w, h] = box;
-  const tMax = Math.max(5, t.length ? t[t.length - 1] : 5);
+  const tMax = Math.max(tEnd, t.length ? t[t.length - 1] : tEnd);
   let lo = Infinity, hi = -Infinity;
   for (const s of series) for (const v of s.values) { if (v < lo) lo = v; if (v > hi) hi = v; }
   if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
@@ -49,36 +53,74 @@ function drawSeries(g, box, t, series, yLabel, fromZero = false) {
   for (const s of series) {
     g.strokeStyle = s.colour;
     g.lineWidth = 1.6;
+    g.setLineDash(s.dash || []);
     g.beginPath();
     s.values.forEach((v, i) => (i ? g.lineTo(X(t[i]), Y(v)) : g.moveTo(X(t[i]), Y(v))));
     g.stroke();
   }
+  g.setLineDash([]);
+  // Time ticks every 5 s.
+  g.fillStyle = '#6b7886';
+  g.textAlign = 'center';
+  for (let s = 5; s < tMax; s += 5) g.fillText(String(s), X(s), y0 + h + 11);
+  g.textAlign = 'left';
   return tMax;
 }
 
+/** Displacement of detector `det` along axis `k` from its start (mm) per sample. */
+function displacement(samples, det, k) {
+  const first = samples[0];
+  return samples.map((s) => 1000 * (s[1 + 3 * det + k] - first[1 + 3 * det + k]));
+}
+
 export function drawPlots(view) {
-  const { samples, tethered } = view;
+  const { samples, tethered, twin, contract } = view;
+  const tEnd = contract.study_duration_s;
   const t = samples.map((s) => s[0]);
   const d = document.getElementById('plot-disp'), gd = d.getContext('2d');
   gd.fillStyle = '#0b0f14';
   gd.fillRect(0, 0, d.width, d.height);
-  const first = samples[0];
-  const panelH = (d.height - 50) / 3;
-  let tMax = 5;
+  const panelH = (d.height - 56) / 3;
+  const DASH = [5, 4];
+  let tMax = tEnd;
   ['x', 'y', 'z'].forEach((axis, k) => {
-    const disp = (det) => samples.map((s) => 1000 * (s[1 + 3 * det + k] - first[1 + 3 * det + k]));
-    tMax = drawSeries(gd, [52, 8 + k * (panelH + 6), d.width - 64, panelH], t,
-      [{ values: first ? disp(0) : [], colour: COLOR_A }, { values: first ? disp(1) : [], colour: COLOR_B }],
-      `D${axis} (mm)`);
+    const series = [];
+    if (samples.length) {
+      series.push({ values: displacement(samples, 0, k), colour: COLOR_A }, { values: displacement(samples, 1, k), colour: COLOR_B });
+    }
+    if (twin && twin.samples.length) {
+      series.push({ values: displacement(twin.samples, 0, k), colour: COLOR_A, dash: DASH },
+        { values: displacement(twin.samples, 1, k), colour: COLOR_B, dash: DASH });
+    }
+    tMax = drawSeries(gd, [52, 8 + k * (panelH + 8), d.width - 64, panelH], t, series, `D${axis} (mm)`, false, tEnd);
   });
   gd.fillStyle = '#9aa7b4';
-  gd.fillText(`t (s), 0 to ${tMax.toFixed(1)}`, 52, d.height - 8);
+  gd.fillText(`t (s), 0 to ${tMax.toFixed(0)}${twin ? '; tethered solid, untethered dashed' : ''}`, 52, d.height - 6);
   const f = document.getElementById('plot-force'), gf = f.getContext('2d');
   gf.fillStyle = '#0b0f14';
   gf.fillRect(0, 0, f.width, f.height);
-  tMax = drawSeries(gf, [52, 8, f.width - 64, f.height - 44], t,
-    [{ values: samples.map((s) => s[7]), colour: COLOR_A }, { values: samples.map((s) => s[8]), colour: COLOR_B }],
-    tethered ? 'connection force (N)' : 'connection force (N): no tether', true);
+  tMax = drawSeries(gf, [52, 8, f.width - 64, f.height - 48], t,
+    [{ values: samples.map((s) => s[7]), colour: COLOR_A }, { values: samples.map((s) => s[8]), colour: COLOR_B, dash: [3, 3] }],
+    tethered ? 'connection force (N), a solid, b dotted' : 'connection force (N): no tether', true, tEnd);
   gf.fillStyle = '#9aa7b4';
-  gf.fillText(`t (s), 0 to ${tMax.toFixed(1)}`, 52, f.height - 8);
+  gf.fillText(`t (s), 0 to ${tMax.toFixed(0)}`, 52, f.height - 6);
+  // Tethered minus untethered, per axis (compare mode).
+  const c = document.getElementById('plot-delta');
+  if (!twin || !c) return;
+  const gc = c.getContext('2d');
+  gc.fillStyle = '#0b0f14';
+  gc.fillRect(0, 0, c.width, c.height);
+  const n = Math.min(samples.length, twin.samples.length);
+  const tt = t.slice(0, n);
+  const ph = (c.height - 56) / 3;
+  ['X', 'Y', 'Z'].forEach((axis, k) => {
+    const delta = (det) => {
+      const a = displacement(samples, det, k), b = displacement(twin.samples, det, k);
+      return a.slice(0, n).map((v, i) => v - b[i]);
+    };
+    const series = n ? [{ values: delta(0), colour: COLOR_A }, { values: delta(1), colour: COLOR_B, dash: [3, 3] }] : [];
+    drawSeries(gc, [52, 8 + k * (ph + 8), c.width - 64, ph], tt, series, `Δ${axis} (mm), a solid, b dotted`, false, tEnd);
+  });
+  gc.fillStyle = '#9aa7b4';
+  gc.fillText(`t (s), 0 to ${tMax.toFixed(0)}`, 52, c.height - 6);
 }

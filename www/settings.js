@@ -8,7 +8,7 @@ const $ = (id) => document.getElementById(id);
 /** The default settings of `contract`. */
 export function defaults(contract) {
   const d = contract.defaults;
-  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, speed: 1 };
+  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1 };
 }
 
 /** Reads the settings from the URL; invalid values are clamped or refused, with a message. */
@@ -38,6 +38,12 @@ export function settingsFromUrl(contract) {
     else if (t === '0' || t === 'false') s.tether = false;
     else notes.push(`tether=${t} is not 0 or 1; keeping the tether on.`);
   }
+  if (q.has('compare')) {
+    const t = q.get('compare');
+    if (t === '1' || t === 'true') s.compare = true;
+    else if (t === '0' || t === 'false') s.compare = false;
+    else notes.push(`compare=${t} is not 0 or 1; comparing.`);
+  }
   if (q.has('speed')) {
     const v = Number(q.get('speed'));
     if (SPEEDS.includes(v)) s.speed = v;
@@ -48,13 +54,16 @@ export function settingsFromUrl(contract) {
 
 /** Records `settings` in the page address, so a view can be shared. */
 export function writeUrl(settings) {
-  const q = new URLSearchParams({ vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, speed: settings.speed });
+  const q = new URLSearchParams({
+    vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, compare: settings.compare ? 1 : 0, speed: settings.speed,
+  });
   history.replaceState(null, '', `${location.pathname}?${q}`);
 }
 
 /** Gives the sliders the contract's ranges and step, and the captions its numbers. */
 export function applyLimits(contract) {
   $('mark-interval').textContent = String(contract.mark_interval_s);
+  $('summary-duration').textContent = String(contract.study_duration_s);
   for (const [id, [lo, hi]] of [['vx', contract.vx_range_mm_s], ['vy', contract.vy_range_mm_s]]) {
     const el = $(id);
     el.min = String(lo);
@@ -68,6 +77,11 @@ export function syncControls(settings) {
   $('vx').value = settings.vx;
   $('vy').value = settings.vy;
   $('tethered').checked = settings.tether;
+  $('compare').checked = settings.compare;
+  // In compare mode both runs are shown: the tether toggle is for a single run.
+  $('tethered').disabled = settings.compare;
+  $('metrics-panel').hidden = !settings.compare;
+  $('delta-figure').hidden = !settings.compare;
   $('speed').value = String(settings.speed);
   $('vx-out').textContent = `${settings.vx} mm/s`;
   $('vy-out').textContent = `${String(settings.vy).replace('-', '−')} mm/s`;

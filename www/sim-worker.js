@@ -13,6 +13,11 @@ let last = 0;           // wall clock of the last loop (ms)
 let sent = 0;           // samples already sent for this run
 let msPerStep = 0.5;    // measured cost of one step (ms)
 let frameWanted = false;
+let visible = true;     // the page is shown (hidden pages take no steps)
+let keepRunning = false; // ... unless the visitor chose to keep it running
+let stepOnce = 0;       // simulated seconds of a single step while paused (s)
+let frames = 0;         // frames sent
+let shown = null;       // what the last frame showed: run, time, failure, end
 
 /** The text of `url`; for an `optional` file that is missing, an empty string. */
 async function fetchText(url, optional = false) {
@@ -29,6 +34,12 @@ function restart(id) {
   failed = null;
   target = 0;
   sent = 0;
+  keepRunning = false;
+}
+
+/** Whether the run is held at the end of the study's duration (its step count). */
+function atEnd() {
+  return !keepRunning && demo.steps() >= demo.study_steps();
 }
 
 function sendFrame() {
@@ -37,26 +48,35 @@ function sendFrame() {
   // The view over wasm memory is rebuilt every frame and copied out at once.
   const frame = new Float32Array(wasm.memory.buffer, demo.frame_ptr(), len).slice();
   const samples = demo.samples_since(sent);
+  const twinSamples = demo.twin_samples_since(sent);
   sent = demo.sample_count();
+  frames += 1;
   postMessage({
-    type: 'frame', runId, time: demo.time_s(), frame, samples,
-    detectors: demo.detectors(), tether: demo.tether(), params: demo.params(), failed, running,
-  }, [frame.buffer, samples.buffer]);
+    type: 'frame', runId, seq: frames, time: demo.time_s(), frame, samples, twinSamples,
+    detectors: demo.detectors(), tether: demo.tether(), twinDetectors: demo.twin_detectors(),
+    metrics: demo.metrics(), compare: demo.compare(), params: demo.params(), failed, running,
+    ended: atEnd(), stateHash: demo.state_hash(), twinStateHash: demo.twin_state_hash(),
+  }, [frame.buffer, samples.buffer, twinSamples.buffer]);
 }
 
 function loop() {
   const now = performance.now();
   const wallDt = Math.min(0.25, (now - last) / 1000);
   last = now;
-  if (demo && running && !failed) {
-    target += speed * wallDt;
+  const stepping = demo && !failed && visible && !atEnd() && (running || stepOnce > 0);
+  if (stepping) {
+    if (running) target += speed * wallDt;
+    else target = demo.time_s() + stepOnce;
+    stepOnce = 0;
     // Never fall more than half a simulated second behind: a slow machine runs slower.
     target = Math.min(target, demo.time_s() + 0.5);
     const lag = target - demo.time_s();
     if (lag > 0) {
       const t0 = performance.now();
       try {
-        const steps = demo.advance(lag, Math.max(1, Math.floor(8 / msPerStep)));
+        let budget = Math.max(1, Math.floor(8 / msPerStep));
+        if (!keepRunning) budget = Math.min(budget, demo.study_steps() - demo.steps());
+        const steps = demo.advance(lag, budget);
         if (steps > 0) msPerStep = 0.8 * msPerStep + 0.2 * ((performance.now() - t0) / steps);
       } catch (e) {
         failed = String(e);
@@ -65,8 +85,16 @@ function loop() {
   } else if (demo) {
     target = demo.time_s();
   }
-  if (demo && frameWanted) sendFrame();
-  channel.port2.postMessage(0);
+  // A frame only when something changed since the last one.
+  const now_ = demo && `${runId}:${demo.time_s()}:${failed}:${atEnd()}:${running}`;
+  if (demo && frameWanted && now_ !== shown) {
+    shown = now_;
+    sendFrame();
+  }
+  // Idle (paused, failed, hidden or at the end): no steps, and the loop only looks in
+  // ten times a second instead of spinning.
+  if (stepping || (running && !failed && visible && !atEnd())) channel.port2.postMessage(0);
+  else setTimeout(loop, 100);
 }
 
 // Yield to the message queue (frame requests, controls) and come straight back:
@@ -79,10 +107,11 @@ onmessage = async (ev) => {
   const m = ev.data;
   try {
     switch (m.type) {
-      case 'contract':
+      case 'contract': {
         wasm = await init();
         postMessage({ type: 'contract', contract: contract() });
         break;
+      }
       case 'init': {
         // The pre-settled bed and its contact histories, parsed (header checked) by
         // the core.
@@ -106,6 +135,15 @@ onmessage = async (ev) => {
       case 'running':
         running = m.value;
         break;
+      case 'visible':
+        visible = m.value;
+        break;
+      case 'keep':
+        keepRunning = true;
+        break;
+      case 'step':
+        stepOnce = m.seconds;
+        break;
       case 'speed':
         speed = m.value;
         break;
@@ -113,7 +151,7 @@ onmessage = async (ev) => {
         frameWanted = true;
         break;
       case 'csv':
-        postMessage({ type: 'csv', text: demo.csv() });
+        postMessage({ type: 'csv', text: demo.csv(), twin: demo.twin_csv() });
         break;
       default:
         break;

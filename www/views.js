@@ -105,6 +105,35 @@ export function drawTop(cv, view, frame, det, tether) {
       }
     }
   }
+  // The untethered twin as a ghost: dashed tracks, translucent detectors.
+  if (view.twin) {
+    const td = view.twin.detectors;
+    g.save();
+    g.setLineDash([6, 5]);
+    for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
+      g.strokeStyle = col;
+      g.globalAlpha = 0.8;
+      g.lineWidth = 1.5;
+      g.beginPath();
+      view.twin.samples.forEach((sm, j) => {
+        const [x, z] = P(sm[1 + 3 * k], sm[3 + 3 * k]);
+        if (j === 0) g.moveTo(x, z); else g.lineTo(x, z);
+      });
+      g.stroke();
+      if (td.length) {
+        const [x, z] = P(td[L.centre + 3 * k], td[L.centre + 3 * k + 2]);
+        g.globalAlpha = 0.35;
+        g.fillStyle = col;
+        g.beginPath();
+        g.arc(x, z, td[L.radius + k] * s, 0, 2 * Math.PI);
+        g.fill();
+        g.globalAlpha = 0.9;
+        g.strokeStyle = '#fff';
+        g.stroke();
+      }
+    }
+    g.restore();
+  }
   // Tether and detectors.
   if (tether.length) {
     g.strokeStyle = '#f5f5f5';
@@ -225,7 +254,24 @@ export function drawOblique(cv, view, frame, det, tether) {
     }
   }
   drawTether();
+  // The untethered twin's detectors, translucent and outlined dashed.
+  const td = view.twin ? view.twin.detectors : [];
+  for (let k = 0; k < 2 && td.length; k++) {
+    const c = L.centre + 3 * k;
+    const [a, b] = S(proj(td[c], td[c + 1], td[c + 2]));
+    g.save();
+    g.globalAlpha = 0.35;
+    g.fillStyle = k ? COLOR_B : COLOR_A;
+    g.beginPath();
+    g.arc(a, b, td[L.radius + k] * s, 0, 2 * Math.PI);
+    g.fill();
+    g.globalAlpha = 0.9;
+    g.setLineDash([5, 4]);
+    g.strokeStyle = '#fff';
+    g.stroke();
+    g.restore();
+  }
   g.fillStyle = '#9aa7b4';
   g.font = '12px system-ui';
-  g.fillText('x forward →', 10, cv.height - 10);
+  g.fillText(view.twin ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, cv.height - 10);
 }

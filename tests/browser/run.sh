@@ -18,6 +18,18 @@ fi
 # Builds the wasm into www/pkg and the bed asset www/bed.csv.
 bash web/build.sh
 
+# The study's comparison 1 (OC 1 and 2, reduced, seed 1) from `tetherdem paper`, on
+# the same bed as the page's: the page's end-of-study metrics must equal it.
+paper_out=target/browser-paper
+cargo run --release -q -p tetherdem -- paper --oc 1,2 --checkpoint-every 0 \
+  --cache "$paper_out/bed-cache" --out "$paper_out" > "$paper_out.log" 2>&1 \
+  || { cat "$paper_out.log"; exit 1; }
+if ! cmp -s "$(ls "$paper_out"/bed-cache/bed_reduced_seed1_*.csv | grep -v contacts | head -1)" www/bed.csv; then
+  echo "the paper run's bed differs from www/bed.csv" >&2
+  exit 1
+fi
+export TETHERDEM_PAPER_JSON="$paper_out/comparison.json"
+
 # A free loopback port: bind port 0 and let the kernel choose.
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')
 url="http://127.0.0.1:${port}/"

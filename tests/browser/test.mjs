@@ -4,6 +4,7 @@
 // measurement, which prints its figures but is not counted as a test), then
 // `browser: N passed, M failed`.
 import { chromium } from 'playwright-core';
+import { readFileSync } from 'node:fs';
 import { mkdir, readFile, stat } from 'node:fs/promises';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -11,7 +12,11 @@ import { fileURLToPath } from 'node:url';
 const BASE = process.argv[2] || 'http://127.0.0.1:8000/';
 const OUT_DIR = join(dirname(fileURLToPath(import.meta.url)), 'out');
 const CSV_HEADER = 't_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n';
-const WHOLE_RUN_LIMIT_MS = 175_000; // the whole script must end within ~3 minutes
+// The comparison of `tetherdem paper --oc 1,2` on the demo's bed, when run.sh made it.
+const EXPECTED = process.env.TETHERDEM_PAPER_JSON
+  ? JSON.parse(readFileSync(process.env.TETHERDEM_PAPER_JSON, 'utf8'))
+  : null;
+const WHOLE_RUN_LIMIT_MS = 480_000; // the whole script must end within 8 minutes (the 20 s study run takes up to 2.5)
 
 let passed = 0;
 let failed = 0;
@@ -237,9 +242,53 @@ async function main() {
       }
     });
 
-    // e. The tethered checkbox removes and brings back the tether, each time as a new run.
-    await check('tethered toggle removes and restores the tether', 15_000, async () => {
+    // e0. Compare mode is on by default: the tethered run and its untethered twin
+    //     both advance, and the study's metrics of the pair come out.
+    await check('compare mode: both runs advance, with live metrics', 15_000, async () => {
+      const s0 = await waitForState(page, (s) => s.compare === true && s.samples > 2 && s.twin_samples > 2, 8_000,
+        'compare mode with samples of both runs');
+      const s1 = await waitForState(page, (s) => s.twin_samples > s0.twin_samples && s.samples > s0.samples, 6_000,
+        'both runs recording more samples');
+      assert(s1.metrics && Number.isFinite(s1.metrics.max_dev_mm.x), `metrics ${JSON.stringify(s1.metrics)}`);
+      assert(s1.state_hash && s1.twin_state_hash && s1.state_hash !== s1.twin_state_hash,
+        `hashes ${s1.state_hash} / ${s1.twin_state_hash}`);
+      const shown = (await page.locator('#m-dev').innerText()).trim();
+      assert(/mm$/.test(shown), `#m-dev shows "${shown}"`);
+    });
+
+    // e1. A study preset sets both speeds and restarts.
+    await check('preset Vx 200 sets Vx = 200, Vy = -100 mm/s', 10_000, async () => {
       const s0 = await state(page);
+      await page.locator('.presets button[data-vx="200"]').click();
+      await waitForState(page, (s) => s.run_id > s0.run_id && s.core && s.core.vx_mm_s === 200 && s.core.vy_mm_s === -100,
+        3_000, 'the core run has vx 200 and vy -100');
+    });
+
+    // e2. Hidden, the simulation takes no steps; shown again, it goes on.
+    await check('a hidden page takes no steps', 12_000, async () => {
+      const setHidden = (hidden) => page.evaluate((h) => {
+        Object.defineProperty(document, 'hidden', { value: h, configurable: true });
+        document.dispatchEvent(new Event('visibilitychange'));
+      }, hidden);
+      await setHidden(true);
+      await sleep(400);
+      const t0 = await page.evaluate(() => window.tetherdem.state().time_s);
+      await sleep(1_000);
+      // The page itself draws nothing while hidden; ask the worker directly via a state read.
+      const t1 = await page.evaluate(() => window.tetherdem.state().time_s);
+      await setHidden(false);
+      assert(t1 === t0, `time_s moved from ${t0} to ${t1} while hidden`);
+      const t2 = await waitForState(page, (s) => s.time_s > t1, 5_000, 'time advancing once shown');
+      assert(t2.hidden === false, 'still marked hidden');
+    });
+
+    // e. Single-run mode: the tethered checkbox removes and brings back the tether,
+    //    each time as a new run.
+    await check('tethered toggle removes and restores the tether', 15_000, async () => {
+      const c0 = await state(page);
+      await page.locator('#compare').click();
+      const s0 = await waitForState(page, (s) => s.run_id > c0.run_id && s.core && s.core.compare === false, 3_000,
+        'a single run, with a new run_id');
       await page.locator('#tethered').click();
       const s1 = await waitForState(page,
         (s) => s.tethered === false && s.run_id > s0.run_id && s.core && s.core.tethered === false, 3_000,
@@ -264,13 +313,57 @@ async function main() {
     // g. Play/pause stops and resumes the simulation clock.
     await check('play/pause stops and resumes the simulation', 12_000, async () => {
       await page.locator('#play').click();
-      const paused = await waitForState(page, (s) => s.running === false, 3_000, 'running false');
+      const paused = await waitForState(page, (s) => s.running === false && s.worker_running === false, 3_000,
+        'running false, in the simulation thread too');
       await sleep(500);
       const later = await state(page);
       assert(later.time_s === paused.time_s, `time_s moved from ${paused.time_s} to ${later.time_s} while paused`);
       await page.locator('#play').click();
       await waitForState(page, (s) => s.running === true, 3_000, 'running true');
       await waitForState(page, (s) => s.time_s > later.time_s, 5_000, 'time_s advancing after resume');
+    });
+
+    // g2. The study's 20 s: the run stops there with a summary of the metrics, and
+    //     "keep running" goes on.
+    await check('the run ends at the study\'s duration with a summary, and can go on', 170_000, async () => {
+      // The main page pauses meanwhile, so the two do not share the cores.
+      await page.locator('#play').click();
+      const p3 = await context.newPage();
+      watch(p3, 'end');
+      try {
+        await p3.goto(pageUrl('?speed=4'), { waitUntil: 'load' });
+        await waitReady(p3, 15_000);
+        const end = await waitForState(p3, (s) => s.ended === true, 150_000, 'ended');
+        // Stopped at the study's step count, round(20 s / dt), as `tetherdem paper`:
+        // within half a step (dt ≈ 3.5e-4 s) of 20 s.
+        assert(Math.abs(end.time_s - 20) < 2e-4, `ended at t = ${end.time_s} s (want 20)`);
+        // The metrics are those of `tetherdem paper` on the same bed and conditions
+        // (OC 1 and 2, reduced scale, seed 1).
+        if (EXPECTED) {
+          const want = EXPECTED.comparisons.find((c) => c.id === 1);
+          const got = end.metrics;
+          for (const [k, v] of [['max_dev_mm.x', 0], ['max_dev_mm.y', 0], ['max_dev_mm.z', 0],
+            ['final_dx_pct.a', 0], ['z_spread_ratio.b', 0], ['peak_connection_force_n', 0]]) {
+            void v;
+            const pick = (o) => k.split('.').reduce((a, p) => a[p], o);
+            const [g, w] = [pick(got), pick(want)];
+            // The paper's merge reads its runs' CSVs (positions to 1e-9 m, forces to 7
+            // digits), so they agree to about 1e-8; allow 1e-6.
+            assert(Math.abs(g - w) <= 1e-6 * Math.max(1, Math.abs(w)), `${k}: demo ${g}, paper ${w}`);
+          }
+        }
+        await p3.locator('#summary').waitFor({ state: 'visible', timeout: 3_000 });
+        const text = await p3.locator('#summary-metrics').innerText();
+        assert(/max deviation/.test(text) && /N/.test(text), `summary "${text}"`);
+        await sleep(500);
+        const still = await state(p3);
+        assert(still.time_s === end.time_s, `time moved past the end to ${still.time_s}`);
+        await p3.locator('#keep').click();
+        await waitForState(p3, (s) => s.time_s > 20, 10_000, 'time past 20 s after keep running');
+      } finally {
+        await p3.close().catch(() => {});
+        await page.locator('#play').click();
+      }
     });
 
     // h. Settings from the URL, with an out-of-range Vx clamped and reported to the user.

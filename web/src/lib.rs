@@ -9,6 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 use tetherdem::bed_csv::{parse_bed, parse_contacts};
+use tetherdem::metrics::Metrics;
 use tetherdem::run::{Run, Sample, CSV_HEADER};
 use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
@@ -29,8 +30,16 @@ pub struct DemoParams {
     pub vx_mm_s: f64,
     /// Vertical speed Vy (mm/s), −300 to 0 (negative is down).
     pub vy_mm_s: f64,
-    /// Whether the tether joins the detectors.
+    /// Whether the tether joins the detectors (single-run mode).
     pub tethered: bool,
+    /// Compare mode (the default): a tethered and an untethered run on the same bed,
+    /// in lockstep; `tethered` is then ignored.
+    #[serde(default = "compare_by_default")]
+    pub compare: bool,
+}
+
+fn compare_by_default() -> bool {
+    true
 }
 
 impl Default for DemoParams {
@@ -40,6 +49,7 @@ impl Default for DemoParams {
             vx_mm_s: 300.0,
             vy_mm_s: -100.0,
             tethered: true,
+            compare: true,
         }
     }
 }
@@ -60,17 +70,23 @@ impl DemoParams {
         Ok(())
     }
 
-    /// The reduced preset with these settings.
+    /// The reduced preset with these settings (in compare mode, the tethered run's).
     pub fn scenario(&self) -> Scenario {
+        self.scenario_with(self.tethered || self.compare)
+    }
+
+    /// The reduced preset with these speeds, tethered or not.
+    pub fn scenario_with(&self, tethered: bool) -> Scenario {
         let oc = OperatingCondition {
-            id: if self.tethered { 2 } else { 1 },
-            tethered: self.tethered,
+            id: if tethered { 2 } else { 1 },
+            tethered,
             vx_m_s: self.vx_mm_s / 1000.0,
             vy_m_s: self.vy_mm_s / 1000.0,
         };
+        // The preset's duration (20 s) stays: the runs record their last sample there,
+        // as `tetherdem paper`'s, and go on when the visitor keeps them running.
         let mut s = Scenario::for_condition(Scale::Reduced, &oc);
         s.name = "demo".into();
-        s.duration_s = 1e5;
         s
     }
 }
@@ -170,14 +186,74 @@ pub fn contract() -> Result<JsValue, JsValue> {
     serde_wasm_bindgen::to_value(&page_contract()).map_err(js_err)
 }
 
-/// One demo: a bed, the current settings, and the run on them.
+/// One demo: a bed, the current settings, and the run on them; in compare mode the
+/// untethered twin of the (tethered) run beside it.
 #[wasm_bindgen]
 pub struct Demo {
     bed: Vec<GrainRecord>,
     contacts: Vec<ContactRecord>,
     params: DemoParams,
     run: Run,
+    twin: Option<Run>,
     frame: Vec<f32>,
+}
+
+impl Demo {
+    /// The run (and its twin in compare mode) of settings `p` on the bed.
+    fn start(&self, p: &DemoParams) -> Result<(Run, Option<Run>), JsValue> {
+        start_runs(p, &self.bed, &self.contacts)
+    }
+}
+
+fn start_runs(
+    p: &DemoParams,
+    bed: &[GrainRecord],
+    contacts: &[ContactRecord],
+) -> Result<(Run, Option<Run>), JsValue> {
+    let run = Run::with_contacts(&p.scenario(), bed, contacts).map_err(js_err)?;
+    let twin = if p.compare {
+        Some(Run::with_contacts(&p.scenario_with(false), bed, contacts).map_err(js_err)?)
+    } else {
+        None
+    };
+    Ok((run, twin))
+}
+
+/// The detectors of `run` as [`DETECTOR_LAYOUT`] says.
+fn detector_values(run: &Run) -> Vec<f64> {
+    let mut out = Vec::with_capacity(DETECTOR_LAYOUT.len);
+    for d in &run.world.detectors {
+        out.extend_from_slice(&d.position().to_array());
+    }
+    for d in &run.world.detectors {
+        let q = d.pose.real;
+        out.extend_from_slice(&[q.w, q.x, q.y, q.z]);
+    }
+    for d in &run.world.detectors {
+        out.push(d.radius);
+    }
+    out
+}
+
+/// The samples of `run` from `from` on, [`SAMPLE_FIELDS`] each.
+fn sample_values(run: &Run, from: usize) -> Vec<f64> {
+    let s: &[Sample] = run.samples.get(from..).unwrap_or(&[]);
+    s.iter()
+        .flat_map(|s| {
+            let [a, b] = s.pos;
+            [
+                s.t_s,
+                a.x,
+                a.y,
+                a.z,
+                b.x,
+                b.y,
+                b.z,
+                s.force_n[0],
+                s.force_n[1],
+            ]
+        })
+        .collect()
 }
 
 #[wasm_bindgen]
@@ -203,12 +279,13 @@ impl Demo {
         };
         params.validate().map_err(js_err)?;
         tetherdem::bed::check_grains(&params.scenario(), &bed).map_err(js_err)?;
-        let run = Run::with_contacts(&params.scenario(), &bed, &contacts).map_err(js_err)?;
+        let (run, twin) = start_runs(&params, &bed, &contacts)?;
         Ok(Demo {
             bed,
             contacts,
             params,
             run,
+            twin,
             frame: Vec::new(),
         })
     }
@@ -218,9 +295,10 @@ impl Demo {
     pub fn set_params(&mut self, params: JsValue) -> Result<(), JsValue> {
         let p: DemoParams = serde_wasm_bindgen::from_value(params).map_err(js_err)?;
         p.validate().map_err(js_err)?;
-        let run = Run::with_contacts(&p.scenario(), &self.bed, &self.contacts).map_err(js_err)?;
+        let (run, twin) = self.start(&p)?;
         self.params = p;
         self.run = run;
+        self.twin = twin;
         Ok(())
     }
 
@@ -231,8 +309,7 @@ impl Demo {
 
     /// Restarts the current settings from t = 0 on the same bed.
     pub fn reset(&mut self) -> Result<(), JsValue> {
-        self.run = Run::with_contacts(&self.params.scenario(), &self.bed, &self.contacts)
-            .map_err(js_err)?;
+        (self.run, self.twin) = self.start(&self.params)?;
         Ok(())
     }
 
@@ -247,15 +324,31 @@ impl Demo {
     pub fn advance(&mut self, sim_s: f64, max_steps: u32) -> Result<u32, JsValue> {
         let target = self.run.world.time_s + sim_s;
         let mut n = 0;
+        let fail = |e: tetherdem::StepError, which: &str| {
+            let msg = format!("{which}{e}");
+            web_sys::console::error_1(&JsValue::from_str(&msg));
+            JsValue::from_str(&msg)
+        };
         while n < max_steps && self.run.world.time_s < target {
-            self.run.step().map_err(|e| {
-                let msg = e.to_string();
-                web_sys::console::error_1(&JsValue::from_str(&msg));
-                JsValue::from_str(&msg)
-            })?;
+            // In compare mode both runs take each step, so they stay in lockstep.
+            self.run.step().map_err(|e| fail(e, ""))?;
+            if let Some(t) = &mut self.twin {
+                t.step().map_err(|e| fail(e, "the untethered run: "))?;
+            }
             n += 1;
         }
         Ok(n)
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> f64 {
+        self.run.world.steps as f64
+    }
+
+    /// Steps of the study's duration (the preset's 20 s), as `tetherdem paper` takes
+    /// them: the run stops there unless it is kept running.
+    pub fn study_steps(&self) -> f64 {
+        self.run.total_steps as f64
     }
 
     /// Simulated time (s).
@@ -305,18 +398,17 @@ impl Demo {
     /// Detectors: centre of a, centre of b (m), then the attitudes of a and b as
     /// quaternions (w, x, y, z) and their radii (m), as [`DETECTOR_LAYOUT`] says.
     pub fn detectors(&self) -> Vec<f64> {
-        let mut out = Vec::with_capacity(16);
-        for d in &self.run.world.detectors {
-            out.extend_from_slice(&d.position().to_array());
-        }
-        for d in &self.run.world.detectors {
-            let q = d.pose.real;
-            out.extend_from_slice(&[q.w, q.x, q.y, q.z]);
-        }
-        for d in &self.run.world.detectors {
-            out.push(d.radius);
-        }
-        out
+        detector_values(&self.run)
+    }
+
+    /// The untethered twin's detectors (compare mode; empty otherwise).
+    pub fn twin_detectors(&self) -> Vec<f64> {
+        self.twin.as_ref().map_or_else(Vec::new, detector_values)
+    }
+
+    /// Whether the demo runs in compare mode.
+    pub fn compare(&self) -> bool {
+        self.twin.is_some()
     }
 
     /// Tether node positions, x, y, z per node (m); empty when untethered.
@@ -334,23 +426,41 @@ impl Demo {
     /// Samples from index `from` on, [`SAMPLE_FIELDS`] each: t (s), a x y z,
     /// b x y z (m), connection force on a and b (N).
     pub fn samples_since(&self, from: usize) -> Vec<f64> {
-        let s: &[Sample] = self.run.samples.get(from..).unwrap_or(&[]);
-        s.iter()
-            .flat_map(|s| {
-                let [a, b] = s.pos;
-                [
-                    s.t_s,
-                    a.x,
-                    a.y,
-                    a.z,
-                    b.x,
-                    b.y,
-                    b.z,
-                    s.force_n[0],
-                    s.force_n[1],
-                ]
-            })
-            .collect()
+        sample_values(&self.run, from)
+    }
+
+    /// The untethered twin's samples from index `from` on (compare mode; empty
+    /// otherwise). Both runs record their samples at the same times.
+    pub fn twin_samples_since(&self, from: usize) -> Vec<f64> {
+        self.twin
+            .as_ref()
+            .map_or_else(Vec::new, |t| sample_values(t, from))
+    }
+
+    /// The study's metrics of the two runs so far (compare mode; `null` otherwise,
+    /// or before two samples): the same [`Metrics`] as `tetherdem paper`'s, with the
+    /// untethered twin as the reference.
+    pub fn metrics(&self) -> Result<JsValue, JsValue> {
+        match self
+            .twin
+            .as_ref()
+            .and_then(|t| Metrics::compare(&t.samples, &self.run.samples))
+        {
+            Some(m) => serde_wasm_bindgen::to_value(&m).map_err(js_err),
+            None => Ok(JsValue::NULL),
+        }
+    }
+
+    /// The untethered twin's CSV (compare mode; empty otherwise).
+    pub fn twin_csv(&self) -> String {
+        self.twin.as_ref().map_or_else(String::new, Run::csv)
+    }
+
+    /// The untethered twin's state hash (compare mode; empty otherwise).
+    pub fn twin_state_hash(&self) -> String {
+        self.twin
+            .as_ref()
+            .map_or_else(String::new, |t| format!("{:016x}", t.world.state_hash()))
     }
 
     /// The run so far as CSV, the columns of `tetherdem paper`'s oc files.

@@ -18,11 +18,17 @@ fn bed() -> String {
     v
 }
 
+/// Single-run settings.
 fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
+    settings(vx, vy, tethered, false)
+}
+
+fn settings(vx: f64, vy: f64, tethered: bool, compare: bool) -> JsValue {
     serde_wasm_bindgen::to_value(&DemoParams {
         vx_mm_s: vx,
         vy_mm_s: vy,
         tethered,
+        compare,
     })
     .expect("serialises")
 }
@@ -30,7 +36,7 @@ fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
 /// Construct, step, read the grain buffer, the detectors, the tether and the samples.
 #[wasm_bindgen_test]
 fn construct_step_and_read_state() {
-    let mut d = Demo::new(&bed(), "", JsValue::UNDEFINED).expect("constructs");
+    let mut d = Demo::new(&bed(), "", params(300.0, -100.0, true)).expect("constructs");
     assert_eq!(d.grain_count(), 320);
     let steps = d.advance(0.2, 10_000).expect("steps");
     assert!(
@@ -82,7 +88,8 @@ fn set_params_restarts_and_refuses_bad_values() {
         DemoParams {
             vx_mm_s: 150.0,
             vy_mm_s: -50.0,
-            tethered: false
+            tethered: false,
+            compare: false,
         }
     );
     let err = d
@@ -130,4 +137,36 @@ fn set_params_restarts_and_refuses_bad_values() {
 #[wasm_bindgen_test]
 fn golden_hash_matches_native() {
     assert_eq!(golden_hash(), REDUCED_OC2_HASH);
+}
+
+/// Compare mode (the default): the tethered run and its untethered twin advance in
+/// lockstep on the same bed, each bit-identical to the same run alone, and the
+/// study's metrics of the pair come out.
+#[wasm_bindgen_test]
+fn compare_mode_runs_both_in_lockstep() {
+    let mut pair = Demo::new(&bed(), "", JsValue::UNDEFINED).expect("constructs");
+    assert!(pair.compare(), "compare mode is the default");
+    let mut tethered = Demo::new(&bed(), "", params(300.0, -100.0, true)).expect("constructs");
+    let mut untethered = Demo::new(&bed(), "", params(300.0, -100.0, false)).expect("constructs");
+    let n = pair.advance(0.3, 10_000).expect("steps");
+    assert_eq!(tethered.advance(0.3, 10_000).expect("steps"), n);
+    assert_eq!(untethered.advance(0.3, 10_000).expect("steps"), n);
+    assert_eq!(pair.state_hash(), tethered.state_hash(), "the tethered run");
+    assert_eq!(
+        pair.twin_state_hash(),
+        untethered.state_hash(),
+        "the untethered twin"
+    );
+    assert_eq!(pair.twin_detectors(), untethered.detectors());
+    assert_eq!(pair.twin_samples_since(0), untethered.samples_since(0));
+    let m: tetherdem::metrics::Metrics =
+        serde_wasm_bindgen::from_value(pair.metrics().expect("metrics")).expect("deserialises");
+    assert!(
+        m.max_dev_mm.x.is_finite() && m.peak_connection_force_n > 0.0,
+        "{m:?}"
+    );
+    assert!(
+        tethered.metrics().expect("null").is_null(),
+        "no metrics alone"
+    );
 }
