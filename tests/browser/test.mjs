@@ -366,6 +366,29 @@ async function main() {
       }
     });
 
+    // g3. Every corner of the sliders' ranges runs (compare mode, both runs), past the
+    //     landing.
+    await check('the corners of the Vx and Vy ranges run past the landing', 120_000, async () => {
+      await page.locator('#play').click(); // the main page waits meanwhile
+      try {
+        for (const [vx, vy] of [[0, 0], [400, 0], [0, -300], [400, -300]]) {
+          const pc = await context.newPage();
+          watch(pc, `corner ${vx},${vy}`);
+          try {
+            await pc.goto(pageUrl(`?vx=${vx}&vy=${vy}&speed=4`), { waitUntil: 'load' });
+            await waitReady(pc, 15_000);
+            // At Vy = 0 they fall the 5 mm gap in about 1 s.
+            const s = await waitForState(pc, (x) => x.time_s > 1.5 || x.failed, 25_000, 't > 1.5 s');
+            assert(!s.failed, `Vx ${vx}, Vy ${vy}: ${s.failed}`);
+          } finally {
+            await pc.close().catch(() => {});
+          }
+        }
+      } finally {
+        await page.locator('#play').click();
+      }
+    });
+
     // h. Settings from the URL, with an out-of-range Vx clamped and reported to the user.
     await check('URL settings vx=999&vy=-50&tether=0 (clamped, with a message)', 25_000, async () => {
       const p2 = await context.newPage();
