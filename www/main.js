@@ -3,7 +3,7 @@
 // and draws the views (views.js), the live plots (plots.js) and the readouts from the
 // frames it sends; settings.js keeps the visitor's settings.
 
-import { applyLimits, settingsFromUrl, syncControls, writeUrl } from './settings.js';
+import { applyLimits, defaults, settingsFromUrl, syncControls, writeUrl } from './settings.js';
 import { drawOblique, drawTop } from './views.js';
 import { drawPlots } from './plots.js';
 
@@ -55,6 +55,7 @@ function showMetrics(m) {
 
 /** Restarts the run with the current settings from the same bed. */
 function restart() {
+  showMessage(''); // a note about the address no longer applies
   asked += 1;
   worker.postMessage({ type: 'params', id: asked, params: params() });
   writeUrl(settings);
@@ -119,8 +120,13 @@ function tick(now) {
 }
 
 function bindControls() {
+  // Dragging shows the value; the run restarts once, on release (or a key press).
   const onSlider = (key, id) => {
     $(id).addEventListener('input', () => {
+      settings[key] = Number($(id).value);
+      syncControls(settings);
+    });
+    $(id).addEventListener('change', () => {
       settings[key] = Number($(id).value);
       syncControls(settings);
       restart();
@@ -163,12 +169,31 @@ function bindControls() {
     settings.shade = $('shade').value;
     $('legend-shade').textContent = `grains coloured by ${settings.shade}`;
   });
-  $('play').addEventListener('click', () => {
-    running = !running;
-    worker.postMessage({ type: 'running', value: running });
-    $('play').textContent = running ? 'Pause' : 'Play';
-    $('play').setAttribute('aria-pressed', String(running));
-    perf.window = [];
+  $('play').addEventListener('click', togglePlay);
+  $('reset-all').addEventListener('click', () => {
+    settings = { ...defaults(contract), shade: 'height' };
+    $('shade').value = 'height';
+    $('legend-shade').textContent = 'grains coloured by height';
+    syncControls(settings);
+    worker.postMessage({ type: 'speed', value: settings.speed });
+    if (!running) togglePlay();
+    restart();
+  });
+  $('help-close').addEventListener('click', () => { $('help').hidden = true; });
+  // Keyboard shortcuts, outside the form controls: space play/pause, s step,
+  // r reset, a reset all, c compare, ? help.
+  document.addEventListener('keydown', (ev) => {
+    const t = ev.target;
+    if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
+    if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'BUTTON' || t.tagName === 'SUMMARY')) return;
+    const click = (id) => { ev.preventDefault(); $(id).click(); };
+    if (ev.key === ' ') click('play');
+    else if (ev.key === 's') click('step');
+    else if (ev.key === 'r') click('reset');
+    else if (ev.key === 'a') click('reset-all');
+    else if (ev.key === 'c') click('compare');
+    else if (ev.key === '?') { ev.preventDefault(); $('help').hidden = !$('help').hidden; }
+    else if (ev.key === 'Escape') { $('help').hidden = true; $('summary').hidden = true; }
   });
   $('reset').addEventListener('click', () => {
     asked += 1;
@@ -186,6 +211,14 @@ function bindControls() {
     a.remove();
     setTimeout(() => URL.revokeObjectURL(a.href), 1000);
   });
+}
+
+/** Plays or pauses; the button is named after what it does next. */
+function togglePlay() {
+  running = !running;
+  worker.postMessage({ type: 'running', value: running });
+  $('play').textContent = running ? 'Pause' : 'Play';
+  perf.window = [];
 }
 
 /** Asks the simulation thread for `type` and waits for its answer of `answer`. */

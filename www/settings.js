@@ -16,24 +16,31 @@ export function settingsFromUrl(contract) {
   const q = new URLSearchParams(location.search);
   const s = defaults(contract);
   const notes = [];
+  // Plain decimals only ("0x10" and "1e2" are refused), cut to 12 characters, rounded
+  // to the sliders' step so that the slider shows the value that is used.
+  const step = contract.slider_step_mm_s;
   const num = (key, [lo, hi], unit) => {
     if (!q.has(key)) return;
-    const text = q.get(key).trim();
-    const v = text === '' ? NaN : Number(text); // Number('') would be 0
-    if (!Number.isFinite(v)) {
-      notes.push(`${key}=${q.get(key)} is not a number; using ${s[key]} ${unit}.`);
-    } else if (v < lo || v > hi) {
-      const c = Math.min(hi, Math.max(lo, v));
-      notes.push(`${key}=${v} ${unit} is outside ${lo} to ${hi} ${unit}; clamped to ${c} ${unit}.`);
-      s[key] = c;
-    } else {
-      s[key] = v;
+    const raw = q.get(key);
+    const text = raw.trim().slice(0, 12);
+    const shown = raw.length > 12 ? `${raw.slice(0, 12)}…` : raw;
+    if (!/^[-+]?\d+(\.\d+)?$/.test(text)) {
+      notes.push(`${key}=${shown} is not a decimal number; using ${s[key]} ${unit}.`);
+      return;
     }
+    const v = Number(text);
+    const c = Math.min(hi, Math.max(lo, Math.round(v / step) * step));
+    if (v < lo || v > hi) {
+      notes.push(`${key}=${v} ${unit} is outside ${lo} to ${hi} ${unit}; clamped to ${c} ${unit}.`);
+    } else if (c !== v) {
+      notes.push(`${key}=${v} ${unit} is rounded to ${c} ${unit}, the sliders' step.`);
+    }
+    s[key] = c;
   };
   num('vx', contract.vx_range_mm_s, 'mm/s');
   num('vy', contract.vy_range_mm_s, 'mm/s');
   if (q.has('tether')) {
-    const t = q.get('tether');
+    const t = q.get('tether').slice(0, 12);
     if (t === '1' || t === 'true') s.tether = true;
     else if (t === '0' || t === 'false') s.tether = false;
     else notes.push(`tether=${t} is not 0 or 1; keeping the tether on.`);
@@ -83,6 +90,10 @@ export function syncControls(settings) {
   $('metrics-panel').hidden = !settings.compare;
   $('delta-figure').hidden = !settings.compare;
   $('speed').value = String(settings.speed);
-  $('vx-out').textContent = `${settings.vx} mm/s`;
-  $('vy-out').textContent = `${String(settings.vy).replace('-', '−')} mm/s`;
+  const vx = `${settings.vx} mm/s`, vy = `${String(settings.vy).replace('-', '−')} mm/s`;
+  $('vx-out').textContent = vx;
+  $('vy-out').textContent = vy;
+  // Announced with their units.
+  $('vx').setAttribute('aria-valuetext', vx);
+  $('vy').setAttribute('aria-valuetext', vy);
 }

@@ -389,6 +389,28 @@ async function main() {
       }
     });
 
+    // g4. Keyboard shortcuts outside the controls, and Reset all.
+    await check('keyboard: space pauses and plays, ? shows the help; reset all restores the defaults', 20_000, async () => {
+      await page.locator('h1').click(); // focus outside the form controls
+      const s0 = await state(page);
+      await page.keyboard.press(' ');
+      await waitForState(page, (s) => s.running === !s0.running, 2_000, 'space toggles running');
+      await page.keyboard.press(' ');
+      await waitForState(page, (s) => s.running === s0.running, 2_000, 'space toggles it back');
+      await page.keyboard.press('?');
+      await page.locator('#help').waitFor({ state: 'visible', timeout: 2_000 });
+      await page.keyboard.press('Escape');
+      await page.locator('#help').waitFor({ state: 'hidden', timeout: 2_000 });
+      await setRangeByKeyboard(page, '#vx', 100);
+      await waitForState(page, (s) => s.core && s.core.vx_mm_s === 100, 3_000, 'vx 100');
+      const before = await state(page);
+      await page.locator('#reset-all').click();
+      const after = await waitForState(page,
+        (s) => s.run_id > before.run_id && s.core && s.core.vx_mm_s === 300 && s.core.vy_mm_s === -100 && s.core.compare === true,
+        3_000, 'the defaults (vx 300, vy -100, compare) in a new run');
+      assert(after.running, 'running after reset all');
+    });
+
     // h. Settings from the URL, with an out-of-range Vx clamped and reported to the user.
     await check('URL settings vx=999&vy=-50&tether=0 (clamped, with a message)', 25_000, async () => {
       const p2 = await context.newPage();
@@ -406,6 +428,25 @@ async function main() {
         assert(text.length > 0, '#message is visible but empty');
       } finally {
         await p2.close().catch(() => {});
+      }
+    });
+
+    // h2. Numbers in the URL are plain decimals, rounded to the sliders' step.
+    await check('URL vx=0x10 is refused, vy=-123.456 is rounded to -120 (with a message)', 25_000, async () => {
+      const p4 = await context.newPage();
+      watch(p4, 'url-strict');
+      try {
+        await p4.goto(pageUrl('?vx=0x10&vy=-123.456'), { waitUntil: 'load' });
+        await waitReady(p4, 15_000);
+        const s = await state(p4);
+        assert(s.vx_mm_s === 300, `vx_mm_s ${s.vx_mm_s} (want the default 300)`);
+        assert(s.vy_mm_s === -120, `vy_mm_s ${s.vy_mm_s} (want -120)`);
+        const slider = await p4.locator('#vy').inputValue();
+        assert(slider === '-120', `the slider shows ${slider}`);
+        const text = (await p4.locator('#message').innerText()).trim();
+        assert(/not a decimal/.test(text) && /rounded/.test(text), `message "${text}"`);
+      } finally {
+        await p4.close().catch(() => {});
       }
     });
 
