@@ -1,5 +1,7 @@
-//! Browser bindings of tetherdem: a thin wasm-bindgen wrapper that owns one core
-//! [`Run`] of the reduced preset and hands its state to JavaScript.
+//! Browser bindings of tetherdem: a thin wasm-bindgen wrapper that owns a core
+//! [`Run`] of the reduced preset (two in compare mode: the tethered run and its
+//! untethered twin, in lockstep) and hands their state to JavaScript, with the page's
+//! contract (buffer layouts, limits, defaults).
 //!
 //! No physics lives here. Parameters cross as plain objects (serde-wasm-bindgen),
 //! the grains as one `f32` buffer rebuilt every frame that JavaScript views through
@@ -261,8 +263,8 @@ impl Demo {
     /// A demo on the bed CSV text `bed_csv` (header `x,y,z,radius[,vx..wz]`, SI)
     /// with its saved contact histories `contacts_csv` (the text of
     /// `bed.contacts.csv`, or empty for none; they start the bed in its frictional
-    /// equilibrium) and settings `params` ({vx_mm_s, vy_mm_s, tethered}; undefined
-    /// for OC 2).
+    /// equilibrium) and settings `params` ({vx_mm_s, vy_mm_s, tethered, compare};
+    /// undefined for compare mode at OC 2's speeds).
     #[wasm_bindgen(constructor)]
     pub fn new(bed_csv: &str, contacts_csv: &str, params: JsValue) -> Result<Demo, JsValue> {
         console_error_panic_hook::set_once();
