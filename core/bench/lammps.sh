@@ -8,7 +8,11 @@ set -euo pipefail
 venv=${LAMMPS_VENV:-$HOME/.cache/tetherdem-lammps}
 if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import lammps' 2>/dev/null; then
   echo "installing LAMMPS into $venv (first use)" >&2
-  python3 -m venv "$venv" >&2
+  if ! python3 -m venv "$venv" >&2; then
+    # Debian's own python3 keeps venv in a separate package.
+    (apt-get update -qq && apt-get install -y -qq python3-venv) >&2
+    python3 -m venv "$venv" >&2
+  fi
   "$venv/bin/pip" install -q lammps >&2
 fi
 if ! ldconfig -p | grep -q 'libmpich.so.12'; then
