@@ -63,7 +63,9 @@ function loop() {
   const now = performance.now();
   const wallDt = Math.min(0.25, (now - last) / 1000);
   last = now;
-  const stepping = demo && !failed && visible && !atEnd() && (running || stepOnce > 0);
+  // Active: the run can go on (loaded, not failed, shown, not held at the end).
+  const active = demo && !failed && visible && !atEnd();
+  const stepping = active && (running || stepOnce > 0);
   if (stepping) {
     if (running) target += speed * wallDt;
     else target = demo.time_s() + stepOnce;
@@ -86,14 +88,14 @@ function loop() {
     target = demo.time_s();
   }
   // A frame only when something changed since the last one.
-  const now_ = demo && `${runId}:${demo.time_s()}:${failed}:${atEnd()}:${running}`;
-  if (demo && frameWanted && now_ !== shown) {
-    shown = now_;
+  const seen = demo && `${runId}:${demo.time_s()}:${failed}:${atEnd()}:${running}`;
+  if (demo && frameWanted && seen !== shown) {
+    shown = seen;
     sendFrame();
   }
   // Idle (paused, failed, hidden or at the end): no steps, and the loop only looks in
   // ten times a second instead of spinning.
-  if (stepping || (running && !failed && visible && !atEnd())) channel.port2.postMessage(0);
+  if (active && running) channel.port2.postMessage(0);
   else setTimeout(loop, 100);
 }
 

@@ -156,13 +156,11 @@ pub fn contact_site(
     let mut torque_b = if flat { DVec3::ZERO } else { -(cb * arm) };
     let amount = c.rolling_friction * f.normal_elastic;
     if c.relative_rolling && !flat {
-        let w_rel = a.omega - b.omega;
-        let rolling = w_rel - w_rel.dot(n) * n;
         let tr = relative_torque(
-            w_rel,
+            a.omega - b.omega,
             n,
             amount * r_eff,
-            a.inv_inertia.about(rolling) + b.inv_inertia.about(rolling),
+            |rolling| a.inv_inertia.about(rolling) + b.inv_inertia.about(rolling),
             dt,
         );
         torque_a += tr;

@@ -105,12 +105,14 @@ pub fn grain_detector_contacts(
 
 /// Detector `d` as one side of a contact under the constants `c`.
 fn body_side(d: &RigidBody, c: &PairConstants) -> Side {
+    let iw = d.inv_inertia_world();
     Side {
         radius: d.radius,
         inv_mass: 1.0 / d.mass,
         vel: d.velocity(),
-        omega: d.angular_velocity(),
-        inv_inertia: InvInertia::Body(d.inv_inertia_world()),
+        // ω = I_w⁻¹ L, as `RigidBody::angular_velocity`, with I_w⁻¹ formed once.
+        omega: iw * d.angular_momentum,
+        inv_inertia: InvInertia::Body(iw),
         effective_lever: c.effective_rolling_lever,
     }
 }
@@ -126,7 +128,12 @@ pub fn detector_wall_contacts(
     hist.walls.resize(planes.len(), DVec3::ZERO);
     hist.wall_force.resize(planes.len(), DVec3::ZERO);
     let p = d.position();
-    let body = body_side(d, c);
+    // Against a wall the lever is the detector's own, r − δ/2, whatever
+    // `conventions.detector_rolling_lever` says (it is for round partners).
+    let body = Side {
+        effective_lever: false,
+        ..body_side(d, c)
+    };
     for ((plane, xi), wf) in planes
         .iter()
         .zip(hist.walls.iter_mut())
@@ -237,10 +244,13 @@ pub fn detector_detector_contact(
     b.torque += ang_b * inv_dt;
     if relative {
         // The pair's rolling amount averaged over the step, against ωa − ωb.
-        let w_rel = sa.omega - sb.omega;
-        let rolling = w_rel - w_rel.dot(n_last) * n_last;
-        let inv_sum = sa.inv_inertia.about(rolling) + sb.inv_inertia.about(rolling);
-        let tr = relative_torque(w_rel, n_last, roll_a * inv_dt, inv_sum, dt);
+        let tr = relative_torque(
+            sa.omega - sb.omega,
+            n_last,
+            roll_a * inv_dt,
+            |rolling| sa.inv_inertia.about(rolling) + sb.inv_inertia.about(rolling),
+            dt,
+        );
         a.torque += tr;
         b.torque -= tr;
     } else {

@@ -78,15 +78,15 @@ pub fn apply_to_sphere(
 /// As in LIGGGHTS, the torque is −budget ŵrel with its component along the normal
 /// (the twist) removed. Unlike LIGGGHTS, it is capped so that it alone cannot
 /// reverse the rolling part of ωi − ωj within the step `dt` (s):
-/// `inv_inertia_sum` is the sum of the two bodies' inverse moments of inertia about
-/// that direction (1/(kg·m²)). Below [`OMEGA_EPS`] it is zero: the relative model
-/// has no static part.
+/// `inv_inertia_sum` gives the sum of the two bodies' inverse moments of inertia
+/// (1/(kg·m²)) about the direction of that rolling part, which it is passed. Below
+/// [`OMEGA_EPS`] the torque is zero: the relative model has no static part.
 #[inline(always)]
 pub fn relative_torque(
     w_rel: DVec3,
     n: DVec3,
     budget_nm: f64,
-    inv_inertia_sum: f64,
+    inv_inertia_sum: impl FnOnce(DVec3) -> f64,
     dt: f64,
 ) -> DVec3 {
     let w2 = w_rel.length_squared();
@@ -99,7 +99,7 @@ pub fn relative_torque(
         return DVec3::ZERO;
     }
     let wanted = budget_nm * len / w2.sqrt();
-    let cap = len / (dt * inv_inertia_sum);
+    let cap = len / (dt * inv_inertia_sum(rolling));
     rolling * (-wanted.min(cap) / len)
 }
 
@@ -113,18 +113,18 @@ mod tests {
     #[test]
     fn relative_torque_opposes_the_rolling_part_of_the_relative_spin() {
         let n = DVec3::Y;
-        let t = relative_torque(DVec3::new(0.0, 0.0, 2.0), n, 3.0, 1.0, 1e-3);
+        let t = relative_torque(DVec3::new(0.0, 0.0, 2.0), n, 3.0, |_| 1.0, 1e-3);
         assert!((t - DVec3::new(0.0, 0.0, -3.0)).length() < 1e-12, "τ = {t}");
-        let t = relative_torque(DVec3::new(0.0, 2.0, 0.0), n, 3.0, 1.0, 1e-3);
+        let t = relative_torque(DVec3::new(0.0, 2.0, 0.0), n, 3.0, |_| 1.0, 1e-3);
         assert_eq!(t, DVec3::ZERO, "a twist gets no rolling torque");
-        let t = relative_torque(DVec3::new(3.0, 4.0, 0.0), n, 5.0, 1.0, 1e-3);
+        let t = relative_torque(DVec3::new(3.0, 4.0, 0.0), n, 5.0, |_| 1.0, 1e-3);
         assert!((t - DVec3::new(-3.0, 0.0, 0.0)).length() < 1e-12, "τ = {t}");
     }
 
     /// The cap: over one step the torque removes at most the relative rolling spin.
     #[test]
     fn relative_torque_cannot_reverse_the_relative_spin() {
-        let t = relative_torque(DVec3::new(0.0, 0.0, 1e-3), DVec3::Y, 100.0, 4.0, 0.5);
+        let t = relative_torque(DVec3::new(0.0, 0.0, 1e-3), DVec3::Y, 100.0, |_| 4.0, 0.5);
         // Δ(ωi − ωj) = τ dt (1/Ii + 1/Ij) = −1e-3 exactly.
         assert!((t.z * 0.5 * 4.0 + 1e-3).abs() < 1e-15, "τ = {t}");
     }

@@ -209,7 +209,6 @@ impl Scenario {
             &self.gravity_m_s2,
             Bound::within(-100.0, 100.0, "m/s²"),
         );
-        // An optional key that is absent stands in with a valid value.
         v.rows(&[
             ("duration_s", self.duration_s, Bound::above(0.0, 1e5, "s")),
             (
@@ -217,21 +216,23 @@ impl Scenario {
                 self.output_interval_s,
                 Bound::above(0.0, 1e5, "s"),
             ),
-            (
-                "time_step.dt_s",
-                t.dt_s.unwrap_or(1e-4),
-                Bound::above(0.0, 1.0, "s"),
-            ),
-            (
-                "time_step.rayleigh_fraction",
-                t.rayleigh_fraction,
-                Bound::within(0.01, 1.0, ""),
-            ),
-            (
+        ]);
+        if let Some(dt) = t.dt_s {
+            v.row("time_step.dt_s", dt, Bound::above(0.0, 1.0, "s"));
+        }
+        v.row(
+            "time_step.rayleigh_fraction",
+            t.rayleigh_fraction,
+            Bound::within(0.01, 1.0, ""),
+        );
+        if let Some(speed) = t.max_speed_m_s {
+            v.row(
                 "time_step.max_speed_m_s",
-                t.max_speed_m_s.unwrap_or(1.0),
+                speed,
                 Bound::above(0.0, 1e3, "m/s"),
-            ),
+            );
+        }
+        v.rows(&[
             (
                 "time_step.min_steps_per_contact",
                 t.min_steps_per_contact,
@@ -376,8 +377,6 @@ impl Scenario {
                     }
                 }
             }
-            // Both detectors and the straight tether between them must fit.
-            let span = self.detector_centre_distance() + 2.0 * d.radius_m;
             v.rows(&[
                 (
                     "detectors.start_gap_m",
@@ -392,13 +391,17 @@ impl Scenario {
                         Some("groove.length_x_m − detectors.radius_m"),
                     ),
                 ),
-                (
+            ]);
+            if gr.walls {
+                // Both detectors and the straight tether between them must fit.
+                let span = self.detector_centre_distance() + 2.0 * d.radius_m;
+                v.row(
                     "groove.width_z_m",
-                    if gr.walls { gr.width_z_m } else { span },
+                    gr.width_z_m,
                     Bound::within(span, 100.0, "m")
                         .named(Some("tether.length_m + 4 × detectors.radius_m"), None),
-                ),
-            ]);
+                );
+            }
         }
         let te = &self.tether;
         if te.enabled {
