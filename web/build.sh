@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the browser demo into www/: the wasm (release, wasm-bindgen --target web,
-# then wasm-opt from npm binaryen when it shrinks it) and the pre-settled bed asset.
-# Installs the wasm target, wasm-bindgen-cli at the Cargo.lock version and binaryen
-# when they are missing.
+# then wasm-opt from npm binaryen when it shrinks it), the plotting library (uPlot from
+# npm, into www/vendor) and the pre-settled bed asset. Installs the wasm target,
+# wasm-bindgen-cli at the Cargo.lock version and the npm packages when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +13,14 @@ wasm-bindgen --target web --no-typescript --out-dir www/pkg \
   target/wasm32-unknown-unknown/release/tetherdem_web.wasm
 
 bash web/wasm-opt.sh www/pkg/tetherdem_web_bg.wasm
+
+# uPlot (MIT), the live plots' library, at the version of web/package-lock.json.
+if [ ! -f web/node_modules/uplot/dist/uPlot.iife.min.js ]; then
+  npm install --prefix web --no-audit --no-fund
+fi
+mkdir -p www/vendor
+cp web/node_modules/uplot/dist/uPlot.iife.min.js web/node_modules/uplot/dist/uPlot.min.css \
+  web/node_modules/uplot/LICENSE www/vendor/
 
 # The pre-settled bed of the reduced preset (seed 1), the same bed as
 # `tetherdem paper`'s; remade when the solver changes.

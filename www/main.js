@@ -1,29 +1,92 @@
-// tetherdem browser demo, page thread: starts the simulation thread (sim-worker.js,
-// the wasm core, which loads the pre-settled bed), reads the core's contract from it,
-// and draws the views (views.js), the live plots (plots.js) and the readouts from the
-// frames it sends; settings.js keeps the visitor's settings.
+// tetherdem browser demo, page thread: starts two simulation threads (sim-worker.js,
+// the wasm core on the pre-settled bed: the tethered run and its untethered twin, one
+// per core), keeps them in lockstep by asking both for the same simulated time in
+// rounds, and draws the views (views.js), the live plots (plots.js), the study's
+// metrics (the core's, run here) and the readouts; settings.js keeps the settings.
 
 import { applyLimits, defaults, settingsFromUrl, syncControls, writeUrl } from './settings.js';
-import { drawOblique, drawTop } from './views.js';
+import { drawOblique, drawTop, showColourBar } from './views.js';
 import { drawPlots } from './plots.js';
+import init, { compare_metrics } from './pkg/tetherdem_web.js';
 
 const $ = (id) => document.getElementById(id);
 
-let worker;          // the simulation thread
 let contract = null; // the core's layouts, limits and defaults (wasm `contract()`)
 let asked = 0;       // the run last asked for (increments on every restart)
+let runCompare = true; // whether the run asked for compares (the twin runs beside it)
 let running = true;
 let settings = null;
-let samples = [];    // one array of contract.sample_fields per output interval
-let twinSamples = []; // the same for the untethered twin (compare mode)
-let drawn = 0;       // the frame last drawn (its seq)
+let drawn = -1;      // the round last drawn
+let rounds = 0;      // rounds completed
 let summaryShown = false; // the end-of-study card was shown for this run
-let hiddenPaused = false; // the page is hidden, so the worker was told to idle
+let hiddenPaused = false; // the page is hidden, so no steps are asked for
 let groove = [1.4, 1.1, 0.15];
 let grainCount = 0;
-let latest = null;   // the last frame of the current run
-let csvWaiter = null;
-const perf = { frames: 0, window: [], shown: 0, rtf: NaN, fps: NaN };
+let keepRunning = false; // past the study's end, on the visitor's word
+let stepRequest = 0; // simulated seconds of one step while paused (s)
+let goal = 0;        // simulated time the wall clock × speed asks for (s)
+let lastIssue = 0;   // wall clock of the last round's planning (ms)
+let inFlight = [];   // the rounds asked for and not yet complete: { targets, time }
+let lastDone = null; // when the last round completed: { at (ms), time (s) }
+let msPerSimS = 2000; // measured wall time per simulated second of a round (ms)
+let metrics = null;  // the study's metrics of the pair so far
+const ROUND_MS = 30; // a round of steps takes at most about this, for ≥ 30 frames a second
+const QUEUED = 2;    // rounds in flight: the threads go on with the next while the page draws
+const perf = { frames: 0, window: [], shown: 0, rtf: NaN, fps: NaN, drawMs: 0 };
+
+/**
+ * One simulation thread (sim-worker.js) with one core run: the tethered run, or in
+ * compare mode also its untethered twin, on the other core.
+ */
+class Sim {
+  constructor(name) {
+    this.name = name;
+    this.worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
+    this.latest = null;  // the last frame of the current run
+    this.queue = [];     // its frames not yet shown (a round completes when all runs are there)
+    this.shown = null;   // the frame of the last completed round: what is drawn
+    this.samples = [];   // one array of contract.sample_fields per output interval
+    this.waiting = null; // the one request being waited for: { answer, resolve, reject }
+    this.csvWaiter = null;
+    this.worker.onmessage = (ev) => this.onMessage(ev.data);
+    this.worker.onerror = (e) => {
+      if (this.waiting) { this.waiting.reject(new Error(e.message)); this.waiting = null; }
+    };
+  }
+
+  onMessage(m) {
+    if (m.type === 'frame') onFrame(this, m);
+    else if (m.type === 'csv' && this.csvWaiter) { this.csvWaiter(m.text); this.csvWaiter = null; }
+    else if (m.type === 'error') {
+      showMessage(m.message);
+      if (this.waiting) { this.waiting.reject(new Error(m.message)); this.waiting = null; }
+    } else if (this.waiting && m.type === this.waiting.answer) {
+      const w = this.waiting;
+      this.waiting = null;
+      w.resolve(m);
+    }
+  }
+
+  /** Asks for `type` and waits for the answer of type `answer`. */
+  ask(type, answer, payload = {}) {
+    return new Promise((resolve, reject) => {
+      this.waiting = { answer, resolve, reject };
+      this.worker.postMessage({ type, ...payload });
+    });
+  }
+
+  post(m) { this.worker.postMessage(m); }
+
+  /** Whether its last frame belongs to the current run. */
+  current() { return this.latest && this.latest.runId === asked; }
+}
+
+let main, twin; // the tethered (or single) run, and the untethered twin
+
+/** The runs of the current mode. */
+function sims() {
+  return runCompare ? [main, twin] : [main];
+}
 
 function showMessage(text) {
   const m = $('message');
@@ -31,8 +94,10 @@ function showMessage(text) {
   m.hidden = !text;
 }
 
-function params() {
-  return { vx_mm_s: settings.vx, vy_mm_s: settings.vy, tethered: settings.tether, compare: settings.compare };
+/** The settings of the main run and of the twin. */
+function runParams() {
+  const p = { vx_mm_s: settings.vx, vy_mm_s: settings.vy, sleep: settings.sleep };
+  return [{ ...p, tethered: settings.tether || settings.compare }, { ...p, tethered: false }];
 }
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
@@ -57,50 +122,150 @@ function showMetrics(m) {
 function restart() {
   showMessage(''); // a note about the address no longer applies
   asked += 1;
-  worker.postMessage({ type: 'params', id: asked, params: params() });
+  runCompare = settings.compare;
+  const [pm, pt] = runParams();
+  main.post({ type: 'params', id: asked, params: pm });
+  twin.post({ type: 'params', id: asked, params: pt });
+  newRun();
   writeUrl(settings);
 }
 
-// ---------------------------------------------------------------- loop
+/** Forgets the last run's rounds: the new one starts at t = 0. */
+function newRun() {
+  for (const sim of [main, twin]) sim.shown = null;
+  inFlight = [];
+  lastDone = null;
+  goal = 0;
+  keepRunning = false;
+  stepRequest = 0;
+  metrics = null;
+}
 
-/** A frame from the simulation thread: keep it if it belongs to the current run. */
-function onFrame(m) {
+// ---------------------------------------------------------------- lockstep
+
+/** A frame from a simulation thread: keep it if it belongs to the current run. */
+function onFrame(sim, m) {
   if (m.runId !== asked) return;
-  if (!latest || latest.runId !== m.runId) {
-    samples = [];
-    twinSamples = [];
+  if (!sim.current()) {
+    sim.samples = [];
+    sim.queue = [];
     perf.window = []; // rates restart with the run
     summaryShown = false;
     $('summary').hidden = true;
   }
   const n = contract.sample_fields.length;
-  for (let i = 0; i < m.samples.length; i += n) samples.push(Array.from(m.samples.subarray(i, i + n)));
-  for (let i = 0; i < m.twinSamples.length; i += n) twinSamples.push(Array.from(m.twinSamples.subarray(i, i + n)));
-  showMetrics(m.metrics);
-  if (m.ended && !summaryShown) {
+  for (let i = 0; i < m.samples.length; i += n) sim.samples.push(Array.from(m.samples.subarray(i, i + n)));
+  sim.latest = m;
+  sim.queue.push(m);
+  if (m.failed) {
+    // The run keeps what it computed; the controls go back to "Play".
+    if (running) togglePlay();
+    showMessage(`${sim === twin ? 'The untethered run' : 'The run'} stopped at t = ${m.time.toFixed(2)} s: ${m.failed}. `
+      + 'Its data up to then can still be downloaded; choose other speeds or press Reset.');
+  }
+  const runs = sims();
+  if (!runs.every((r) => r.current())) return;
+  // A round is complete once every run reached its target (or failed); the frames
+  // of a run arrive in order, so the rounds complete in order.
+  const done = (rd) => runs.every((r, k) => r.latest.failed || r.latest.steps >= rd.targets[k]);
+  if (inFlight.length && !done(inFlight[0])) return;
+  if (!inFlight.length && lastDone) return; // a new run's first frames count once
+  let rd = null;
+  while (inFlight.length && done(inFlight[0])) rd = inFlight.shift();
+  // Each run's frame at the round's target: the pair drawn is in lockstep.
+  runs.forEach((r, k) => {
+    while (r.queue.length > 1 && rd && !r.queue[0].failed && r.queue[0].steps < rd.targets[k]) r.queue.shift();
+    r.shown = r.queue.shift() || r.latest;
+  });
+  const now = performance.now();
+  const t = runs[0].latest.time;
+  // Throughput: wall time per simulated second between completed rounds.
+  if (lastDone && t > lastDone.time && inFlight.length + 1 >= QUEUED) {
+    msPerSimS = 0.7 * msPerSimS + 0.3 * ((now - lastDone.at) / (t - lastDone.time));
+  }
+  lastDone = { at: now, time: t };
+  rounds += 1;
+  if (runCompare) {
+    metrics = compare_metrics(flat(twin.samples), flat(main.samples));
+    showMetrics(metrics);
+  }
+  const ended = atEnd();
+  if (ended && !summaryShown) {
     summaryShown = true;
-    $('summary').hidden = !m.compare;
-    if (m.compare) $('keep').focus();
+    $('summary').hidden = !runCompare;
+    if (runCompare) $('keep').focus();
   }
-  if (m.failed && !(latest && latest.failed)) {
-    showMessage(`The run stopped: ${m.failed}. Its data up to then can still be downloaded; change a setting or press Reset.`);
+  plan(performance.now());
+}
+
+/** Samples as one flat Float64Array, for the core's metrics. */
+function flat(samples) {
+  const n = contract.sample_fields.length;
+  const out = new Float64Array(samples.length * n);
+  samples.forEach((s, i) => out.set(s, i * n));
+  return out;
+}
+
+/** Whether the run is held at the end of the study's duration (its step count). */
+function atEnd() {
+  return !keepRunning && main.current() && main.latest.steps >= main.latest.studySteps;
+}
+
+/**
+ * Plans the next round: both runs to the same simulated time, what the wall clock
+ * × the speed asks for, at most half a second ahead and about ROUND_MS of work, and
+ * not past the study's end unless kept running. Paused, hidden, failed or ended,
+ * no round is asked for and the threads idle.
+ */
+function plan(now) {
+  const runs = sims();
+  if (inFlight.length >= QUEUED || !runs.every((r) => r.current())) return;
+  // From the last target asked for (or the runs' time).
+  const t = inFlight.length ? inFlight[inFlight.length - 1].time : runs[0].latest.time;
+  const failed = runs.some((r) => r.latest.failed);
+  let wanted;
+  if (failed || hiddenPaused || atEnd()) {
+    wanted = t;
+    stepRequest = 0;
+  } else if (stepRequest > 0) {
+    wanted = t + stepRequest;
+    stepRequest = 0;
+  } else if (running) {
+    goal = Math.min(Math.max(goal, t) + settings.speed * Math.min(0.25, (now - lastIssue) / 1000), t + 0.5);
+    wanted = Math.min(goal, t + Math.max(ROUND_MS / msPerSimS, contract.output_interval_s / 10));
+  } else {
+    wanted = t;
   }
-  latest = m;
+  lastIssue = now;
+  const last = inFlight.length ? inFlight[inFlight.length - 1].targets : runs.map((r) => r.latest.steps);
+  const targets = runs.map((r) => {
+    const steps = Math.round(wanted / r.latest.dt);
+    return keepRunning ? steps : Math.min(steps, r.latest.studySteps);
+  });
+  if (targets.every((n, k) => n <= last[k])) return;
+  inFlight.push({ targets, time: wanted });
+  runs.forEach((r, k) => r.post({ type: 'to', id: asked, steps: targets[k] }));
+  plan(now); // and queue the one after
 }
 
 function tick(now) {
-  worker.postMessage({ type: 'frame' });
-  // Redraw only for a new frame: a paused, finished or hidden run costs nothing.
-  if (latest && latest.seq !== drawn) {
-    drawn = latest.seq;
-    const twin = latest.compare ? { detectors: latest.twinDetectors, samples: twinSamples } : null;
-    const view = { contract, groove, samples, twin, shade: settings.shade, tethered: settings.tether || settings.compare };
+  plan(now);
+  // Redraw only after a new round: a paused, finished or hidden run costs nothing.
+  if (main.current() && main.shown && rounds !== drawn && (!runCompare || (twin.current() && twin.shown))) {
+    drawn = rounds;
+    const t0 = performance.now();
+    const latest = main.shown;
+    const pair = runCompare ? { detectors: twin.shown.detectors, samples: twin.samples } : null;
+    const view = {
+      contract, groove, samples: main.samples, twin: pair, shade: settings.shade,
+      tethered: settings.tether || runCompare,
+    };
     drawTop($('top-view'), view, latest.frame, latest.detectors, latest.tether);
     drawOblique($('oblique-view'), view, latest.frame, latest.detectors, latest.tether);
     drawPlots(view);
+    perf.drawMs = 0.9 * perf.drawMs + 0.1 * (performance.now() - t0);
     perf.frames += 1;
-    // Rates over the last 3 s of wall time (a 1 s window jitters with the worker's
-    // stepping chunks), shown twice a second.
+    // Rates over the last 3 s of wall time (a 1 s window jitters), shown twice a second.
     perf.window.push([now, latest.time, perf.frames]);
     while (perf.window.length > 2 && now - perf.window[0][0] > 3000) perf.window.shift();
     if (now - perf.shown >= 500 && now - perf.window[0][0] >= 900) {
@@ -109,14 +274,31 @@ function tick(now) {
       perf.rtf = running ? (latest.time - s0) / elapsed : 0;
       perf.fps = (perf.frames - f0) / elapsed;
       perf.shown = now;
-      $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
-      $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
+      showRates(now - w0 >= 2500);
     }
     $('time').textContent = `${latest.time.toFixed(2)} / ${contract.study_duration_s} s`;
-    const lastSample = samples[samples.length - 1];
-    $('force').textContent = (settings.tether || settings.compare) && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
+    const lastSample = main.samples[main.samples.length - 1];
+    $('force').textContent = view.tethered && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
   }
   requestAnimationFrame(tick);
+}
+
+/**
+ * The real-time factor and frame rate; a speed that this machine cannot keep up
+ * with (measured over a full window, while running) is marked as such, in the
+ * readout and in the speed list.
+ */
+function showRates(settled) {
+  $('rtf').textContent = `×${perf.rtf.toFixed(2)}`;
+  $('fps').textContent = `${perf.fps.toFixed(0)} fps`;
+  if (!settled || !running || atEnd() || hiddenPaused) return;
+  const short = perf.rtf < 0.9 * settings.speed;
+  $('rtf').classList.toggle('warn', short);
+  $('rtf').title = short ? `this machine reaches ×${perf.rtf.toFixed(2)}, not the ×${settings.speed} chosen` : '';
+  const opt = $('speed').selectedOptions[0];
+  if (opt) {
+    opt.textContent = short ? `${settings.speed}× (reaches ×${perf.rtf.toFixed(2)} here)` : `${settings.speed}× real time`;
+  }
 }
 
 function bindControls() {
@@ -149,37 +331,43 @@ function bindControls() {
     });
   }
   $('step').addEventListener('click', () => {
-    worker.postMessage({ type: 'step', seconds: contract.output_interval_s });
+    stepRequest = contract.output_interval_s;
+    plan(performance.now());
   });
   $('keep').addEventListener('click', () => {
-    worker.postMessage({ type: 'keep' });
+    keepRunning = true;
     $('summary').hidden = true;
+    plan(performance.now());
   });
   $('summary-close').addEventListener('click', () => { $('summary').hidden = true; });
   document.addEventListener('visibilitychange', () => {
     hiddenPaused = document.hidden;
-    worker.postMessage({ type: 'visible', value: !document.hidden });
+    perf.window = [];
+    plan(performance.now());
   });
   $('speed').addEventListener('change', () => {
     settings.speed = Number($('speed').value);
-    worker.postMessage({ type: 'speed', value: settings.speed });
+    for (const o of $('speed').options) o.textContent = `${o.value}× real time`;
+    $('rtf').classList.remove('warn');
+    perf.window = [];
     writeUrl(settings);
   });
   $('shade').addEventListener('change', () => {
     settings.shade = $('shade').value;
-    $('legend-shade').textContent = `grains coloured by ${settings.shade}`;
+    syncControls(settings);
+    showColourBar($('colour-bar'), settings.shade, groove[2]);
+    drawn = -1;
   });
   $('play').addEventListener('click', togglePlay);
   $('reset-all').addEventListener('click', () => {
-    settings = { ...defaults(contract), shade: 'height' };
-    $('shade').value = 'height';
-    $('legend-shade').textContent = 'grains coloured by height';
+    settings = defaults(contract);
     syncControls(settings);
-    worker.postMessage({ type: 'speed', value: settings.speed });
+    showColourBar($('colour-bar'), settings.shade, groove[2]);
     if (!running) togglePlay();
     restart();
   });
   $('help-close').addEventListener('click', () => { $('help').hidden = true; });
+  $('help-open').addEventListener('click', () => { $('help').hidden = !$('help').hidden; });
   // Keyboard shortcuts, outside the form controls: space play/pause, s step,
   // r reset, a reset all, c compare, ? help.
   document.addEventListener('keydown', (ev) => {
@@ -197,106 +385,112 @@ function bindControls() {
   });
   $('reset').addEventListener('click', () => {
     asked += 1;
-    worker.postMessage({ type: 'reset', id: asked });
+    runCompare = settings.compare;
+    main.post({ type: 'reset', id: asked });
+    // The twin may hold other settings (single mode): give it the current ones.
+    twin.post({ type: 'params', id: asked, params: runParams()[1] });
+    newRun();
     showMessage('');
   });
   $('download').addEventListener('click', async () => {
-    const text = await new Promise((resolve) => { csvWaiter = resolve; worker.postMessage({ type: 'csv' }); });
-    const blob = new Blob([text], { type: 'text/csv' });
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(blob);
-    a.download = `tetherdem_vx${settings.vx}_vy${settings.vy}_${settings.tether ? 'tethered' : 'untethered'}.csv`;
-    document.body.appendChild(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+    const runs = runCompare ? [[main, 'tethered'], [twin, 'untethered']] : [[main, settings.tether ? 'tethered' : 'untethered']];
+    for (const [sim, label] of runs) {
+      const text = await new Promise((resolve) => { sim.csvWaiter = resolve; sim.post({ type: 'csv' }); });
+      const blob = new Blob([text], { type: 'text/csv' });
+      const a = document.createElement('a');
+      a.href = URL.createObjectURL(blob);
+      a.download = `tetherdem_vx${settings.vx}_vy${settings.vy}_${label}.csv`;
+      document.body.appendChild(a);
+      a.click();
+      a.remove();
+      setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+    }
   });
 }
 
 /** Plays or pauses; the button is named after what it does next. */
 function togglePlay() {
   running = !running;
-  worker.postMessage({ type: 'running', value: running });
   $('play').textContent = running ? 'Pause' : 'Play';
+  $('play').setAttribute('aria-label', running ? 'Pause the simulation' : 'Play the simulation');
   perf.window = [];
+  plan(performance.now());
 }
 
-/** Asks the simulation thread for `type` and waits for its answer of `answer`. */
-function ask(type, answer, payload = {}) {
-  return new Promise((resolve, reject) => {
-    waiting = { answer, resolve, reject };
-    worker.postMessage({ type, ...payload });
-  });
-}
-let waiting = null;  // the one request being waited for: { answer, resolve, reject }
-
-async function main() {
-  worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
-  worker.onmessage = (ev) => {
-    const m = ev.data;
-    if (m.type === 'frame') onFrame(m);
-    else if (m.type === 'csv' && csvWaiter) { csvWaiter(m.text); csvWaiter = null; }
-    else if (m.type === 'error') {
-      showMessage(m.message);
-      if (waiting) { waiting.reject(new Error(m.message)); waiting = null; }
-    } else if (waiting && m.type === waiting.answer) {
-      const w = waiting;
-      waiting = null;
-      w.resolve(m);
-    }
-  };
-  worker.onerror = (e) => {
-    if (waiting) { waiting.reject(new Error(e.message)); waiting = null; }
-  };
-  contract = (await ask('contract', 'contract')).contract;
+async function start() {
+  // The page thread runs the core too, for the metrics of the pair (no stepping).
+  const wasmReady = init();
+  main = new Sim('tethered');
+  twin = new Sim('untethered');
+  contract = (await main.ask('contract', 'contract')).contract;
+  await wasmReady;
   applyLimits(contract);
   const { s, notes } = settingsFromUrl(contract);
-  settings = { ...s, shade: 'height' };
+  settings = s;
   syncControls(settings);
   if (notes.length) showMessage(notes.join(' '));
   asked = 1;
-  const ready = await ask('init', 'ready', { id: asked, params: params() });
+  runCompare = settings.compare;
+  const [pm, pt] = runParams();
+  // Both threads load the bed at once; the twin sends no grains (they are not drawn).
+  const [ready] = await Promise.all([
+    main.ask('init', 'ready', { id: asked, params: pm }),
+    twin.ask('init', 'ready', { id: asked, params: pt, grains: false }),
+  ]);
   groove = ready.groove;
   grainCount = ready.grains;
   $('grains').textContent = `${ready.grains}`;
-  worker.postMessage({ type: 'speed', value: settings.speed });
+  showColourBar($('colour-bar'), settings.shade, groove[2]);
   writeUrl(settings);
   bindControls();
+  $('play').setAttribute('aria-label', 'Pause the simulation');
   // Ready once the first frame of the run is in.
   await new Promise((resolve) => {
-    const wait = () => (latest ? resolve() : (worker.postMessage({ type: 'frame' }), setTimeout(wait, 20)));
+    const wait = () => (main.current() ? resolve() : setTimeout(wait, 20));
     wait();
   });
+  lastIssue = performance.now();
   requestAnimationFrame(tick);
 }
 
-const ready = main();
+const ready = start();
 window.tetherdem = {
   ready: ready.then(() => true),
-  state: () => ({
-    vx_mm_s: settings ? settings.vx : NaN,
-    vy_mm_s: settings ? settings.vy : NaN,
-    tethered: settings ? settings.tether : true,
-    time_s: latest ? latest.time : 0,
-    running,
-    grains: grainCount,
-    tether_nodes: latest ? latest.tether.length / 3 : 0,
-    realtime_factor: perf.rtf,
-    fps: perf.fps,
-    run_id: latest ? latest.runId : 0,
-    // The parameters the core run in the worker actually has (not the page's controls).
-    core: latest ? latest.params : null,
-    failed: latest ? latest.failed : null,
-    compare: latest ? latest.compare : null,
-    ended: latest ? latest.ended : false,
-    metrics: latest ? latest.metrics : null,
-    state_hash: latest ? latest.stateHash : null,
-    twin_state_hash: latest ? latest.twinStateHash : null,
-    samples: samples.length,
-    twin_samples: twinSamples.length,
-    hidden: hiddenPaused,
-    // Whether the simulation thread itself was running at the last frame.
-    worker_running: latest ? latest.running : null,
-  }),
+  busy: () => [main, twin].map((s) => (s.latest ? s.latest.busyMs : 0)),
+  state: () => {
+    // The pair last drawn (both at the same step).
+    const latest = main && main.current() ? main.shown || main.latest : null;
+    const pair = runCompare && twin && twin.current() ? twin.shown || twin.latest : null;
+    return {
+      vx_mm_s: settings ? settings.vx : NaN,
+      vy_mm_s: settings ? settings.vy : NaN,
+      tethered: settings ? settings.tether : true,
+      time_s: latest ? latest.time : 0,
+      running,
+      grains: grainCount,
+      tether_nodes: latest ? latest.tether.length / 3 : 0,
+      realtime_factor: perf.rtf,
+      fps: perf.fps,
+      draw_ms: perf.drawMs,
+      ms_per_sim_s: msPerSimS,
+      run_id: latest ? latest.runId : 0,
+      // What the core runs in the threads actually have (not the page's controls).
+      core: latest ? { ...latest.params, compare: Boolean(pair) } : null,
+      failed: latest ? latest.failed || (pair && pair.failed) : null,
+      compare: latest ? Boolean(pair) : null,
+      ended: atEndSafe(),
+      metrics,
+      state_hash: latest ? latest.stateHash : null,
+      twin_state_hash: pair ? pair.stateHash : null,
+      twin_time_s: pair ? pair.time : null,
+      samples: main ? main.samples.length : 0,
+      twin_samples: pair ? twin.samples.length : 0,
+      awake: latest ? latest.awake : null,
+      hidden: hiddenPaused,
+      // Whether steps were asked of the simulation threads and not yet all taken.
+      worker_running: inFlight.length > 0,
+    };
+  },
 };
+function atEndSafe() { return Boolean(main && contract && atEnd()); }
 ready.catch((e) => showMessage(`The demo could not start: ${e}`));

@@ -1,126 +1,159 @@
-// tetherdem browser demo: the live plots (displacement of both detectors, tether
-// connection force) against time, with 1-2-5 axis ranges.
+// tetherdem browser demo: the live plots against time, drawn with uPlot (vendored
+// into www/vendor by web/build.sh; device-pixel-ratio aware, with proper ticks):
+// the displacement of both detectors (tethered solid, untethered dashed), the
+// difference tethered − untethered, and the tether's connection force on a log axis
+// that the landing spike does not flatten. Lines carry direct a/b labels, so that
+// they are told apart without colour.
 
 import { COLOR_A, COLOR_B } from './views.js';
 
-/** The range [lo, hi] widened to whole multiples of a 1-2-5 step, and that step. */
-function niceRange(lo, hi) {
-  if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
-  const raw = (hi - lo) / 4;
-  const mag = 10 ** Math.floor(Math.log10(raw));
-  const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => s >= raw);
-  return [Math.floor(lo / step) * step, Math.ceil(hi / step) * step, step];
-}
+const uPlot = window.uPlot;
+const AXIS = { stroke: '#9aa7b4', grid: { stroke: '#223041', width: 1 }, ticks: { stroke: '#35506b', width: 1, size: 4 }, font: '11px system-ui', size: 44 };
+const DASH = [6, 4];
+/** Connection forces below this are drawn at it (N): the log axis has no zero. */
+const FORCE_FLOOR_N = 1e-3;
 
-/** A tick value with just the decimals its step needs. */
-function tickLabel(v, step) {
-  return v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9)));
+/** A chart, kept per container and kind; remade when its series change. */
+const charts = new Map();
+/** The time axis's end (s) and the force axis's top (N), for the scales' ranges. */
+let tMax = 20, forceTop = 10;
+
+/** Direct labels at the last point of each labelled series ("a", "b"), in its colour. */
+function directLabels(u) {
+  const g = u.ctx;
+  const px = uPlot.pxRatio;
+  g.save();
+  g.font = `bold ${12 * px}px system-ui`;
+  g.textBaseline = 'middle';
+  const used = [];
+  u.series.forEach((s, i) => {
+    if (i === 0 || !s.show || !s.label_short) return;
+    const ys = u.data[i];
+    let j = ys.length - 1;
+    while (j >= 0 && (ys[j] === null || ys[j] === undefined)) j--;
+    if (j < 0) return;
+    const x = u.valToPos(u.data[0][j], 'x', true);
+    let y = u.valToPos(ys[j], s.scale, true);
+    // Keep labels of lines that end close together apart.
+    for (const v of used) if (Math.abs(v - y) < 12 * px) y = v + (y >= v ? 12 : -12) * px;
+    used.push(y);
+    g.fillStyle = s._stroke || s.stroke();
+    g.fillText(s.label_short, Math.min(x + 4 * px, u.bbox.left + u.bbox.width - 10 * px), y);
+  });
+  g.restore();
 }
 
 /**
- * One panel: `series` ({values, colour, dash}) against `t` (s) in `box`, time from 0
- * to at least `tEnd` (s), the value axis shared by every series.
+ * The chart `key` in `box` (a container element), with `series` ([{label, short,
+ * colour, dash}]), y label `yLabel` and y scale options `yScale`; created on first
+ * use and sized to its container.
  */
-function drawSeries(g, box, t, series, yLabel, fromZero = false, tEnd = 5) {
-  const [x0, y0, w, h] = box;
-  const tMax = Math.max(tEnd, t.length ? t[t.length - 1] : tEnd);
-  let lo = Infinity, hi = -Infinity;
-  for (const s of series) for (const v of s.values) { if (v < lo) lo = v; if (v > hi) hi = v; }
-  if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
-  if (fromZero) lo = 0;
-  let step;
-  [lo, hi, step] = niceRange(lo, hi);
-  if (fromZero) lo = Math.max(lo, 0); // an all-zero series still starts at 0
-  const X = (v) => x0 + (v / tMax) * w, Y = (v) => y0 + h - ((v - lo) / (hi - lo)) * h;
-  g.strokeStyle = '#35506b';
-  g.lineWidth = 1;
-  g.strokeRect(x0, y0, w, h);
-  g.fillStyle = '#9aa7b4';
-  g.font = '11px system-ui';
-  g.fillText(yLabel, x0 + 4, y0 + 12);
-  g.textAlign = 'right';
-  g.fillText(tickLabel(hi, step), x0 - 4, y0 + 10);
-  g.fillText(tickLabel(lo, step), x0 - 4, y0 + h);
-  g.textAlign = 'left';
-  if (lo < 0 && hi > 0) {
-    g.strokeStyle = '#26384a';
-    g.beginPath(); g.moveTo(x0, Y(0)); g.lineTo(x0 + w, Y(0)); g.stroke();
-    g.fillStyle = '#6b7886';
-    g.textAlign = 'right';
-    g.fillText('0', x0 - 4, Y(0) + 4);
-    g.textAlign = 'left';
+function chart(box, key, series, yLabel, yScale, xLabel) {
+  let c = charts.get(box.id + key);
+  if (!c) {
+    const el = document.createElement('div');
+    el.className = 'chart';
+    box.append(el);
+    const opts = {
+      width: 200, height: 100,
+      legend: { show: false },
+      cursor: { show: false },
+      select: { show: false },
+      padding: [6, 14, 0, 0],
+      scales: { x: { time: false, range: () => [0, tMax] }, y: yScale },
+      axes: [
+        { ...AXIS, size: xLabel ? 30 : 22, label: xLabel, labelSize: 14, labelFont: '11px system-ui' },
+        { ...AXIS, label: yLabel, labelSize: 16, labelFont: '11px system-ui', ...(yScale.distr === 3 ? { values: (u, v) => v.map(logTick), splits: decades } : {}) },
+      ],
+      series: [{}, ...series.map((s) => ({ label: s.label, label_short: s.short, stroke: s.colour, width: 1.6, dash: s.dash, points: { show: false }, spanGaps: false }))],
+      hooks: { draw: [directLabels] },
+    };
+    c = { el, u: new uPlot(opts, [[], ...series.map(() => [])], el), size: [el.clientWidth, el.clientHeight] };
+    // Sized to its box, as the box changes (not read while drawing: that forces a layout).
+    new ResizeObserver(([e]) => { c.size = [e.contentRect.width, e.contentRect.height]; }).observe(el);
+    charts.set(box.id + key, c);
   }
-  for (const s of series) {
-    g.strokeStyle = s.colour;
-    g.lineWidth = 1.6;
-    g.setLineDash(s.dash || []);
-    g.beginPath();
-    s.values.forEach((v, i) => (i ? g.lineTo(X(t[i]), Y(v)) : g.moveTo(X(t[i]), Y(v))));
-    g.stroke();
-  }
-  g.setLineDash([]);
-  // Time ticks every 5 s.
-  g.fillStyle = '#6b7886';
-  g.textAlign = 'center';
-  for (let s = 5; s < tMax; s += 5) g.fillText(String(s), X(s), y0 + h + 11);
-  g.textAlign = 'left';
-  return tMax;
+  const [w, h] = c.size.map(Math.floor);
+  if (w > 0 && h > 0 && (w !== c.u.width || h !== c.u.height)) c.u.setSize({ width: w, height: h });
+  return c.u;
+}
+
+/** The decades of a log axis from `min` to `max`: one grid line each. */
+function decades(u, i, min, max) {
+  const out = [];
+  for (let e = Math.round(Math.log10(min)); e <= Math.round(Math.log10(max)); e++) out.push(10 ** e);
+  return out;
+}
+
+/** A log-axis tick: 1e-3 … 10 as 0.001 … 10. */
+function logTick(v) {
+  if (v === null) return '';
+  const e = Math.round(Math.log10(v));
+  if (Math.abs(v - 10 ** e) > 1e-9 * v) return '';
+  return e < 0 ? v.toFixed(-e) : String(v);
 }
 
 /** Displacement of detector `det` along axis `k` from its start (mm) per sample. */
 function displacement(samples, det, k) {
+  if (!samples.length) return [];
   const first = samples[0];
   return samples.map((s) => 1000 * (s[1 + 3 * det + k] - first[1 + 3 * det + k]));
+}
+
+/** Removes the charts of `box` (its series changed). */
+function clear(box, keep) {
+  for (const [key, c] of charts) {
+    if (key.startsWith(box.id) && !key.startsWith(box.id + keep)) {
+      c.u.destroy();
+      c.el.remove();
+      charts.delete(key);
+    }
+  }
 }
 
 export function drawPlots(view) {
   const { samples, tethered, twin, contract } = view;
   const tEnd = contract.study_duration_s;
   const t = samples.map((s) => s[0]);
-  const d = document.getElementById('plot-disp'), gd = d.getContext('2d');
-  gd.fillStyle = '#0b0f14';
-  gd.fillRect(0, 0, d.width, d.height);
-  const panelH = (d.height - 56) / 3;
-  const DASH = [5, 4];
-  let tMax = tEnd;
+  tMax = Math.max(tEnd, t.length ? t[t.length - 1] : tEnd);
+  const mode = twin ? 'pair' : 'single';
+  const A = (label, colour, dash, short) => ({ label, colour, dash, short });
+  const disp = document.getElementById('plot-disp');
+  clear(disp, mode);
   ['x', 'y', 'z'].forEach((axis, k) => {
-    const series = [];
-    if (samples.length) {
-      series.push({ values: displacement(samples, 0, k), colour: COLOR_A }, { values: displacement(samples, 1, k), colour: COLOR_B });
+    const series = [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, undefined, 'b')];
+    const data = [t, displacement(samples, 0, k), displacement(samples, 1, k)];
+    if (twin) {
+      series.push(A('a untethered', COLOR_A, DASH), A('b untethered', COLOR_B, DASH));
+      const n = t.length;
+      data.push(displacement(twin.samples, 0, k).slice(0, n), displacement(twin.samples, 1, k).slice(0, n));
     }
-    if (twin && twin.samples.length) {
-      series.push({ values: displacement(twin.samples, 0, k), colour: COLOR_A, dash: DASH },
-        { values: displacement(twin.samples, 1, k), colour: COLOR_B, dash: DASH });
-    }
-    tMax = drawSeries(gd, [52, 8 + k * (panelH + 8), d.width - 64, panelH], t, series, `D${axis} (mm)`, false, tEnd);
+    const u = chart(disp, `${mode}${axis}`, series, `D${axis} (mm)`, { auto: true }, k === 2 ? 't (s)' : undefined);
+    u.setData(data);
   });
-  gd.fillStyle = '#9aa7b4';
-  gd.fillText(`t (s), 0 to ${tMax.toFixed(0)}${twin ? '; tethered solid, untethered dashed' : ''}`, 52, d.height - 6);
-  const f = document.getElementById('plot-force'), gf = f.getContext('2d');
-  gf.fillStyle = '#0b0f14';
-  gf.fillRect(0, 0, f.width, f.height);
-  tMax = drawSeries(gf, [52, 8, f.width - 64, f.height - 48], t,
-    [{ values: samples.map((s) => s[7]), colour: COLOR_A }, { values: samples.map((s) => s[8]), colour: COLOR_B, dash: [3, 3] }],
-    tethered ? 'connection force (N), a solid, b dotted' : 'connection force (N): no tether', true, tEnd);
-  gf.fillStyle = '#9aa7b4';
-  gf.fillText(`t (s), 0 to ${tMax.toFixed(0)}`, 52, f.height - 6);
   // Tethered minus untethered, per axis (compare mode).
-  const c = document.getElementById('plot-delta');
-  if (!twin || !c) return;
-  const gc = c.getContext('2d');
-  gc.fillStyle = '#0b0f14';
-  gc.fillRect(0, 0, c.width, c.height);
-  const n = Math.min(samples.length, twin.samples.length);
-  const tt = t.slice(0, n);
-  const ph = (c.height - 56) / 3;
-  ['X', 'Y', 'Z'].forEach((axis, k) => {
-    const delta = (det) => {
-      const a = displacement(samples, det, k), b = displacement(twin.samples, det, k);
-      return a.slice(0, n).map((v, i) => v - b[i]);
-    };
-    const series = n ? [{ values: delta(0), colour: COLOR_A }, { values: delta(1), colour: COLOR_B, dash: [3, 3] }] : [];
-    drawSeries(gc, [52, 8 + k * (ph + 8), c.width - 64, ph], tt, series, `Δ${axis} (mm), a solid, b dotted`, false, tEnd);
-  });
-  gc.fillStyle = '#9aa7b4';
-  gc.fillText(`t (s), 0 to ${tMax.toFixed(0)}`, 52, c.height - 6);
+  const delta = document.getElementById('plot-delta');
+  if (twin) {
+    const n = Math.min(samples.length, twin.samples.length);
+    ['X', 'Y', 'Z'].forEach((axis, k) => {
+      const d = (det) => {
+        const a = displacement(samples, det, k), b = displacement(twin.samples, det, k);
+        return a.slice(0, n).map((v, i) => v - b[i]);
+      };
+      const u = chart(delta, axis, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, [2, 3], 'b')],
+        `Δ${axis} (mm)`, { auto: true }, k === 2 ? 't (s)' : undefined);
+      u.setData([t.slice(0, n), d(0), d(1)]);
+    });
+  }
+  // Connection force, on a log axis from FORCE_FLOOR_N to the decade above the peak.
+  const force = document.getElementById('plot-force');
+  let peak = 0, peakT = 0;
+  for (const s of samples) if (s[9] > peak) { peak = s[9]; peakT = s[0]; }
+  forceTop = 10 ** Math.max(0, Math.ceil(Math.log10(Math.max(peak, 1))));
+  const u = chart(force, 'f', [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, [2, 3], 'b')],
+    tethered ? 'force (N)' : 'no tether', { distr: 3, log: 10, range: () => [FORCE_FLOOR_N, forceTop] }, 't (s)');
+  const floor = (v) => Math.max(FORCE_FLOOR_N, v);
+  u.setData([t, samples.map((s) => floor(s[7])), samples.map((s) => floor(s[8]))]);
+  document.getElementById('force-peak').textContent = tethered && peak > 0
+    ? `: peak ${peak.toFixed(2)} N at ${peakT.toFixed(2)} s` : '';
 }

@@ -8,7 +8,7 @@ const $ = (id) => document.getElementById(id);
 /** The default settings of `contract`. */
 export function defaults(contract) {
   const d = contract.defaults;
-  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1 };
+  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1, sleep: true, shade: 'height' };
 }
 
 /** Reads the settings from the URL; invalid values are clamped or refused, with a message. */
@@ -51,6 +51,12 @@ export function settingsFromUrl(contract) {
     else if (t === '0' || t === 'false') s.compare = false;
     else notes.push(`compare=${t} is not 0 or 1; comparing.`);
   }
+  // Resting grains sleep unless sleep=0 (to compare the speed without sleeping).
+  if (q.has('sleep')) {
+    const t = q.get('sleep').slice(0, 12);
+    if (t === '0' || t === 'false') s.sleep = false;
+    else if (t !== '1' && t !== 'true') notes.push(`sleep=${t} is not 0 or 1; grains at rest sleep.`);
+  }
   if (q.has('speed')) {
     const v = Number(q.get('speed'));
     if (SPEEDS.includes(v)) s.speed = v;
@@ -64,6 +70,7 @@ export function writeUrl(settings) {
   const q = new URLSearchParams({
     vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, compare: settings.compare ? 1 : 0, speed: settings.speed,
   });
+  if (!settings.sleep) q.set('sleep', '0');
   history.replaceState(null, '', `${location.pathname}?${q}`);
 }
 
@@ -90,6 +97,7 @@ export function syncControls(settings) {
   $('metrics-panel').hidden = !settings.compare;
   $('delta-figure').hidden = !settings.compare;
   $('speed').value = String(settings.speed);
+  $('shade').value = settings.shade;
   const vx = `${settings.vx} mm/s`, vy = `${String(settings.vy).replace('-', '−')} mm/s`;
   $('vx-out').textContent = vx;
   $('vy-out').textContent = vy;
@@ -97,3 +105,4 @@ export function syncControls(settings) {
   $('vx').setAttribute('aria-valuetext', vx);
   $('vy').setAttribute('aria-valuetext', vy);
 }
+

@@ -1,9 +1,41 @@
 // tetherdem browser demo: the two views of the bed (top and oblique), drawn from a
-// frame of the simulation thread. `view` holds what they need besides the frame:
-// { contract, groove, samples, shade }.
+// frame of the simulation thread at the device's pixel ratio, the grains, detectors
+// and tether through the software rasterizer (raster.js). `view` holds what they
+// need besides the frame: { contract, groove, samples, twin, shade }.
 
-export const COLOR_A = '#4ea1ff';
-export const COLOR_B = '#ff6b6b';
+import { Raster } from './raster.js';
+
+// Detector a light blue, b dark red: told apart by lightness too (colour-vision
+// deficiencies), and away from the grains' blue-teal-yellow ramp.
+export const COLOR_A = '#8cc8ff';
+export const COLOR_B = '#e0523a';
+
+/** CSS sizes of the observed canvases, kept by a ResizeObserver: reading them in
+ * the draw path would force a layout every frame. */
+const sizes = new WeakMap();
+const observer = new ResizeObserver((entries) => {
+  for (const e of entries) sizes.set(e.target, [e.contentRect.width, e.contentRect.height]);
+});
+
+/**
+ * Sizes the backing store of canvas `cv` to its CSS size × the device pixel ratio;
+ * returns its context, scaled so that drawing is in CSS pixels, and that size.
+ */
+export function fit(cv) {
+  if (!sizes.has(cv)) {
+    observer.observe(cv);
+    sizes.set(cv, [cv.clientWidth, cv.clientHeight]);
+  }
+  // At most 2 device pixels per CSS pixel: a 3× phone screen would cost 9× the pixels.
+  const dpr = Math.min(2, window.devicePixelRatio || 1);
+  const [cw, ch] = sizes.get(cv);
+  const w = Math.max(1, cw), h = Math.max(1, ch);
+  const W = Math.round(w * dpr), H = Math.round(h * dpr);
+  if (cv.width !== W || cv.height !== H) { cv.width = W; cv.height = H; }
+  const g = cv.getContext('2d');
+  g.setTransform(W / w, 0, 0, H / h, 0, 0);
+  return { g, w, h, dpr };
+}
 
 /** A perceptual blue → teal → yellow ramp for t in [0, 1]. */
 function ramp(t) {
@@ -14,73 +46,88 @@ function ramp(t) {
   return [m(c[i][0], c[i + 1][0]), m(c[i][1], c[i + 1][1]), m(c[i][2], c[i + 1][2])];
 }
 
-/** Shading value in [0, 1] of a grain: its height in the bed, or its speed. */
+/** The shading's top: grains above 1.15 × the bed depth (m), or faster than 0.1 m/s. */
+const HEIGHT_TOP = 1.15, SPEED_TOP_M_S = 0.1;
+
+/** Shading value in [0, 1] of a grain: its height in the bed, or its speed (square root). */
 function shadeValue(view, y, speed) {
-  return view.shade === 'speed' ? Math.sqrt(speed / 0.1) : y / (view.groove[2] * 1.15);
+  return view.shade === 'speed' ? Math.sqrt(speed / SPEED_TOP_M_S) : y / (view.groove[2] * HEIGHT_TOP);
 }
 
-function rgb([r, g, b], light = 1) {
-  return `rgb(${Math.round(Math.min(255, r * light))},${Math.round(Math.min(255, g * light))},${Math.round(Math.min(255, b * light))})`;
-}
-
-// Grains are drawn from pre-rendered sprites, one per colour bucket, pixel radius and
-// style: far cheaper than a path per grain on a software canvas.
-const BUCKETS = 32;
-const sprites = new Map();
-function sprite(t, radiusPx, shaded) {
-  const bucket = Math.max(0, Math.min(BUCKETS - 1, Math.floor(t * BUCKETS)));
-  const r = Math.max(1, Math.round(radiusPx * 2) / 2);
-  const key = `${bucket}:${r}:${shaded}`;
-  let c = sprites.get(key);
-  if (!c) {
-    c = document.createElement('canvas');
-    c.width = c.height = Math.ceil(2 * r) + 2;
-    const g = c.getContext('2d');
-    const col = ramp((bucket + 0.5) / BUCKETS);
-    const m = c.width / 2;
-    if (shaded) {
-      const grad = g.createRadialGradient(m - r * 0.35, m - r * 0.35, r * 0.1, m, m, r);
-      grad.addColorStop(0, rgb(col, 1.35));
-      grad.addColorStop(0.6, rgb(col, 0.9));
-      grad.addColorStop(1, rgb(col, 0.45));
-      g.fillStyle = grad;
-    } else {
-      g.fillStyle = rgb(col);
-    }
-    g.beginPath();
-    g.arc(m, m, r, 0, 2 * Math.PI);
-    g.fill();
-    sprites.set(key, c);
+/**
+ * Fills the colour bar element `bar` (`.bar-title`, `.bar-gradient`, `.bar-ticks`)
+ * for shading `shade` of a bed of depth `depth` (m): the ramp the grains are drawn
+ * with, and its values.
+ */
+export function showColourBar(bar, shade, depth) {
+  const stops = [];
+  for (let i = 0; i <= 8; i++) stops.push(`${rgb(ramp(i / 8))} ${(100 * i) / 8}%`);
+  bar.querySelector('.bar-gradient').style.background = `linear-gradient(to right, ${stops.join(', ')})`;
+  let ticks;
+  if (shade === 'speed') {
+    // Square-root scale: the value at fraction f is f² × the top.
+    const top = SPEED_TOP_M_S * 1000;
+    ticks = [0, 0.25, 0.5, 0.75, 1].map((f) => [f, `${Math.round(f * f * top)}`]);
+    ticks[ticks.length - 1][1] = `≥${top} mm/s`;
+  } else {
+    const top = depth * HEIGHT_TOP;
+    ticks = [0, 0.5, 1].map((f) => [f, (f * top).toFixed(2)]);
+    ticks[0][1] = '0';
+    ticks[ticks.length - 1][1] = `≥${top.toFixed(2)} m`;
   }
-  return c;
+  bar.querySelector('.bar-title').textContent = shade === 'speed' ? 'grain speed' : 'grain height';
+  bar.querySelector('.bar-ticks').replaceChildren(...ticks.map(([f, label]) => {
+    const t = document.createElement('span');
+    t.textContent = label;
+    t.style.left = `${100 * f}%`;
+    return t;
+  }));
 }
 
-function drawGrain(g, x, y, t, radiusPx, shaded) {
-  const sp = sprite(t, radiusPx, shaded);
-  g.drawImage(sp, Math.round(x - sp.width / 2), Math.round(y - sp.height / 2));
+function rgb([r, g, b]) {
+  return `rgb(${r},${g},${b})`;
 }
+
+/** The ramp in BUCKETS steps, as [r, g, b]: one lookup per grain. */
+const BUCKETS = 64;
+const RAMP = Array.from({ length: BUCKETS }, (_, i) => ramp((i + 0.5) / BUCKETS));
+const colourOf = (t) => RAMP[Math.max(0, Math.min(BUCKETS - 1, Math.floor(t * BUCKETS)))];
+
+/** '#rrggbb' as [r, g, b]. */
+const hexRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+const RGB_A = hexRgb(COLOR_A), RGB_B = hexRgb(COLOR_B), RGB_TETHER = [236, 236, 236];
+
+const topRaster = new Raster(), obliqueRaster = new Raster();
 
 export function drawTop(cv, view, frame, det, tether) {
-  const g = cv.getContext('2d');
+  const { g, w: W, h: H, dpr } = fit(cv);
   const { groove, samples, contract } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
   const [lx, wz] = groove;
   const pad = 30;
-  const s = Math.min((cv.width - 2 * pad) / lx, (cv.height - 2 * pad) / wz);
-  const ox = (cv.width - s * lx) / 2, oz = (cv.height - s * wz) / 2;
+  const s = Math.max(1e-3, Math.min((W - 2 * pad) / lx, (H - 2 * pad) / wz));
+  const ox = (W - s * lx) / 2, oz = (H - s * wz) / 2;
   const P = (x, z) => [ox + x * s, oz + z * s];
-  g.fillStyle = '#0b0f14';
-  g.fillRect(0, 0, cv.width, cv.height);
-  g.fillStyle = '#151c24';
-  g.fillRect(ox, oz, lx * s, wz * s);
-  // Grains, lowest first so the surface shows.
-  const n = frame.length / STRIDE;
-  const order = [...Array(n).keys()].sort((a, b) => frame[a * STRIDE + 1] - frame[b * STRIDE + 1]);
-  for (const i of order) {
-    const o = i * STRIDE;
-    const [x, z] = P(frame[o], frame[o + 2]);
-    drawGrain(g, x, z, shadeValue(view, frame[o + 1], frame[o + 4]), frame[o + 3] * s * 0.95, false);
+  // The groove and its axes, then the grains seen from above (higher ones in front).
+  topRaster.begin(cv.width, cv.height, `${W}x${H}@${dpr}:${lx}:${wz}`, (b) => {
+    b.scale(dpr, dpr);
+    b.fillStyle = '#0b0f14';
+    b.fillRect(0, 0, W, H);
+    b.fillStyle = '#151c24';
+    b.fillRect(ox, oz, lx * s, wz * s);
+    b.fillStyle = '#9aa7b4';
+    b.font = '12px system-ui';
+    b.fillText(`x → (0 to ${lx} m)`, ox, H - 8);
+    b.translate(12, oz + 4);
+    b.rotate(Math.PI / 2);
+    b.fillText(`z → (0 to ${wz} m)`, 0, 0);
+  });
+  const k = s * dpr;
+  for (let o = 0; o < frame.length; o += STRIDE) {
+    topRaster.sphere(ox * dpr + frame[o] * k, oz * dpr + frame[o + 2] * k, frame[o + 3] * k * 0.95,
+      frame[o + 1] * k, colourOf(shadeValue(view, frame[o + 1], frame[o + 4])), false);
   }
+  topRaster.end(g);
   // Tracks with a mark every contract.mark_interval_s.
   const mark = contract.mark_interval_s, half = 0.5 * contract.output_interval_s;
   for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
@@ -154,23 +201,49 @@ export function drawTop(cv, view, frame, det, tether) {
     g.arc(x, z, det[L.radius + k] * s, 0, 2 * Math.PI);
     g.fill();
     g.stroke();
-    g.fillStyle = '#fff';
-    g.font = 'bold 13px system-ui';
-    g.fillText(k ? 'b' : 'a', x - 4, z + 4);
+    label(g, k, x, z);
   }
-  // Axes.
-  g.fillStyle = '#9aa7b4';
-  g.font = '12px system-ui';
-  g.fillText(`x → (0 to ${lx} m)`, ox, cv.height - 8);
-  g.save();
-  g.translate(12, oz + 4);
-  g.rotate(Math.PI / 2);
-  g.fillText(`z → (0 to ${wz} m)`, 0, 0);
-  g.restore();
+  offView(g, W, H, view, det, (x, y, z) => P(x, z));
+}
+
+/** Detector `k`'s letter at (x, y) CSS px, dark on a light detector, light on a dark one. */
+function label(g, k, x, y) {
+  g.fillStyle = k ? '#fff' : '#0b0f14';
+  g.font = 'bold 13px system-ui';
+  g.textAlign = 'center';
+  g.textBaseline = 'middle';
+  g.fillText(k ? 'b' : 'a', x, y + 1);
+  g.textAlign = 'left';
+  g.textBaseline = 'alphabetic';
+}
+
+/**
+ * A detector that has left the view (a high hop) is marked at the edge with an
+ * arrow and its height; `S(x, y, z)` maps a position to CSS px.
+ */
+function offView(g, W, H, view, det, S) {
+  const L = view.contract.detectors;
+  for (let k = 0; k < 2; k++) {
+    const c = L.centre + 3 * k;
+    const [x, y] = S(det[c], det[c + 1], det[c + 2]);
+    if (x >= 0 && x <= W && y >= 0 && y <= H) continue;
+    const ex = Math.min(W - 14, Math.max(14, x)), ey = Math.min(H - 14, Math.max(14, y));
+    g.fillStyle = k ? COLOR_B : COLOR_A;
+    g.beginPath();
+    const ang = Math.atan2(y - ey, x - ex);
+    g.moveTo(ex + 10 * Math.cos(ang), ey + 10 * Math.sin(ang));
+    g.lineTo(ex + 7 * Math.cos(ang + 2.4), ey + 7 * Math.sin(ang + 2.4));
+    g.lineTo(ex + 7 * Math.cos(ang - 2.4), ey + 7 * Math.sin(ang - 2.4));
+    g.fill();
+    g.font = '11px system-ui';
+    g.textAlign = ex > W / 2 ? 'right' : 'left';
+    g.fillText(`${k ? 'b' : 'a'} off view, y ${det[c + 1].toFixed(2)} m`, ex + (ex > W / 2 ? -12 : 12), ey + (ey > H / 2 ? -6 : 12));
+    g.textAlign = 'left';
+  }
 }
 
 export function drawOblique(cv, view, frame, det, tether) {
-  const g = cv.getContext('2d');
+  const { g, w: W, h: H, dpr } = fit(cv);
   const { groove, contract } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
   const [lx, wz] = groove;
@@ -185,85 +258,55 @@ export function drawOblique(cv, view, frame, det, tether) {
     return [u, y * ce - w * se, w * ce + y * se]; // screen x, screen y (up), nearness to the viewer
   };
   const span = Math.hypot(lx, wz);
-  const s = Math.min(cv.width / (span * 1.05), cv.height / (span * 0.75));
-  const ox = cv.width / 2, oy = cv.height * 0.62;
+  const s = Math.max(1e-3, Math.min(W / (span * 1.05), H / (span * 0.75)));
+  const ox = W / 2, oy = H * 0.62;
   const S = ([u, v]) => [ox + u * s, oy - v * s];
-  g.fillStyle = '#0b0f14';
-  g.fillRect(0, 0, cv.width, cv.height);
-  // Groove floor and walls outline.
-  const corners = [[0, 0], [lx, 0], [lx, wz], [0, wz]];
-  g.fillStyle = '#151c24';
-  g.beginPath();
-  corners.forEach(([x, z], i) => { const [a, b] = S(proj(x, 0, z)); if (i) g.lineTo(a, b); else g.moveTo(a, b); });
-  g.closePath();
-  g.fill();
-  g.strokeStyle = '#35506b';
-  g.lineWidth = 1;
-  for (const [x, z] of corners) {
-    const [a, b] = S(proj(x, 0, z)), [c, d] = S(proj(x, groove[2] * 1.6, z));
-    g.beginPath(); g.moveTo(a, b); g.lineTo(c, d); g.stroke();
-  }
-  // Everything sorted by nearness, far first (painter's algorithm).
-  const items = [];
-  const n = frame.length / STRIDE;
-  for (let i = 0; i < n; i++) {
-    const o = i * STRIDE;
-    const p = proj(frame[o], frame[o + 1], frame[o + 2]);
-    items.push([p[2], 0, i, p]);
-  }
-  for (let k = 0; k < 2; k++) {
-    const c = L.centre + 3 * k;
-    const p = proj(det[c], det[c + 1], det[c + 2]);
-    items.push([p[2], 1, k, p]);
-  }
-  items.sort((a, b) => a[0] - b[0]);
-  const tetherPts = [];
-  for (let j = 0; j < tether.length; j += 3) tetherPts.push(S(proj(tether[j], tether[j + 1], tether[j + 2])));
-  let tetherDrawn = false;
-  const drawTether = () => {
-    if (tetherDrawn || !tetherPts.length) return;
-    tetherDrawn = true;
-    g.strokeStyle = '#f5f5f5';
-    g.lineWidth = 2.5;
-    g.beginPath();
-    tetherPts.forEach(([a, b], j) => (j ? g.lineTo(a, b) : g.moveTo(a, b)));
-    g.stroke();
-  };
-  // The tether is drawn at the depth of its middle node.
-  const mid = 3 * Math.floor(tether.length / 6);
-  const tetherDepth = tether.length ? proj(tether[mid], tether[mid + 1], tether[mid + 2])[2] : 0;
-  for (const [depth, kind, i, p] of items) {
-    if (!tetherDrawn && depth > tetherDepth) drawTether();
-    const [a, b] = S(p);
-    if (kind === 0) {
-      const o = i * STRIDE;
-      drawGrain(g, a, b, shadeValue(view, frame[o + 1], frame[o + 4]), frame[o + 3] * s, true);
-    } else {
-      const r = det[L.radius + i] * s;
-      const grad = g.createRadialGradient(a - r * 0.35, b - r * 0.35, r * 0.1, a, b, r);
-      grad.addColorStop(0, '#ffffff');
-      grad.addColorStop(0.35, i ? COLOR_B : COLOR_A);
-      grad.addColorStop(1, '#10161d');
-      g.fillStyle = grad;
-      g.beginPath();
-      g.arc(a, b, r, 0, 2 * Math.PI);
-      g.fill();
-      g.fillStyle = '#fff';
-      g.font = 'bold 13px system-ui';
-      g.fillText(i ? 'b' : 'a', a - 4, b + 4);
+  // Groove floor and wall edges, then grains, detectors and tether with a depth test.
+  obliqueRaster.begin(cv.width, cv.height, `${W}x${H}@${dpr}:${lx}:${wz}`, (b) => {
+    b.scale(dpr, dpr);
+    b.fillStyle = '#0b0f14';
+    b.fillRect(0, 0, W, H);
+    const corners = [[0, 0], [lx, 0], [lx, wz], [0, wz]];
+    b.fillStyle = '#151c24';
+    b.beginPath();
+    corners.forEach(([x, z], i) => { const [p, q] = S(proj(x, 0, z)); if (i) b.lineTo(p, q); else b.moveTo(p, q); });
+    b.closePath();
+    b.fill();
+    b.strokeStyle = '#35506b';
+    b.lineWidth = 1;
+    for (const [x, z] of corners) {
+      const [p, q] = S(proj(x, 0, z)), [p2, q2] = S(proj(x, groove[2] * 1.6, z));
+      b.beginPath(); b.moveTo(p, q); b.lineTo(p2, q2); b.stroke();
     }
+  });
+  const k = s * dpr;
+  const dev = (x, y, z) => {
+    const [u, v, w] = proj(x, y, z);
+    return [(ox + u * s) * dpr, (oy - v * s) * dpr, w * k];
+  };
+  for (let o = 0; o < frame.length; o += STRIDE) {
+    const [a, b, d] = dev(frame[o], frame[o + 1], frame[o + 2]);
+    obliqueRaster.sphere(a, b, frame[o + 3] * k, d, colourOf(shadeValue(view, frame[o + 1], frame[o + 4])));
   }
-  drawTether();
+  const centres = [0, 1].map((i) => dev(det[L.centre + 3 * i], det[L.centre + 3 * i + 1], det[L.centre + 3 * i + 2]));
+  centres.forEach(([a, b, d], i) => obliqueRaster.sphere(a, b, det[L.radius + i] * k, d, i ? RGB_B : RGB_A));
+  for (let j = 0; j + 3 < tether.length; j += 3) {
+    const [a0, b0, d0] = dev(tether[j], tether[j + 1], tether[j + 2]);
+    const [a1, b1, d1] = dev(tether[j + 3], tether[j + 4], tether[j + 5]);
+    obliqueRaster.capsule(a0, b0, d0, a1, b1, d1, 1.4 * dpr, RGB_TETHER);
+  }
+  obliqueRaster.end(g);
+  centres.forEach(([a, b], i) => label(g, i, a / dpr, b / dpr));
   // The untethered twin's detectors, translucent and outlined dashed.
   const td = view.twin ? view.twin.detectors : [];
-  for (let k = 0; k < 2 && td.length; k++) {
-    const c = L.centre + 3 * k;
+  for (let i = 0; i < 2 && td.length; i++) {
+    const c = L.centre + 3 * i;
     const [a, b] = S(proj(td[c], td[c + 1], td[c + 2]));
     g.save();
     g.globalAlpha = 0.35;
-    g.fillStyle = k ? COLOR_B : COLOR_A;
+    g.fillStyle = i ? COLOR_B : COLOR_A;
     g.beginPath();
-    g.arc(a, b, td[L.radius + k] * s, 0, 2 * Math.PI);
+    g.arc(a, b, td[L.radius + i] * s, 0, 2 * Math.PI);
     g.fill();
     g.globalAlpha = 0.9;
     g.setLineDash([5, 4]);
@@ -273,5 +316,6 @@ export function drawOblique(cv, view, frame, det, tether) {
   }
   g.fillStyle = '#9aa7b4';
   g.font = '12px system-ui';
-  g.fillText(view.twin ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, cv.height - 10);
+  g.fillText(view.twin ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, H - 10);
+  offView(g, W, H, view, det, (x, y, z) => S(proj(x, y, z)));
 }

@@ -8,7 +8,7 @@ use crate::world::{StepError, World};
 use glam::DVec3;
 
 /// The state of the detectors and the tether at one output time.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sample {
     /// Time (s).
     pub t_s: f64,

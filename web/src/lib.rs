@@ -1,9 +1,11 @@
 //! Browser bindings of tetherdem: a thin wasm-bindgen wrapper that owns a core
-//! [`Run`] of the reduced preset (two in compare mode: the tethered run and its
-//! untethered twin, in lockstep) and hands their state to JavaScript, with the page's
-//! contract (buffer layouts, limits, defaults).
+//! [`Run`] of the reduced preset and hands its state to JavaScript, with the page's
+//! contract (buffer layouts, limits, defaults) and the study's metrics of two runs.
 //!
-//! No physics lives here. Parameters cross as plain objects (serde-wasm-bindgen),
+//! The page's compare mode runs two [`Demo`]s, the tethered run and its untethered
+//! twin, in two workers that it keeps in lockstep (same step counts), so that the
+//! two runs use both cores; [`compare_metrics`] compares their samples as `tetherdem
+//! paper` does. No physics lives here. Parameters cross as plain objects (serde-wasm-bindgen),
 //! the grains as one `f32` buffer rebuilt every frame that JavaScript views through
 //! a pointer and a length (rebuild the view each frame: memory growth invalidates
 //! it), everything else as small copied arrays. Every fallible export returns
@@ -13,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use tetherdem::bed_csv::{parse_bed, parse_contacts};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::{Run, Sample, CSV_HEADER};
-use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
+use tetherdem::{ContactRecord, DVec3, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
 
 /// The range of the page's Vx slider (mm/s).
@@ -25,35 +27,48 @@ pub const SLIDER_STEP_MM_S: f64 = 10.0;
 /// Simulated time between the marks on the page's tracks (s).
 pub const MARK_INTERVAL_S: f64 = 5.0;
 
-/// The settings the page controls.
+/// The settings of one run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DemoParams {
     /// Forward speed Vx of both detectors (mm/s), 0 to 400.
     pub vx_mm_s: f64,
     /// Vertical speed Vy (mm/s), −300 to 0 (negative is down).
     pub vy_mm_s: f64,
-    /// Whether the tether joins the detectors (single-run mode).
+    /// Whether the tether joins the detectors.
     pub tethered: bool,
-    /// Compare mode (the default): a tethered and an untethered run on the same bed,
-    /// in lockstep; `tethered` is then ignored.
-    #[serde(default = "compare_by_default")]
-    pub compare: bool,
+    /// Whether resting grains sleep (the preset's `[sleep] enabled`; default on).
+    #[serde(default = "sleep_by_default")]
+    pub sleep: bool,
 }
 
-fn compare_by_default() -> bool {
+fn sleep_by_default() -> bool {
     true
 }
 
 impl Default for DemoParams {
-    /// OC 2: Vx = 300 mm/s, Vy = −100 mm/s, tethered.
+    /// OC 2: Vx = 300 mm/s, Vy = −100 mm/s, tethered, sleeping on.
     fn default() -> Self {
         DemoParams {
             vx_mm_s: 300.0,
             vy_mm_s: -100.0,
             tethered: true,
-            compare: true,
+            sleep: true,
         }
     }
+}
+
+/// The page's default settings: one run's, and whether it compares the tethered
+/// run with its untethered twin.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PageDefaults {
+    /// Forward speed Vx (mm/s).
+    pub vx_mm_s: f64,
+    /// Vertical speed Vy (mm/s).
+    pub vy_mm_s: f64,
+    /// Whether the single run is tethered.
+    pub tethered: bool,
+    /// Compare mode: the tethered run and the untethered twin side by side.
+    pub compare: bool,
 }
 
 impl DemoParams {
@@ -72,16 +87,11 @@ impl DemoParams {
         Ok(())
     }
 
-    /// The reduced preset with these settings (in compare mode, the tethered run's).
+    /// The reduced preset with these settings.
     pub fn scenario(&self) -> Scenario {
-        self.scenario_with(self.tethered || self.compare)
-    }
-
-    /// The reduced preset with these speeds, tethered or not.
-    pub fn scenario_with(&self, tethered: bool) -> Scenario {
         let oc = OperatingCondition {
-            id: if tethered { 2 } else { 1 },
-            tethered,
+            id: if self.tethered { 2 } else { 1 },
+            tethered: self.tethered,
             vx_m_s: self.vx_mm_s / 1000.0,
             vy_m_s: self.vy_mm_s / 1000.0,
         };
@@ -89,6 +99,7 @@ impl DemoParams {
         // as `tetherdem paper`'s, and go on when the visitor keeps them running.
         let mut s = Scenario::for_condition(Scale::Reduced, &oc);
         s.name = "demo".into();
+        s.sleep.enabled = self.sleep;
         s
     }
 }
@@ -101,7 +112,7 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
 pub const FRAME_STRIDE: usize = 5;
 
 /// The values of one sample of [`Demo::samples_since`], in order.
-pub const SAMPLE_FIELDS: [&str; 9] = [
+pub const SAMPLE_FIELDS: [&str; 10] = [
     "t_s",
     "a_x_m",
     "a_y_m",
@@ -111,6 +122,7 @@ pub const SAMPLE_FIELDS: [&str; 9] = [
     "b_z_m",
     "force_a_n",
     "force_b_n",
+    "peak_force_n",
 ];
 
 /// Where each quantity starts in [`Demo::detectors`]: both centres (m), both
@@ -153,7 +165,7 @@ pub struct Contract {
     /// See `vx_range_mm_s`.
     pub slider_step_mm_s: f64,
     /// The default settings.
-    pub defaults: DemoParams,
+    pub defaults: PageDefaults,
     /// Simulated time between track marks (s).
     pub mark_interval_s: f64,
     /// Rods of the tether (its buffer has rods + 1 nodes).
@@ -174,7 +186,12 @@ pub fn page_contract() -> Contract {
         vx_range_mm_s: VX_RANGE_MM_S,
         vy_range_mm_s: VY_RANGE_MM_S,
         slider_step_mm_s: SLIDER_STEP_MM_S,
-        defaults: DemoParams::default(),
+        defaults: PageDefaults {
+            vx_mm_s: DemoParams::default().vx_mm_s,
+            vy_mm_s: DemoParams::default().vy_mm_s,
+            tethered: DemoParams::default().tethered,
+            compare: true,
+        },
         mark_interval_s: MARK_INTERVAL_S,
         tether_rods: s.tether.segments,
         output_interval_s: s.output_interval_s,
@@ -188,37 +205,21 @@ pub fn contract() -> Result<JsValue, JsValue> {
     serde_wasm_bindgen::to_value(&page_contract()).map_err(js_err)
 }
 
-/// One demo: a bed, the current settings, and the run on them; in compare mode the
-/// untethered twin of the (tethered) run beside it.
+/// One demo: a bed, the current settings, and the run on them.
 #[wasm_bindgen]
 pub struct Demo {
     bed: Vec<GrainRecord>,
     contacts: Vec<ContactRecord>,
     params: DemoParams,
     run: Run,
-    twin: Option<Run>,
     frame: Vec<f32>,
 }
 
 impl Demo {
-    /// The run (and its twin in compare mode) of settings `p` on the bed.
-    fn start(&self, p: &DemoParams) -> Result<(Run, Option<Run>), JsValue> {
-        start_runs(p, &self.bed, &self.contacts)
+    /// The run of settings `p` on the bed.
+    fn start(&self, p: &DemoParams) -> Result<Run, JsValue> {
+        Run::with_contacts(&p.scenario(), &self.bed, &self.contacts).map_err(js_err)
     }
-}
-
-fn start_runs(
-    p: &DemoParams,
-    bed: &[GrainRecord],
-    contacts: &[ContactRecord],
-) -> Result<(Run, Option<Run>), JsValue> {
-    let run = Run::with_contacts(&p.scenario(), bed, contacts).map_err(js_err)?;
-    let twin = if p.compare {
-        Some(Run::with_contacts(&p.scenario_with(false), bed, contacts).map_err(js_err)?)
-    } else {
-        None
-    };
-    Ok((run, twin))
 }
 
 /// The detectors of `run` as [`DETECTOR_LAYOUT`] says.
@@ -253,6 +254,7 @@ fn sample_values(run: &Run, from: usize) -> Vec<f64> {
                 b.z,
                 s.force_n[0],
                 s.force_n[1],
+                s.peak_force_n,
             ]
         })
         .collect()
@@ -263,8 +265,8 @@ impl Demo {
     /// A demo on the bed CSV text `bed_csv` (header `x,y,z,radius[,vx..wz]`, SI)
     /// with its saved contact histories `contacts_csv` (the text of
     /// `bed.contacts.csv`, or empty for none; they start the bed in its frictional
-    /// equilibrium) and settings `params` ({vx_mm_s, vy_mm_s, tethered, compare};
-    /// undefined for compare mode at OC 2's speeds).
+    /// equilibrium) and settings `params` ({vx_mm_s, vy_mm_s, tethered[, sleep]};
+    /// undefined for OC 2: tethered at 300 and −100 mm/s).
     #[wasm_bindgen(constructor)]
     pub fn new(bed_csv: &str, contacts_csv: &str, params: JsValue) -> Result<Demo, JsValue> {
         console_error_panic_hook::set_once();
@@ -281,13 +283,12 @@ impl Demo {
         };
         params.validate().map_err(js_err)?;
         tetherdem::bed::check_grains(&params.scenario(), &bed).map_err(js_err)?;
-        let (run, twin) = start_runs(&params, &bed, &contacts)?;
+        let run = Run::with_contacts(&params.scenario(), &bed, &contacts).map_err(js_err)?;
         Ok(Demo {
             bed,
             contacts,
             params,
             run,
-            twin,
             frame: Vec::new(),
         })
     }
@@ -297,10 +298,8 @@ impl Demo {
     pub fn set_params(&mut self, params: JsValue) -> Result<(), JsValue> {
         let p: DemoParams = serde_wasm_bindgen::from_value(params).map_err(js_err)?;
         p.validate().map_err(js_err)?;
-        let (run, twin) = self.start(&p)?;
+        self.run = self.start(&p)?;
         self.params = p;
-        self.run = run;
-        self.twin = twin;
         Ok(())
     }
 
@@ -311,7 +310,7 @@ impl Demo {
 
     /// Restarts the current settings from t = 0 on the same bed.
     pub fn reset(&mut self) -> Result<(), JsValue> {
-        (self.run, self.twin) = self.start(&self.params)?;
+        self.run = self.start(&self.params)?;
         Ok(())
     }
 
@@ -320,26 +319,17 @@ impl Demo {
         self.run.world.awake_fraction()
     }
 
-    /// Steps until `sim_s` more seconds are simulated or `max_steps` steps are taken;
-    /// returns the steps taken. A run that blows up stops with its message and keeps
-    /// its samples.
-    pub fn advance(&mut self, sim_s: f64, max_steps: u32) -> Result<u32, JsValue> {
-        let target = self.run.world.time_s + sim_s;
-        let mut n = 0;
-        let fail = |e: tetherdem::StepError, which: &str| {
-            let msg = format!("{which}{e}");
-            web_sys::console::error_1(&JsValue::from_str(&msg));
-            JsValue::from_str(&msg)
-        };
-        while n < max_steps && self.run.world.time_s < target {
-            // In compare mode both runs take each step, so they stay in lockstep.
-            self.run.step().map_err(|e| fail(e, ""))?;
-            if let Some(t) = &mut self.twin {
-                t.step().map_err(|e| fail(e, "the untethered run: "))?;
+    /// Takes `steps` steps; returns them. A run that blows up stops with its message
+    /// and keeps its samples ([`Demo::steps`] says how far it got).
+    pub fn advance(&mut self, steps: u32) -> Result<u32, JsValue> {
+        for _ in 0..steps {
+            if let Err(e) = self.run.step() {
+                let msg = e.to_string();
+                web_sys::console::error_1(&JsValue::from_str(&msg));
+                return Err(JsValue::from_str(&msg));
             }
-            n += 1;
         }
-        Ok(n)
+        Ok(steps)
     }
 
     /// Steps taken.
@@ -403,16 +393,6 @@ impl Demo {
         detector_values(&self.run)
     }
 
-    /// The untethered twin's detectors (compare mode; empty otherwise).
-    pub fn twin_detectors(&self) -> Vec<f64> {
-        self.twin.as_ref().map_or_else(Vec::new, detector_values)
-    }
-
-    /// Whether the demo runs in compare mode.
-    pub fn compare(&self) -> bool {
-        self.twin.is_some()
-    }
-
     /// Tether node positions, x, y, z per node (m); empty when untethered.
     pub fn tether(&self) -> Vec<f64> {
         self.run.world.tether.as_ref().map_or_else(Vec::new, |t| {
@@ -431,40 +411,6 @@ impl Demo {
         sample_values(&self.run, from)
     }
 
-    /// The untethered twin's samples from index `from` on (compare mode; empty
-    /// otherwise). Both runs record their samples at the same times.
-    pub fn twin_samples_since(&self, from: usize) -> Vec<f64> {
-        self.twin
-            .as_ref()
-            .map_or_else(Vec::new, |t| sample_values(t, from))
-    }
-
-    /// The study's metrics of the two runs so far (compare mode; `null` otherwise,
-    /// or before two samples): the same [`Metrics`] as `tetherdem paper`'s, with the
-    /// untethered twin as the reference.
-    pub fn metrics(&self) -> Result<JsValue, JsValue> {
-        match self
-            .twin
-            .as_ref()
-            .and_then(|t| Metrics::compare(&t.samples, &self.run.samples))
-        {
-            Some(m) => serde_wasm_bindgen::to_value(&m).map_err(js_err),
-            None => Ok(JsValue::NULL),
-        }
-    }
-
-    /// The untethered twin's CSV (compare mode; empty otherwise).
-    pub fn twin_csv(&self) -> String {
-        self.twin.as_ref().map_or_else(String::new, Run::csv)
-    }
-
-    /// The untethered twin's state hash (compare mode; empty otherwise).
-    pub fn twin_state_hash(&self) -> String {
-        self.twin
-            .as_ref()
-            .map_or_else(String::new, |t| format!("{:016x}", t.world.state_hash()))
-    }
-
     /// The run so far as CSV, the columns of `tetherdem paper`'s oc files.
     pub fn csv(&self) -> String {
         self.run.csv()
@@ -478,6 +424,40 @@ impl Demo {
     /// FNV-1a hash of the full state, as 16 hex digits.
     pub fn state_hash(&self) -> String {
         format!("{:016x}", self.run.world.state_hash())
+    }
+}
+
+/// The samples of a [`Demo::samples_since`] buffer, back as core samples (the
+/// fields that the metrics read).
+fn samples_from(values: &[f64]) -> Result<Vec<Sample>, JsValue> {
+    let n = SAMPLE_FIELDS.len();
+    if values.len() % n != 0 {
+        return Err(js_err(format!(
+            "a samples buffer holds {n} values per sample; got {}",
+            values.len()
+        )));
+    }
+    Ok(values
+        .chunks_exact(n)
+        .map(|v| Sample {
+            t_s: v[0],
+            pos: [DVec3::new(v[1], v[2], v[3]), DVec3::new(v[4], v[5], v[6])],
+            force_n: [v[7], v[8]],
+            peak_force_n: v[9],
+            ..Sample::default()
+        })
+        .collect())
+}
+
+/// The study's metrics of a tethered run against its untethered twin, from their
+/// [`Demo::samples_since`]`(0)` buffers (sampled at the same times; the shorter one
+/// bounds the comparison): the same [`Metrics`] as `tetherdem paper`'s, or `null`
+/// before two samples each.
+#[wasm_bindgen]
+pub fn compare_metrics(untethered: &[f64], tethered: &[f64]) -> Result<JsValue, JsValue> {
+    match Metrics::compare(&samples_from(untethered)?, &samples_from(tethered)?) {
+        Some(m) => serde_wasm_bindgen::to_value(&m).map_err(js_err),
+        None => Ok(JsValue::NULL),
     }
 }
 

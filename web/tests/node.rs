@@ -2,7 +2,13 @@
 //! read state, refuse bad settings, and the golden hash that the native test asserts.
 
 use tetherdem::golden::REDUCED_OC2_HASH;
-use tetherdem_web::{golden_hash, page_contract, Demo, DemoParams, DETECTOR_LAYOUT, FRAME_STRIDE};
+use tetherdem::metrics::Metrics;
+use tetherdem::run::Run;
+use tetherdem::GrainRecord;
+use tetherdem_web::{
+    compare_metrics, golden_hash, page_contract, Demo, DemoParams, DETECTOR_LAYOUT, FRAME_STRIDE,
+    SAMPLE_FIELDS,
+};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -18,19 +24,20 @@ fn bed() -> String {
     v
 }
 
-/// Single-run settings.
+/// The settings of one run (sleeping on, as by default).
 fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
-    settings(vx, vy, tethered, false)
-}
-
-fn settings(vx: f64, vy: f64, tethered: bool, compare: bool) -> JsValue {
     serde_wasm_bindgen::to_value(&DemoParams {
         vx_mm_s: vx,
         vy_mm_s: vy,
         tethered,
-        compare,
+        sleep: true,
     })
     .expect("serialises")
+}
+
+/// Steps of `seconds` of the demo's run.
+fn steps_of(d: &Demo, seconds: f64) -> u32 {
+    (seconds / d.dt_s()).ceil() as u32
 }
 
 /// Construct, step, read the grain buffer, the detectors, the tether and the samples.
@@ -38,7 +45,7 @@ fn settings(vx: f64, vy: f64, tethered: bool, compare: bool) -> JsValue {
 fn construct_step_and_read_state() {
     let mut d = Demo::new(&bed(), "", params(300.0, -100.0, true)).expect("constructs");
     assert_eq!(d.grain_count(), 320);
-    let steps = d.advance(0.2, 10_000).expect("steps");
+    let steps = d.advance(steps_of(&d, 0.2)).expect("steps");
     assert!(
         steps > 0 && d.time_s() >= 0.2,
         "{steps} steps, t = {}",
@@ -59,11 +66,14 @@ fn construct_step_and_read_state() {
         3 * (c.tether_rods + 1),
         "tether nodes as the contract says"
     );
-    assert_eq!(c.sample_fields.len(), 9);
+    assert_eq!(c.sample_fields.len(), SAMPLE_FIELDS.len());
     assert!(det[0] > 0.3, "detector a moved forward: x = {}", det[0]);
     assert_eq!(d.tether().len(), 11 * 3, "tether buffer");
     assert!(d.sample_count() >= 4, "{} samples", d.sample_count());
-    assert_eq!(d.samples_since(0).len(), d.sample_count() * 9);
+    assert_eq!(
+        d.samples_since(0).len(),
+        d.sample_count() * SAMPLE_FIELDS.len()
+    );
     let csv = d.csv();
     assert!(
         csv.starts_with("t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n"),
@@ -77,7 +87,7 @@ fn construct_step_and_read_state() {
 #[wasm_bindgen_test]
 fn set_params_restarts_and_refuses_bad_values() {
     let mut d = Demo::new(&bed(), "", params(300.0, -100.0, true)).expect("constructs");
-    d.advance(0.1, 10_000).expect("steps");
+    d.advance(steps_of(&d, 0.1)).expect("steps");
     d.set_params(params(150.0, -50.0, false)).expect("valid");
     assert_eq!(d.time_s(), 0.0, "t = {} after set_params", d.time_s());
     assert!(d.tether().is_empty(), "tether of an untethered run");
@@ -89,7 +99,7 @@ fn set_params_restarts_and_refuses_bad_values() {
             vx_mm_s: 150.0,
             vy_mm_s: -50.0,
             tethered: false,
-            compare: false,
+            sleep: true,
         }
     );
     let err = d
@@ -119,7 +129,7 @@ fn set_params_restarts_and_refuses_bad_values() {
     );
     // The refused setting left the run as it was (t = 0 after the restart above).
     let h0 = d.state_hash();
-    d.advance(0.1, 10_000).expect("steps");
+    d.advance(steps_of(&d, 0.1)).expect("steps");
     let moved = d.state_hash();
     assert_ne!(moved, h0, "stepping changes the state");
     d.reset().expect("resets");
@@ -139,34 +149,63 @@ fn golden_hash_matches_native() {
     assert_eq!(golden_hash(), REDUCED_OC2_HASH);
 }
 
-/// Compare mode (the default): the tethered run and its untethered twin advance in
-/// lockstep on the same bed, each bit-identical to the same run alone, and the
-/// study's metrics of the pair come out.
+/// Compare mode's metrics: the page's two runs (two demos stepped alike) compared by
+/// `compare_metrics` from their sample buffers give the same [`Metrics`] as
+/// `tetherdem paper`'s comparison of the same two core runs, and each demo's state
+/// is the core run's.
 #[wasm_bindgen_test]
-fn compare_mode_runs_both_in_lockstep() {
-    let mut pair = Demo::new(&bed(), "", JsValue::UNDEFINED).expect("constructs");
-    assert!(pair.compare(), "compare mode is the default");
+fn compare_metrics_of_two_demos_equal_the_core_comparison() {
     let mut tethered = Demo::new(&bed(), "", params(300.0, -100.0, true)).expect("constructs");
     let mut untethered = Demo::new(&bed(), "", params(300.0, -100.0, false)).expect("constructs");
-    let n = pair.advance(0.3, 10_000).expect("steps");
-    assert_eq!(tethered.advance(0.3, 10_000).expect("steps"), n);
-    assert_eq!(untethered.advance(0.3, 10_000).expect("steps"), n);
-    assert_eq!(pair.state_hash(), tethered.state_hash(), "the tethered run");
+    let n = steps_of(&tethered, 0.3);
+    assert_eq!(tethered.advance(n).expect("steps"), n);
+    assert_eq!(untethered.advance(n).expect("steps"), n);
+    assert_eq!(tethered.time_s(), untethered.time_s(), "in lockstep");
+    let m: Metrics = serde_wasm_bindgen::from_value(
+        compare_metrics(&untethered.samples_since(0), &tethered.samples_since(0)).expect("metrics"),
+    )
+    .expect("deserialises");
+    // The same two runs in the core, as `tetherdem paper` makes them.
+    let grains: Vec<GrainRecord> = tetherdem::bed_csv::parse_bed(&bed()).expect("bed").0;
+    let core_run = |tethered: bool| {
+        let p = DemoParams {
+            vx_mm_s: 300.0,
+            vy_mm_s: -100.0,
+            tethered,
+            sleep: true,
+        };
+        let mut r = Run::with_contacts(&p.scenario(), &grains, &[]).expect("run");
+        for _ in 0..n {
+            r.step().expect("steps");
+        }
+        r
+    };
+    let (rt, ru) = (core_run(true), core_run(false));
     assert_eq!(
-        pair.twin_state_hash(),
-        untethered.state_hash(),
-        "the untethered twin"
+        format!("{:016x}", rt.world.state_hash()),
+        tethered.state_hash()
     );
-    assert_eq!(pair.twin_detectors(), untethered.detectors());
-    assert_eq!(pair.twin_samples_since(0), untethered.samples_since(0));
-    let m: tetherdem::metrics::Metrics =
-        serde_wasm_bindgen::from_value(pair.metrics().expect("metrics")).expect("deserialises");
+    assert_eq!(
+        format!("{:016x}", ru.world.state_hash()),
+        untethered.state_hash()
+    );
+    let want = Metrics::compare(&ru.samples, &rt.samples).expect("two samples");
+    // Debug text, so that a NaN ratio (no displacement) compares equal to itself.
+    assert_eq!(
+        format!("{m:?}"),
+        format!("{want:?}"),
+        "compare_metrics against the core's"
+    );
     assert!(
         m.max_dev_mm.x.is_finite() && m.peak_connection_force_n > 0.0,
         "{m:?}"
     );
+    // A buffer that is not whole samples is refused with a message.
+    let e = compare_metrics(&[1.0, 2.0], &[]).expect_err("not whole samples");
     assert!(
-        tethered.metrics().expect("null").is_null(),
-        "no metrics alone"
+        e.as_string()
+            .unwrap_or_default()
+            .contains("values per sample"),
+        "{e:?}"
     );
 }
