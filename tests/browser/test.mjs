@@ -16,6 +16,9 @@ const CSV_HEADER = 't_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n'
 const EXPECTED = process.env.TETHERDEM_PAPER_JSON
   ? JSON.parse(readFileSync(process.env.TETHERDEM_PAPER_JSON, 'utf8'))
   : null;
+/** The final state hash of `tetherdem paper`'s run of OC `oc` beside that comparison. */
+const paperHash = (oc) => JSON.parse(readFileSync(
+  join(dirname(process.env.TETHERDEM_PAPER_JSON), 'runs', `oc${oc}-seed1`, 'manifest.json'), 'utf8')).state_hash;
 const WHOLE_RUN_LIMIT_MS = 480_000; // the whole script must end within 8 minutes (the 20 s study run takes up to 2.5)
 
 let passed = 0;
@@ -252,6 +255,8 @@ async function main() {
       assert(s1.metrics && Number.isFinite(s1.metrics.max_dev_mm.x), `metrics ${JSON.stringify(s1.metrics)}`);
       assert(s1.state_hash && s1.twin_state_hash && s1.state_hash !== s1.twin_state_hash,
         `hashes ${s1.state_hash} / ${s1.twin_state_hash}`);
+      // In lockstep: the pair shown is at the same simulated time.
+      assert(s1.time_s === s1.twin_time_s, `tethered at t = ${s1.time_s} s, untethered at ${s1.twin_time_s} s`);
       const shown = (await page.locator('#m-dev').innerText()).trim();
       assert(/mm$/.test(shown), `#m-dev shows "${shown}"`);
     });
@@ -337,6 +342,13 @@ async function main() {
         // Stopped at the study's step count, round(20 s / dt), as `tetherdem paper`:
         // within half a step (dt ≈ 3.5e-4 s) of 20 s.
         assert(Math.abs(end.time_s - 20) < 2e-4, `ended at t = ${end.time_s} s (want 20)`);
+        assert(end.twin_time_s === end.time_s, `the untethered run ended at ${end.twin_time_s} s`);
+        // Bit-identical to the native runs: the two threads' final states are those
+        // of `tetherdem paper`'s OC 2 (tethered) and OC 1 (untethered) on the same bed.
+        if (EXPECTED) {
+          assert(end.state_hash === paperHash(2), `tethered state ${end.state_hash}, paper's OC 2 ${paperHash(2)}`);
+          assert(end.twin_state_hash === paperHash(1), `untethered state ${end.twin_state_hash}, paper's OC 1 ${paperHash(1)}`);
+        }
         // The metrics are those of `tetherdem paper` on the same bed and conditions
         // (OC 1 and 2, reduced scale, seed 1).
         if (EXPECTED) {
@@ -463,6 +475,43 @@ async function main() {
       assert(first.startsWith(CSV_HEADER), `first line "${first.slice(0, 200)}" (want it to start with ${CSV_HEADER})`);
     });
 
+    // i2. Layout: at 1280×720 both views and the three plots are on the first screen
+    //     (no scrolling); on a 390×844 phone a view comes first, within the first
+    //     screen, and nothing is wider than the screen. A screenshot of each is saved.
+    for (const [w, h, dpr, name] of [[1280, 720, 1, 'desktop-1280x720'], [390, 844, 3, 'phone-390x844']]) {
+      await check(`layout at ${w}×${h}: ${w > 900 ? 'views and plots on one screen' : 'a view first, no sideways scrolling'}`, 30_000, async () => {
+        const ctx = await browser.newContext({ viewport: { width: w, height: h }, deviceScaleFactor: dpr });
+        const pl = await ctx.newPage();
+        watch(pl, name);
+        try {
+          await pl.goto(pageUrl(''), { waitUntil: 'load' });
+          await waitReady(pl, 15_000);
+          await waitForState(pl, (s) => s.time_s > 1 && s.samples > 10, 20_000, 't > 1 s');
+          const boxes = await pl.evaluate(() => {
+            const r = (sel) => { const b = document.querySelector(sel).getBoundingClientRect(); return [b.left, b.top, b.right, b.bottom]; };
+            return {
+              views: ['#top-view', '#oblique-view'].map(r), plots: ['#plot-disp', '#plot-delta', '#plot-force'].map(r),
+              scroll: [document.documentElement.scrollWidth, document.documentElement.scrollHeight],
+              canvas: [document.querySelector('#top-view').width, document.querySelector('#top-view').clientWidth],
+            };
+          });
+          const inside = ([l, t, r, b]) => l >= 0 && t >= 0 && r <= w + 0.5 && b <= h + 0.5 && r - l > 100 && b - t > 100;
+          if (w > 900) {
+            for (const b of [...boxes.views, ...boxes.plots]) assert(inside(b), `box ${b.map(Math.round)} is not within ${w}×${h}: ${JSON.stringify(boxes)}`);
+          } else {
+            assert(inside(boxes.views[0]), `the top view ${boxes.views[0].map(Math.round)} is not on the first screen`);
+            assert(boxes.scroll[0] <= w, `page is ${boxes.scroll[0]} px wide`);
+          }
+          // Canvases at the device pixel ratio (at most 2).
+          assert(boxes.canvas[0] >= Math.round(boxes.canvas[1] * Math.min(2, dpr)) - 1, `canvas ${boxes.canvas[0]} px for ${boxes.canvas[1]} CSS px at ratio ${dpr}`);
+          await mkdir(OUT_DIR, { recursive: true });
+          await pl.screenshot({ path: join(OUT_DIR, `${name}.png`), timeout: 15_000 });
+        } finally {
+          await ctx.close().catch(() => {});
+        }
+      });
+    }
+
     // j. A full-page screenshot for people to look at.
     await figure('full-page screenshot saved to tests/browser/out/demo.png', 20_000, async () => {
       await mkdir(OUT_DIR, { recursive: true });
@@ -481,11 +530,15 @@ async function main() {
       console.log(`# page-reported realtime_factor=${m.pageRtf} fps=${m.pageFps} (over ${m.wall.toFixed(2)} s)`);
       assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
     });
-    await figure('headroom measurement at 4× (10 s)', 35_000, async () => {
-      const m = await measure(page, 'speed=4');
-      console.log(`# headroom at speed=4: realtime_factor=${m.rtf.toFixed(3)} fps=${m.fps.toFixed(1)}`);
-      assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
-    });
+    // Compare mode (the default) at 4×, with sleeping on and off, and a single run.
+    for (const [query, what] of [['speed=4', 'compare mode, sleeping on'], ['speed=4&sleep=0', 'compare mode, sleeping off'],
+      ['speed=4&compare=0', 'single tethered run, sleeping on']]) {
+      await figure(`headroom measurement at 4×, ${what} (10 s)`, 35_000, async () => {
+        const m = await measure(page, query);
+        console.log(`# headroom at ${query} (${what}): realtime_factor=${m.rtf.toFixed(3)} fps=${m.pageFps.toFixed(1)} (frames drawn)`);
+        assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
+      });
+    }
 
     // a (end). No console errors and no uncaught exceptions over the whole run.
     await check('no console errors or page errors during the run', 1_000, () => {
