@@ -31,8 +31,9 @@ let lastDone = null; // when the last round completed: { at (ms), time (s) }
 let msPerSimS = 2000; // measured wall time per simulated second of a round (ms)
 let metrics = null;  // the study's metrics of the pair so far
 const ROUND_MS = 30; // a round of steps takes at most about this, for ≥ 30 frames a second
-const QUEUED = 2;    // rounds in flight: the threads go on with the next while the page draws
-const perf = { frames: 0, window: [], shown: 0, rtf: NaN, fps: NaN, drawMs: 0 };
+const QUEUED = 3;    // rounds in flight: the threads go on with the next while the page draws
+const perf = { frames: 0, window: [], shown: 0, rtf: NaN, fps: NaN, drawMs: 0, plotted: -Infinity, measured: -Infinity };
+const PLOT_MS = 100; // the plots are redrawn at most this often (ms)
 
 /**
  * One simulation thread (sim-worker.js) with one core run: the tethered run, or in
@@ -185,11 +186,14 @@ function onFrame(sim, m) {
   }
   lastDone = { at: now, time: t };
   rounds += 1;
-  if (runCompare) {
+  const ended = atEnd();
+  // The metrics ten times a second (and at the end, or when stopped): the panel
+  // needs no more, and each update costs the page a layout.
+  if (runCompare && (now - perf.measured >= PLOT_MS || ended || !running || runs.some((r) => r.latest.failed))) {
+    perf.measured = now;
     metrics = compare_metrics(flat(twin.samples), flat(main.samples));
     showMetrics(metrics);
   }
-  const ended = atEnd();
   if (ended && !summaryShown) {
     summaryShown = true;
     $('summary').hidden = !runCompare;
@@ -262,7 +266,13 @@ function tick(now) {
     };
     drawTop($('top-view'), view, latest.frame, latest.detectors, latest.tether);
     drawOblique($('oblique-view'), view, latest.frame, latest.detectors, latest.tether);
-    drawPlots(view);
+    // The plots change slowly: ten times a second is enough, and leaves the cores
+    // to the simulation (every plot redraw is also a canvas for the compositor).
+    const plotted = now - perf.plotted >= PLOT_MS || !running || atEnd();
+    if (plotted) {
+      perf.plotted = now;
+      drawPlots(view);
+    }
     perf.drawMs = 0.9 * perf.drawMs + 0.1 * (performance.now() - t0);
     perf.frames += 1;
     // Rates over the last 3 s of wall time (a 1 s window jitters), shown twice a second.
@@ -276,9 +286,11 @@ function tick(now) {
       perf.shown = now;
       showRates(now - w0 >= 2500);
     }
-    $('time').textContent = `${latest.time.toFixed(2)} / ${contract.study_duration_s} s`;
-    const lastSample = main.samples[main.samples.length - 1];
-    $('force').textContent = view.tethered && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
+    if (plotted) {
+      $('time').textContent = `${latest.time.toFixed(2)} / ${contract.study_duration_s} s`;
+      const lastSample = main.samples[main.samples.length - 1];
+      $('force').textContent = view.tethered && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
+    }
   }
   requestAnimationFrame(tick);
 }
@@ -297,7 +309,7 @@ function showRates(settled) {
   $('rtf').title = short ? `this machine reaches ×${perf.rtf.toFixed(2)}, not the ×${settings.speed} chosen` : '';
   const opt = $('speed').selectedOptions[0];
   if (opt) {
-    opt.textContent = short ? `${settings.speed}× (reaches ×${perf.rtf.toFixed(2)} here)` : `${settings.speed}× real time`;
+    opt.textContent = short ? `${settings.speed}× (×${perf.rtf.toFixed(2)} here)` : `${settings.speed}× real time`;
   }
 }
 

@@ -41,7 +41,6 @@ function discTable(r) {
     R, inner: inner.length, dx: Int16Array.from(col(0)), dy: Int16Array.from(col(1)),
     cover: Float32Array.from(col(2)), bulge: Float32Array.from(col(3)), light: Float32Array.from(col(4)),
     colours: new Map(), // per colour and shading: the pixels' packed colours
-    w: -1, off: null,   // linear offsets for a buffer of width w
   };
   discs.set(key, t);
   return t;
@@ -122,6 +121,8 @@ export class Raster {
     this.depth = null; // nearness per pixel (device px towards the viewer)
     this.back = null;  // the background, copied in at every frame
     this.backKey = '';
+    this.tables = new Map();
+    this.last = null;
   }
 
   /**
@@ -136,6 +137,8 @@ export class Raster {
       this.pix = new Int32Array(this.image.data.buffer);
       this.depth = new Float32Array(W * H);
       this.backKey = '';
+      this.tables = new Map(); // disc tables with offsets for this width, by radius key
+      this.last = null;
     }
     if (key !== this.backKey) {
       const c = document.createElement('canvas');
@@ -156,16 +159,25 @@ export class Raster {
    * flat disc. Pixels behind what is drawn already are left.
    */
   sphere(x, y, r, z, rgb, shaded = true) {
-    const t = discTable(r);
+    const key = Math.round(r * 4);
+    let e = this.last;
+    if (!e || e.key !== key) {
+      // This raster's offsets of the disc table (per width), the last one memoised:
+      // the grains share a few radii.
+      e = this.tables.get(key);
+      if (!e) {
+        const t = discTable(key / 4);
+        e = { key, t, off: Int32Array.from(t.dx, (dx, k) => t.dy[k] * this.w + dx) };
+        this.tables.set(key, e);
+      }
+      this.last = e;
+    }
+    const { t, off } = e;
     const cols = discColours(t, rgb, shaded);
     const { w, h } = this;
-    if (t.w !== w) {
-      t.w = w;
-      t.off = Int32Array.from(t.dx, (dx, k) => t.dy[k] * w + dx);
-    }
     const X = Math.round(x), Y = Math.round(y), R = t.R;
     if (X - R >= 0 && Y - R >= 0 && X + R < w && Y + R < h) {
-      blit(this.pix, this.depth, Y * w + X, t.off, t.bulge, t.cover, cols, t.inner, z);
+      blit(this.pix, this.depth, Y * w + X, off, t.bulge, t.cover, cols, t.inner, z);
     } else if (X + R >= 0 && Y + R >= 0 && X - R < w && Y - R < h) {
       blitClipped(this.pix, this.depth, w, h, X, Y, t, cols, z);
     }

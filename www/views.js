@@ -13,6 +13,7 @@ export const COLOR_B = '#e0523a';
 /** CSS sizes of the observed canvases, kept by a ResizeObserver: reading them in
  * the draw path would force a layout every frame. */
 const sizes = new WeakMap();
+const MAX_PIXELS = 400_000;
 const observer = new ResizeObserver((entries) => {
   for (const e of entries) sizes.set(e.target, [e.contentRect.width, e.contentRect.height]);
 });
@@ -26,10 +27,12 @@ export function fit(cv) {
     observer.observe(cv);
     sizes.set(cv, [cv.clientWidth, cv.clientHeight]);
   }
-  // At most 2 device pixels per CSS pixel: a 3× phone screen would cost 9× the pixels.
-  const dpr = Math.min(2, window.devicePixelRatio || 1);
   const [cw, ch] = sizes.get(cv);
   const w = Math.max(1, cw), h = Math.max(1, ch);
+  // The device pixel ratio, but at most 2 and at most MAX_PIXELS in all: the views
+  // are drawn pixel by pixel, and a 3× phone or a large screen would cost many times
+  // the pixels for little to see.
+  const dpr = Math.min(2, window.devicePixelRatio || 1, Math.sqrt(MAX_PIXELS / (w * h)));
   const W = Math.round(w * dpr), H = Math.round(h * dpr);
   if (cv.width !== W || cv.height !== H) { cv.width = W; cv.height = H; }
   const g = cv.getContext('2d');

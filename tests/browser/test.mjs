@@ -502,8 +502,10 @@ async function main() {
             assert(inside(boxes.views[0]), `the top view ${boxes.views[0].map(Math.round)} is not on the first screen`);
             assert(boxes.scroll[0] <= w, `page is ${boxes.scroll[0]} px wide`);
           }
-          // Canvases at the device pixel ratio (at most 2).
-          assert(boxes.canvas[0] >= Math.round(boxes.canvas[1] * Math.min(2, dpr)) - 1, `canvas ${boxes.canvas[0]} px for ${boxes.canvas[1]} CSS px at ratio ${dpr}`);
+          // Canvases follow the device pixel ratio (the page caps it at 2 and the
+          // views' pixel count; on this phone that still leaves at least 1.5).
+          const want = dpr >= 2 ? 1.5 : 1;
+          assert(boxes.canvas[0] >= Math.floor(boxes.canvas[1] * want), `canvas ${boxes.canvas[0]} px for ${boxes.canvas[1]} CSS px at ratio ${dpr} (want ≥ ${want}×)`);
           await mkdir(OUT_DIR, { recursive: true });
           await pl.screenshot({ path: join(OUT_DIR, `${name}.png`), timeout: 15_000 });
         } finally {
