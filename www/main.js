@@ -210,9 +210,13 @@ function flat(samples) {
   return out;
 }
 
-/** Whether the run is held at the end of the study's duration (its step count). */
+/**
+ * Whether the run is held at the end of the study's duration (its step count): the
+ * pair shown has reached it (the threads' targets stop there).
+ */
 function atEnd() {
-  return !keepRunning && main.current() && main.latest.steps >= main.latest.studySteps;
+  const f = main.current() && main.shown;
+  return Boolean(!keepRunning && f && f.steps >= f.studySteps);
 }
 
 /**
@@ -385,6 +389,8 @@ function bindControls() {
   document.addEventListener('keydown', (ev) => {
     const t = ev.target;
     if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
+    // Escape closes the dialogs wherever the focus is (the summary's buttons hold it).
+    if (ev.key === 'Escape') { $('help').hidden = true; $('summary').hidden = true; return; }
     if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'BUTTON' || t.tagName === 'SUMMARY')) return;
     const click = (id) => { ev.preventDefault(); $(id).click(); };
     if (ev.key === ' ') click('play');
@@ -393,7 +399,6 @@ function bindControls() {
     else if (ev.key === 'a') click('reset-all');
     else if (ev.key === 'c') click('compare');
     else if (ev.key === '?') { ev.preventDefault(); $('help').hidden = !$('help').hidden; }
-    else if (ev.key === 'Escape') { $('help').hidden = true; $('summary').hidden = true; }
   });
   $('reset').addEventListener('click', () => {
     asked += 1;

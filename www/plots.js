@@ -63,7 +63,7 @@ function chart(box, key, series, yLabel, yScale, xLabel) {
       scales: { x: { time: false, range: () => [0, tMax] }, y: yScale },
       axes: [
         { ...AXIS, size: xLabel ? 30 : 22, label: xLabel, labelSize: 14, labelFont: '11px system-ui' },
-        { ...AXIS, label: yLabel, labelSize: 16, labelFont: '11px system-ui', ...(yScale.distr === 3 ? { values: (u, v) => v.map(logTick), splits: decades } : {}) },
+        { ...AXIS, space: 18, label: yLabel, labelSize: 16, labelFont: '11px system-ui', ...(yScale.distr === 3 ? { values: (u, v) => v.map(logTick), splits: decades } : {}) },
       ],
       series: [{}, ...series.map((s) => ({ label: s.label, label_short: s.short, stroke: s.colour, width: 1.6, dash: s.dash, points: { show: false }, spanGaps: false }))],
       hooks: { draw: [directLabels] },

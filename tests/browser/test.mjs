@@ -478,6 +478,7 @@ async function main() {
     // i2. Layout: at 1280×720 both views and the three plots are on the first screen
     //     (no scrolling); on a 390×844 phone a view comes first, within the first
     //     screen, and nothing is wider than the screen. A screenshot of each is saved.
+    await page.locator('#play').click(); // the main page waits meanwhile
     for (const [w, h, dpr, name] of [[1280, 720, 1, 'desktop-1280x720'], [390, 844, 3, 'phone-390x844']]) {
       await check(`layout at ${w}×${h}: ${w > 900 ? 'views and plots on one screen' : 'a view first, no sideways scrolling'}`, 30_000, async () => {
         const ctx = await browser.newContext({ viewport: { width: w, height: h }, deviceScaleFactor: dpr });
@@ -514,6 +515,8 @@ async function main() {
       });
     }
 
+    await page.locator('#play').click();
+
     // j. A full-page screenshot for people to look at.
     await figure('full-page screenshot saved to tests/browser/out/demo.png', 20_000, async () => {
       await mkdir(OUT_DIR, { recursive: true });
@@ -541,6 +544,18 @@ async function main() {
         assert(Number.isFinite(m.rtf) && Number.isFinite(m.fps), `not numbers: ${JSON.stringify(m)}`);
       });
     }
+    // A speed the machine cannot keep up with is marked, with the factor it reaches
+    // (and one it keeps up with is not): the page after the last measurement, at 4×.
+    await check('a speed this machine cannot reach is marked as such', 5_000, async () => {
+      const seen = await page.evaluate(() => ({
+        rtf: window.tetherdem.state().realtime_factor,
+        warn: document.querySelector('#rtf').classList.contains('warn'),
+        option: document.querySelector('#speed').selectedOptions[0].textContent,
+      }));
+      const short = seen.rtf < 0.9 * 4;
+      assert(seen.warn === short, `real-time factor ${seen.rtf} at 4×, marked: ${seen.warn}`);
+      if (short) assert(/here/.test(seen.option) && seen.option.includes(seen.rtf.toFixed(2).slice(0, 3)), `speed list says "${seen.option}"`);
+    });
 
     // a (end). No console errors and no uncaught exceptions over the whole run.
     await check('no console errors or page errors during the run', 1_000, () => {
