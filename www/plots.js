@@ -150,7 +150,9 @@ export function drawPlots(view) {
   let peak = 0, peakT = 0;
   for (const s of samples) if (s[9] > peak) { peak = s[9]; peakT = s[0]; }
   forceTop = 10 ** Math.max(0, Math.ceil(Math.log10(Math.max(peak, 1))));
-  const u = chart(force, 'f', [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, [2, 3], 'b')],
+  const fkey = tethered ? 'f' : 'none';
+  clear(force, fkey);
+  const u = chart(force, fkey, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, [2, 3], 'b')],
     tethered ? 'force (N)' : 'no tether', { distr: 3, log: 10, range: () => [FORCE_FLOOR_N, forceTop] }, 't (s)');
   const floor = (v) => Math.max(FORCE_FLOOR_N, v);
   u.setData([t, samples.map((s) => floor(s[7])), samples.map((s) => floor(s[8]))]);

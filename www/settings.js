@@ -96,6 +96,7 @@ export function syncControls(settings) {
   $('tethered').disabled = settings.compare;
   $('metrics-panel').hidden = !settings.compare;
   $('delta-figure').hidden = !settings.compare;
+  for (const el of document.querySelectorAll('.compare-only')) el.hidden = !settings.compare;
   $('speed').value = String(settings.speed);
   $('shade').value = settings.shade;
   const vx = `${settings.vx} mm/s`, vy = `${String(settings.vy).replace('-', '−')} mm/s`;

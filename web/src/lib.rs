@@ -4,8 +4,10 @@
 //!
 //! The page's compare mode runs two [`Demo`]s, the tethered run and its untethered
 //! twin, in two workers that it keeps in lockstep (same step counts), so that the
-//! two runs use both cores; [`compare_metrics`] compares their samples as `tetherdem
-//! paper` does. No physics lives here. Parameters cross as plain objects (serde-wasm-bindgen),
+//! two runs use both cores; [`compare_metrics`] compares their samples as
+//! `tetherdem paper` does.
+//!
+//! No physics lives here. Parameters cross as plain objects (serde-wasm-bindgen),
 //! the grains as one `f32` buffer rebuilt every frame that JavaScript views through
 //! a pointer and a length (rebuild the view each frame: memory growth invalidates
 //! it), everything else as small copied arrays. Every fallible export returns
@@ -406,7 +408,8 @@ impl Demo {
     }
 
     /// Samples from index `from` on, [`SAMPLE_FIELDS`] each: t (s), a x y z,
-    /// b x y z (m), connection force on a and b (N).
+    /// b x y z (m), connection force on a and b (N), and the largest connection
+    /// force at either end since the previous sample (N).
     pub fn samples_since(&self, from: usize) -> Vec<f64> {
         sample_values(&self.run, from)
     }
