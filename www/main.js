@@ -497,8 +497,13 @@ window.tetherdem = {
       compare: latest ? Boolean(pair) : null,
       ended: atEndSafe(),
       metrics,
+      // The threads' state hashes, as of their steps `*_hash_steps` (taken when a
+      // thread goes idle and every 16th frame).
       state_hash: latest ? latest.stateHash : null,
+      state_hash_steps: latest ? latest.hashSteps : null,
       twin_state_hash: pair ? pair.stateHash : null,
+      twin_state_hash_steps: pair ? pair.hashSteps : null,
+      steps: latest ? latest.steps : null,
       twin_time_s: pair ? pair.time : null,
       samples: main ? main.samples.length : 0,
       twin_samples: pair ? twin.samples.length : 0,

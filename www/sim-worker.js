@@ -13,6 +13,9 @@ let sent = 0;        // samples already sent for this run
 let grains = true;   // whether frames carry the grains (the twin's are not drawn)
 let working = false; // a chunk of steps is queued
 let busyMs = 0;      // wall time spent stepping, over the thread's life (ms)
+let frames = 0;      // frames sent
+let hash = '';       // the state hash last computed, and its step count
+let hashSteps = -1;
 
 /** The text of `url`; for an `optional` file that is missing, an empty string. */
 async function fetchText(url, optional = false) {
@@ -42,10 +45,17 @@ function sendFrame() {
   }
   const samples = demo.samples_since(sent);
   sent = demo.sample_count();
+  // The full state hash costs 0.7 ms: taken when the thread goes idle (paused, at
+  // the end, at a restart) and every 16th frame, and sent with its step count.
+  frames += 1;
+  if (!targets.length || frames % 16 === 0) {
+    hash = demo.state_hash();
+    hashSteps = demo.steps();
+  }
   postMessage({
     type: 'frame', runId, steps: demo.steps(), time: demo.time_s(), frame, samples,
     detectors: demo.detectors(), tether: demo.tether(), params: demo.params(), failed,
-    stateHash: demo.state_hash(), awake: demo.awake_fraction(), dt: demo.dt_s(),
+    stateHash: hash, hashSteps, awake: demo.awake_fraction(), dt: demo.dt_s(),
     studySteps: demo.study_steps(), busyMs,
   }, [frame.buffer, samples.buffer]);
 }

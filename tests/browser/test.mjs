@@ -345,6 +345,8 @@ async function main() {
         assert(end.twin_time_s === end.time_s, `the untethered run ended at ${end.twin_time_s} s`);
         // Bit-identical to the native runs: the two threads' final states are those
         // of `tetherdem paper`'s OC 2 (tethered) and OC 1 (untethered) on the same bed.
+        assert(end.state_hash_steps === end.steps && end.twin_state_hash_steps === end.steps,
+          `hashes of steps ${end.state_hash_steps} / ${end.twin_state_hash_steps}, not of the end (${end.steps})`);
         if (EXPECTED) {
           assert(end.state_hash === paperHash(2), `tethered state ${end.state_hash}, paper's OC 2 ${paperHash(2)}`);
           assert(end.twin_state_hash === paperHash(1), `untethered state ${end.twin_state_hash}, paper's OC 1 ${paperHash(1)}`);
