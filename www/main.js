@@ -435,12 +435,14 @@ function togglePlay() {
 }
 
 async function start() {
-  // The page thread runs the core too, for the metrics of the pair (no stepping).
-  const wasmReady = init();
+  // The wasm is compiled once, here, and shared with both threads (one compilation
+  // and one tier-up instead of three). The page thread runs the core too, for the
+  // metrics of the pair (it takes no steps).
+  const module = await WebAssembly.compileStreaming(fetch(new URL('./pkg/tetherdem_web_bg.wasm', import.meta.url)));
+  await init({ module_or_path: module });
   main = new Sim('tethered');
   twin = new Sim('untethered');
-  contract = (await main.ask('contract', 'contract')).contract;
-  await wasmReady;
+  contract = (await main.ask('contract', 'contract', { module })).contract;
   applyLimits(contract);
   const { s, notes } = settingsFromUrl(contract);
   settings = s;
@@ -452,7 +454,7 @@ async function start() {
   // Both threads load the bed at once; the twin sends no grains (they are not drawn).
   const [ready] = await Promise.all([
     main.ask('init', 'ready', { id: asked, params: pm }),
-    twin.ask('init', 'ready', { id: asked, params: pt, grains: false }),
+    twin.ask('init', 'ready', { id: asked, params: pt, grains: false, module }),
   ]);
   groove = ready.groove;
   grainCount = ready.grains;

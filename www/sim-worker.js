@@ -103,14 +103,15 @@ onmessage = async (ev) => {
   try {
     switch (m.type) {
       case 'contract': {
-        wasm = await init();
+        // The page's compiled module (or, alone, the wasm file).
+        wasm = await init(m.module ? { module_or_path: m.module } : undefined);
         postMessage({ type: 'contract', contract: contract() });
         break;
       }
       case 'init': {
         // The pre-settled bed and its contact histories, parsed (header checked) by
         // the core.
-        wasm = wasm || await init();
+        wasm = wasm || await init(m.module ? { module_or_path: m.module } : undefined);
         const bed = await fetchText('bed.csv');
         const contacts = await fetchText('bed.contacts.csv', true);
         demo = new Demo(bed, contacts, m.params);
