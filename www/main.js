@@ -475,6 +475,7 @@ async function start() {
 const ready = start();
 window.tetherdem = {
   ready: ready.then(() => true),
+  // Wall time each simulation thread has spent stepping (ms), for benchmarks.
   busy: () => [main, twin].map((s) => (s.latest ? s.latest.busyMs : 0)),
   state: () => {
     // The pair last drawn (both at the same step).
