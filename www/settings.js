@@ -106,4 +106,3 @@ export function syncControls(settings) {
   $('vx').setAttribute('aria-valuetext', vx);
   $('vy').setAttribute('aria-valuetext', vy);
 }
-
