@@ -40,8 +40,7 @@ const PLOT_MS = 100; // the plots are redrawn at most this often (ms)
  * compare mode also its untethered twin, on the other core.
  */
 class Sim {
-  constructor(name) {
-    this.name = name;
+  constructor() {
     this.worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
     this.latest = null;  // the last frame of the current run
     this.queue = [];     // its frames not yet shown (a round completes when all runs are there)
@@ -440,8 +439,8 @@ async function start() {
   // metrics of the pair (it takes no steps).
   const module = await WebAssembly.compileStreaming(fetch(new URL('./pkg/tetherdem_web_bg.wasm', import.meta.url)));
   await init({ module_or_path: module });
-  main = new Sim('tethered');
-  twin = new Sim('untethered');
+  main = new Sim();
+  twin = new Sim();
   contract = (await main.ask('contract', 'contract', { module })).contract;
   applyLimits(contract);
   const { s, notes } = settingsFromUrl(contract);

@@ -180,7 +180,8 @@ pub struct Contract {
 
 /// The page's contract (see [`Contract`]).
 pub fn page_contract() -> Contract {
-    let s = DemoParams::default().scenario();
+    let d = DemoParams::default();
+    let s = d.scenario();
     Contract {
         frame_stride: FRAME_STRIDE,
         sample_fields: SAMPLE_FIELDS.iter().map(|f| f.to_string()).collect(),
@@ -189,9 +190,9 @@ pub fn page_contract() -> Contract {
         vy_range_mm_s: VY_RANGE_MM_S,
         slider_step_mm_s: SLIDER_STEP_MM_S,
         defaults: PageDefaults {
-            vx_mm_s: DemoParams::default().vx_mm_s,
-            vy_mm_s: DemoParams::default().vy_mm_s,
-            tethered: DemoParams::default().tethered,
+            vx_mm_s: d.vx_mm_s,
+            vy_mm_s: d.vy_mm_s,
+            tethered: d.tethered,
             compare: true,
         },
         mark_interval_s: MARK_INTERVAL_S,
@@ -220,8 +221,17 @@ pub struct Demo {
 impl Demo {
     /// The run of settings `p` on the bed.
     fn start(&self, p: &DemoParams) -> Result<Run, JsValue> {
-        Run::with_contacts(&p.scenario(), &self.bed, &self.contacts).map_err(js_err)
+        start_run(p, &self.bed, &self.contacts)
     }
+}
+
+/// The run of settings `p` on `bed` with its contact histories `contacts`.
+fn start_run(
+    p: &DemoParams,
+    bed: &[GrainRecord],
+    contacts: &[ContactRecord],
+) -> Result<Run, JsValue> {
+    Run::with_contacts(&p.scenario(), bed, contacts).map_err(js_err)
 }
 
 /// The detectors of `run` as [`DETECTOR_LAYOUT`] says.
@@ -285,7 +295,7 @@ impl Demo {
         };
         params.validate().map_err(js_err)?;
         tetherdem::bed::check_grains(&params.scenario(), &bed).map_err(js_err)?;
-        let run = Run::with_contacts(&params.scenario(), &bed, &contacts).map_err(js_err)?;
+        let run = start_run(&params, &bed, &contacts)?;
         Ok(Demo {
             bed,
             contacts,
