@@ -3,8 +3,9 @@
 //! (see [`crate::sleep`]); and the read-only evaluation of a sleeping grain's frozen
 //! contacts for its wake check.
 
-use crate::contact_site::{contact_site, InvInertia, Side};
-use crate::grains::Grains;
+use crate::contact_site::{InvInertia, Side};
+use crate::grain_pair::{ball, grain_pair_load, PairLoad};
+use crate::grains::{GrainLoads, GrainSlices, Grains};
 use crate::hertz_mindlin::hertz_energy;
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
@@ -36,23 +37,8 @@ impl ContactStats {
     }
 }
 
-/// What one grain–grain contact does to grains i and j.
-#[derive(Clone, Copy, Debug)]
-pub struct PairLoad {
-    /// Force on i (N); j feels its opposite.
-    pub force: DVec3,
-    /// Torque on i (N·m).
-    pub torque_i: DVec3,
-    /// Torque on j (N·m).
-    pub torque_j: DVec3,
-    /// Rolling budgets of i and j (N·m).
-    pub roll: [f64; 2],
-    /// Normal overlap (m).
-    pub overlap: f64,
-}
-
 /// Hertz–Mindlin between grains i and j (the pair's row owner i, its history `xi`),
-/// or None when they do not touch.
+/// or None when they do not touch: the load and the overlap (m).
 #[inline(always)]
 pub fn pair_load(
     g: &Grains,
@@ -61,32 +47,18 @@ pub fn pair_load(
     c: &PairConstants,
     xi: &mut DVec3,
     dt: f64,
-) -> Option<PairLoad> {
-    let d = g.pos[i] - g.pos[j];
-    let (ri, rj) = (g.radius[i], g.radius[j]);
-    let rsum = ri + rj;
+) -> Option<(PairLoad, f64)> {
+    let v = g.slices();
+    let d = v.pos[i] - v.pos[j];
+    let rsum = v.radius[i] + v.radius[j];
     let d2 = d.length_squared();
     if d2 >= rsum * rsum {
         return None;
     }
     let dist = d2.sqrt();
     let overlap = rsum - dist;
-    let l = contact_site(
-        c,
-        &grain_side(g, i),
-        &grain_side(g, j),
-        d * (1.0 / dist),
-        overlap,
-        xi,
-        dt,
-    );
-    Some(PairLoad {
-        force: l.force,
-        torque_i: l.torque_a,
-        torque_j: l.torque_b,
-        roll: [l.roll_a, l.roll_b],
-        overlap,
-    })
+    let l = grain_pair_load(c, &ball(&v, i), &ball(&v, j), d, dist, overlap, xi, dt);
+    Some((l, overlap))
 }
 
 /// Grain `i` as one side of a contact.
@@ -106,6 +78,10 @@ pub fn grain_side(g: &Grains, i: usize) -> Side {
 /// budgets to both grains of each touching pair with at least one awake grain, and
 /// clears the history of such listed pairs that do not touch. Sleeping grains that
 /// feel a force are noted in `sleep` for their wake check.
+///
+/// Each pair goes through the grain–grain kernel ([`grain_pair_load`]); the grains'
+/// state is read through slices apart from the accumulators it writes, so the
+/// compiler keeps a row's own values in registers.
 pub fn grain_grain_contacts(
     g: &mut Grains,
     list: &mut NeighbourList,
@@ -118,57 +94,115 @@ pub fn grain_grain_contacts(
     if list.start.len() != n + 1 {
         return;
     }
-    // With every grain awake there is no sleeping grain to note or to visit.
-    let any_asleep = sleep.awake_list.len() < n;
-    for a in 0..sleep.awake_list.len() {
-        let i = sleep.awake_list[a] as usize;
-        let (s, e) = (list.start[i] as usize, list.start[i + 1] as usize);
-        let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+    let (v, acc) = g.split();
+    let mut s = Stage {
+        any_asleep: sleep.awake_list.len() < n,
+        v,
+        acc,
+        c,
+        dt,
+        stats,
+        sleep,
+    };
+    stage(&mut s, list);
+}
+
+/// What the grain–grain stage works on.
+struct Stage<'a> {
+    v: GrainSlices<'a>,
+    acc: GrainLoads<'a>,
+    c: &'a PairConstants,
+    dt: f64,
+    stats: &'a mut ContactStats,
+    sleep: &'a mut Sleep,
+    /// Whether some grain sleeps (then sleeping grains are noted and visited).
+    any_asleep: bool,
+}
+
+/// The rows of the awake grains, and the pairs whose row owner sleeps.
+fn stage(s: &mut Stage, list: &mut NeighbourList) {
+    let (v, c, dt) = (s.v, s.c, s.dt);
+    let NeighbourList {
+        start,
+        partner,
+        history,
+        rev_start,
+        rev,
+        ..
+    } = list;
+    for a in 0..s.sleep.awake_list.len() {
+        let i = s.sleep.awake_list[a] as usize;
+        let (b, e) = (start[i] as usize, start[i + 1] as usize);
         // Row i: the pairs (i, j > i), whatever j's state.
-        let (partner, history) = (&list.partner[s..e], &mut list.history[s..e]);
-        for (&j, xi) in partner.iter().zip(history.iter_mut()) {
-            let j = j as usize;
-            let Some(l) = pair_load(g, i, j, c, xi, dt) else {
-                *xi = DVec3::ZERO;
-                continue;
-            };
-            fi += l.force;
-            ti += l.torque_i;
-            roll_i += l.roll[0];
-            g.force[j] -= l.force;
-            g.torque[j] += l.torque_j;
-            g.roll[j] += l.roll[1];
-            stats.record(l.overlap, g.radius[i].min(g.radius[j]), i);
-            if any_asleep {
-                sleep.touch(j);
-            }
-        }
-        g.force[i] += fi;
-        g.torque[i] += ti;
-        g.roll[i] += roll_i;
+        let (fi, ti, roll_i) = row(s, i, &partner[b..e], &mut history[b..e]);
+        s.acc.force[i] += fi;
+        s.acc.torque[i] += ti;
+        s.acc.roll[i] += roll_i;
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
-        if any_asleep {
-            for r in list.rev_start[i] as usize..list.rev_start[i + 1] as usize {
-                let (h, k) = list.rev[r];
+        if s.any_asleep {
+            let (pi, ri) = (v.pos[i], v.radius[i]);
+            for &(h, k) in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
                 let (h, k) = (h as usize, k as usize);
-                if sleep.is_awake(h) {
+                if s.sleep.is_awake(h) {
                     continue;
                 }
-                let Some(l) = pair_load(g, h, i, c, &mut list.history[k], dt) else {
-                    list.history[k] = DVec3::ZERO;
+                let d = v.pos[h] - pi;
+                let rsum = v.radius[h] + ri;
+                let d2 = d.length_squared();
+                if d2 >= rsum * rsum {
+                    history[k] = DVec3::ZERO;
                     continue;
-                };
-                g.force[h] += l.force;
-                g.torque[h] += l.torque_i;
-                g.roll[h] += l.roll[0];
-                g.force[i] -= l.force;
-                g.torque[i] += l.torque_j;
-                g.roll[i] += l.roll[1];
-                stats.record(l.overlap, g.radius[i].min(g.radius[h]), i);
-                sleep.touch(h);
+                }
+                let dist = d2.sqrt();
+                let overlap = rsum - dist;
+                let (bh, bi) = (ball(&v, h), ball(&v, i));
+                let l = grain_pair_load(c, &bh, &bi, d, dist, overlap, &mut history[k], dt);
+                s.acc.force[h] += l.force;
+                s.acc.torque[h] += l.torque_i;
+                s.acc.roll[h] += l.roll[0];
+                s.acc.force[i] -= l.force;
+                s.acc.torque[i] += l.torque_j;
+                s.acc.roll[i] += l.roll[1];
+                s.stats.record(overlap, ri.min(v.radius[h]), i);
+                s.sleep.touch(h);
             }
         }
     }
+}
+
+/// Row i, the pairs (i, j > i): adds the loads on the partners and returns those on
+/// i (force N, torque N·m, rolling budget N·m).
+#[inline(always)]
+fn row(s: &mut Stage, i: usize, partner: &[u32], history: &mut [DVec3]) -> (DVec3, DVec3, f64) {
+    let v = s.v;
+    let bi = ball(&v, i);
+    let (pi, ri) = (v.pos[i], bi.radius);
+    let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+    for (&j, xi) in partner.iter().zip(history.iter_mut()) {
+        let j = j as usize;
+        let d = pi - v.pos[j];
+        let rj = v.radius[j];
+        let rsum = ri + rj;
+        let d2 = d.length_squared();
+        if d2 >= rsum * rsum {
+            *xi = DVec3::ZERO;
+            continue;
+        }
+        let dist = d2.sqrt();
+        let overlap = rsum - dist;
+        let l = grain_pair_load(s.c, &bi, &ball(&v, j), d, dist, overlap, xi, s.dt);
+        fi += l.force;
+        ti += l.torque_i;
+        roll_i += l.roll[0];
+        s.acc.force[j] -= l.force;
+        s.acc.torque[j] += l.torque_j;
+        s.acc.roll[j] += l.roll[1];
+        s.stats.record(overlap, ri.min(rj), i);
+        if s.any_asleep {
+            s.sleep.touch(j);
+        }
+    }
+    (fi, ti, roll_i)
 }
 
 /// The load on sleeping grain `i` from its contacts with other sleeping grains,
@@ -189,7 +223,7 @@ pub fn frozen_grain_load(
             continue;
         }
         let mut xi = list.history[k];
-        if let Some(l) = pair_load(g, i, j, c, &mut xi, dt) {
+        if let Some((l, _)) = pair_load(g, i, j, c, &mut xi, dt) {
             f += l.force;
             t += l.torque_i;
             roll += l.roll[0];
@@ -202,7 +236,7 @@ pub fn frozen_grain_load(
             continue;
         }
         let mut xi = list.history[k as usize];
-        if let Some(l) = pair_load(g, h, i, c, &mut xi, dt) {
+        if let Some((l, _)) = pair_load(g, h, i, c, &mut xi, dt) {
             f -= l.force;
             t += l.torque_j;
             roll += l.roll[1];
@@ -270,8 +304,12 @@ mod tests {
         let fn_hertz = 4.0 / 3.0 * base.e_star * r_eff.sqrt() * delta * delta.sqrt();
         let dt = 1e-6;
         let (mut xi_own, mut xi_rel) = (DVec3::ZERO, DVec3::ZERO);
-        let own = pair_load(&g, 0, 1, &base, &mut xi_own, dt).expect("touching");
-        let rel = pair_load(&g, 0, 1, &relative, &mut xi_rel, dt).expect("touching");
+        let own = pair_load(&g, 0, 1, &base, &mut xi_own, dt)
+            .expect("touching")
+            .0;
+        let rel = pair_load(&g, 0, 1, &relative, &mut xi_rel, dt)
+            .expect("touching")
+            .0;
         let lever = 0.01 - 0.5 * delta;
         let want_budget = base.rolling_friction * fn_hertz * lever;
         for b in own.roll {
@@ -303,8 +341,12 @@ mod tests {
             ..Conventions::default()
         });
         let (mut x0, mut x1) = (DVec3::ZERO, DVec3::ZERO);
-        let own = pair_load(&g, 0, 1, &base, &mut x0, 1e-6).expect("touching");
-        let full = pair_load(&g, 0, 1, &lammps, &mut x1, 1e-6).expect("touching");
+        let own = pair_load(&g, 0, 1, &base, &mut x0, 1e-6)
+            .expect("touching")
+            .0;
+        let full = pair_load(&g, 0, 1, &lammps, &mut x1, 1e-6)
+            .expect("touching")
+            .0;
         let ratio = own.torque_i.z / full.torque_i.z;
         let want = (0.01 - 0.5e-4) / 0.01;
         println!("torque ratio {ratio:.9} against (r − δ/2)/r = {want:.9}");

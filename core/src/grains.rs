@@ -29,6 +29,34 @@ pub struct Grains {
     r_max: f64,
 }
 
+/// The grains' state, read only, as slices (so that a stage can read it while it
+/// writes the accumulators, and the compiler knows the two do not overlap).
+#[derive(Clone, Copy)]
+pub struct GrainSlices<'a> {
+    /// Centre positions (m).
+    pub pos: &'a [DVec3],
+    /// Velocities (m/s).
+    pub vel: &'a [DVec3],
+    /// Angular velocities (rad/s).
+    pub omega: &'a [DVec3],
+    /// Radii (m).
+    pub radius: &'a [f64],
+    /// 1 / mass (1/kg).
+    pub inv_mass: &'a [f64],
+    /// 1 / moment of inertia (1/(kg·m²)).
+    pub inv_inertia: &'a [f64],
+}
+
+/// The grains' accumulators of one step, writable.
+pub struct GrainLoads<'a> {
+    /// Force (N).
+    pub force: &'a mut [DVec3],
+    /// Torque (N·m).
+    pub torque: &'a mut [DVec3],
+    /// Rolling budget (N·m).
+    pub roll: &'a mut [f64],
+}
+
 /// One grain as read from or written to a bed file.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GrainRecord {
@@ -115,6 +143,37 @@ impl Grains {
         self.inv_mass.push(1.0 / mass);
         self.inv_inertia
             .push(1.0 / (0.4 * mass * r.radius * r.radius));
+    }
+
+    /// The state as read-only slices.
+    pub fn slices(&self) -> GrainSlices<'_> {
+        GrainSlices {
+            pos: &self.pos,
+            vel: &self.vel,
+            omega: &self.omega,
+            radius: &self.radius,
+            inv_mass: &self.inv_mass,
+            inv_inertia: &self.inv_inertia,
+        }
+    }
+
+    /// The state, read only, beside the writable accumulators.
+    pub fn split(&mut self) -> (GrainSlices<'_>, GrainLoads<'_>) {
+        (
+            GrainSlices {
+                pos: &self.pos,
+                vel: &self.vel,
+                omega: &self.omega,
+                radius: &self.radius,
+                inv_mass: &self.inv_mass,
+                inv_inertia: &self.inv_inertia,
+            },
+            GrainLoads {
+                force: &mut self.force,
+                torque: &mut self.torque,
+                roll: &mut self.roll,
+            },
+        )
     }
 
     /// Number of grains.

@@ -17,6 +17,7 @@ pub mod diagnostics;
 pub mod dual_quat;
 pub mod events;
 pub mod golden;
+pub mod grain_pair;
 pub mod grains;
 pub mod hash;
 pub mod hertz_mindlin;
