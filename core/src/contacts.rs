@@ -4,7 +4,7 @@
 //! contacts for its wake check.
 
 use crate::contact_site::{InvInertia, Side};
-use crate::grain_pair::{ball, grain_pair_load, PairLoad};
+use crate::grain_pair::{ball, grain_pair_load, PairLoad, Touch};
 use crate::grains::{GrainLoads, GrainSlices, Grains};
 use crate::hertz_mindlin::hertz_energy;
 use crate::material::PairConstants;
@@ -57,7 +57,14 @@ pub fn pair_load(
     }
     let dist = d2.sqrt();
     let overlap = rsum - dist;
-    let l = grain_pair_load(c, &ball(&v, i), &ball(&v, j), d, dist, overlap, xi, dt);
+    let l = grain_pair_load(
+        c,
+        &ball(&v, i),
+        &ball(&v, j),
+        Touch { d, dist, overlap },
+        xi,
+        dt,
+    );
     Some((l, overlap))
 }
 
@@ -156,7 +163,8 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
                 let dist = d2.sqrt();
                 let overlap = rsum - dist;
                 let (bh, bi) = (ball(&v, h), ball(&v, i));
-                let l = grain_pair_load(c, &bh, &bi, d, dist, overlap, &mut history[k], dt);
+                let l =
+                    grain_pair_load(c, &bh, &bi, Touch { d, dist, overlap }, &mut history[k], dt);
                 s.acc.force[h] += l.force;
                 s.acc.torque[h] += l.torque_i;
                 s.acc.roll[h] += l.roll[0];
@@ -190,7 +198,7 @@ fn row(s: &mut Stage, i: usize, partner: &[u32], history: &mut [DVec3]) -> (DVec
         }
         let dist = d2.sqrt();
         let overlap = rsum - dist;
-        let l = grain_pair_load(s.c, &bi, &ball(&v, j), d, dist, overlap, xi, s.dt);
+        let l = grain_pair_load(s.c, &bi, &ball(&v, j), Touch { d, dist, overlap }, xi, s.dt);
         fi += l.force;
         ti += l.torque_i;
         roll_i += l.roll[0];

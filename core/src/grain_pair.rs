@@ -24,6 +24,18 @@ pub struct Ball {
     pub omega: DVec3,
 }
 
+/// Where two grains touch: the centres' offset d = xi − xj (m), its length (m) and
+/// the overlap ri + rj − |d| > 0 (m).
+#[derive(Clone, Copy, Debug)]
+pub struct Touch {
+    /// xi − xj (m).
+    pub d: DVec3,
+    /// |d| (m).
+    pub dist: f64,
+    /// ri + rj − |d| (m).
+    pub overlap: f64,
+}
+
 /// What one grain–grain contact does to grains i and j.
 #[derive(Clone, Copy, Debug)]
 pub struct PairLoad {
@@ -37,20 +49,18 @@ pub struct PairLoad {
     pub roll: [f64; 2],
 }
 
-/// Hertz–Mindlin between touching grains `a` (i) and `b` (j), whose centres are `d`
-/// = xi − xj apart (m) at distance `dist` = |d|, overlapping by `overlap` = ri + rj
-/// − dist > 0 (m), with the pair's tangential history `xi` (m), over `dt` (s).
+/// Hertz–Mindlin between grains `a` (i) and `b` (j) touching at `t`, with the pair's
+/// tangential history `xi` (m), over `dt` (s).
 #[inline(always)]
 pub fn grain_pair_load(
     c: &PairConstants,
     a: &Ball,
     b: &Ball,
-    d: DVec3,
-    dist: f64,
-    overlap: f64,
+    t: Touch,
     xi: &mut DVec3,
     dt: f64,
 ) -> PairLoad {
+    let Touch { d, dist, overlap } = t;
     let rsum = a.radius + b.radius;
     let n = d * (1.0 / dist);
     let ca = a.radius - 0.5 * overlap;
@@ -179,7 +189,12 @@ mod tests {
                 let scale = if k % 2 == 0 { 1e-7 } else { 1e-3 };
                 let xi0 = DVec3::new(rnd(), rnd(), rnd()) * scale;
                 let (mut x1, mut x2) = (xi0, xi0);
-                let fast = grain_pair_load(&c, &a, &b, d, dist, rsum - dist, &mut x1, 1e-4);
+                let t = Touch {
+                    d,
+                    dist,
+                    overlap: rsum - dist,
+                };
+                let fast = grain_pair_load(&c, &a, &b, t, &mut x1, 1e-4);
                 let slow = contact_site(
                     &c,
                     &side(&a),
