@@ -97,6 +97,7 @@ impl World {
             + self.walls.history.capacity() * v3
             + self.walls.live.capacity()
             + self.walls.candidates.capacity() * 4
+            + self.walls.near.capacity()
             + self.sleep.awake.capacity() * 6
             + self.sleep.awake_list.capacity() * 4
     }

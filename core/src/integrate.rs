@@ -28,9 +28,13 @@ pub struct Quiet<'a> {
 /// implicitly: v ← v / (1 + c Δt). With `quiet` (sleeping on), counts each grain's
 /// quiet steps in a row, and notes where it was when they began (see
 /// [`crate::sleep`]).
+/// With `reference` (the neighbour list's positions at its last build and the
+/// squared displacement limit, m and m²), also tells whether some grain has now
+/// moved beyond it.
+///
 /// Returns the first grain whose new position is not finite, if any (a non-finite
 /// velocity makes the position non-finite in the same step, a non-finite spin in the
-/// next).
+/// next), and whether a grain moved too far (`None` without `reference`).
 pub fn integrate_grains(
     g: &mut Grains,
     list: &[u32],
@@ -38,9 +42,11 @@ pub fn integrate_grains(
     damping_per_s: f64,
     dt: f64,
     mut quiet: Option<Quiet>,
-) -> Option<usize> {
+    reference: Option<(&[DVec3], f64)>,
+) -> (Option<usize>, Option<bool>) {
     let damp = 1.0 / (1.0 + damping_per_s * dt);
     let mut bad = None;
+    let mut far = false;
     for &i in list {
         let i = i as usize;
         let v0 = g.vel[i];
@@ -80,6 +86,9 @@ pub fn integrate_grains(
         g.vel[i] = v;
         g.omega[i] = w;
         g.pos[i] = p;
+        if let Some((r, lim)) = reference {
+            far |= (p - r[i]).length_squared() > lim;
+        }
         g.force[i] = DVec3::ZERO;
         g.torque[i] = DVec3::ZERO;
         g.roll[i] = 0.0;
@@ -87,5 +96,5 @@ pub fn integrate_grains(
             bad = Some(i);
         }
     }
-    bad
+    (bad, reference.map(|_| far))
 }

@@ -21,6 +21,11 @@ pub struct CellGrid {
     items: Vec<u32>,
     cell_of: Vec<u32>,
     next: Vec<u32>,
+    /// Centre and radius of each grain of `items`, in the same order (m), so that a
+    /// rebuild scans a cell's grains contiguously: filled by [`CellGrid::build_packed`],
+    /// scratch, not state.
+    #[serde(skip)]
+    packed: Vec<[f64; 4]>,
 }
 
 impl CellGrid {
@@ -76,6 +81,43 @@ impl CellGrid {
             let c = self.cell_of[i] as usize;
             self.items[self.next[c] as usize] = i as u32;
             self.next[c] += 1;
+        }
+    }
+
+    /// [`CellGrid::build`], and the grains' centres and radii `radius` copied in cell
+    /// order for [`CellGrid::for_each_packed_in_box`].
+    pub fn build_packed(&mut self, pos: &[DVec3], radius: &[f64], min_cell: f64) {
+        self.build(pos, min_cell);
+        self.packed.clear();
+        self.packed.extend(self.items.iter().map(|&i| {
+            let (p, r) = (pos[i as usize], radius[i as usize]);
+            [p.x, p.y, p.z, r]
+        }));
+    }
+
+    /// As [`CellGrid::for_each_in_box`], with each grain's centre and radius as the
+    /// last [`CellGrid::build_packed`] copied them.
+    #[inline(always)]
+    pub fn for_each_packed_in_box(
+        &self,
+        lo: DVec3,
+        hi: DVec3,
+        mut f: impl FnMut(usize, DVec3, f64),
+    ) {
+        if self.items.is_empty() || self.packed.len() != self.items.len() {
+            return;
+        }
+        let a = self.coords(lo);
+        let b = self.coords(hi);
+        for z in a[2]..=b[2] {
+            for y in a[1]..=b[1] {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let s = self.cell_start[row + a[0]] as usize;
+                let e = self.cell_start[row + b[0] + 1] as usize;
+                for (&g, q) in self.items[s..e].iter().zip(&self.packed[s..e]) {
+                    f(g as usize, DVec3::new(q[0], q[1], q[2]), q[3]);
+                }
+            }
         }
     }
 
@@ -163,6 +205,11 @@ pub struct NeighbourList {
     /// Number of builds so far.
     pub builds: u64,
     valid: bool,
+    /// Whether a grain moved more than half the skin in the last step, as the
+    /// integrator found while it moved them; `None` when unknown (then the next
+    /// update checks every moving grain itself). Not state.
+    #[serde(skip)]
+    moved: Option<bool>,
 }
 
 /// The lists a rebuild writes before they replace the live ones.
@@ -186,6 +233,7 @@ impl NeighbourList {
     /// history is dropped).
     pub fn invalidate(&mut self) {
         self.valid = false;
+        self.moved = None;
         self.start.clear();
         self.partner.clear();
         self.history.clear();
@@ -196,6 +244,25 @@ impl NeighbourList {
     /// Rebuilds at the next update, keeping the history of existing rows.
     pub fn force_rebuild(&mut self) {
         self.ref_pos.clear();
+        self.moved = None;
+    }
+
+    /// The positions at the last build and the squared displacement beyond which a
+    /// grain has moved too far (m, m²), for the integrator to check each grain it
+    /// moves; `None` while the list is not built for `n` grains.
+    pub fn reference(&self, n: usize) -> Option<(&[DVec3], f64)> {
+        (self.valid && self.ref_pos.len() == n)
+            .then(|| (&self.ref_pos[..], 0.25 * self.skin * self.skin))
+    }
+
+    /// Notes what the integrator found (see [`NeighbourList::reference`]).
+    pub fn note_moved(&mut self, far: Option<bool>) {
+        self.moved = far;
+    }
+
+    /// Takes what the integrator found in the last step, if anything.
+    pub fn take_moved(&mut self) -> Option<bool> {
+        self.moved.take()
     }
 
     /// Rebuilds the list if needed; returns true when it did.
@@ -210,7 +277,7 @@ impl NeighbourList {
     fn rebuild(&mut self, pos: &[DVec3], radius: &[f64], max_radius: f64) {
         let n = pos.len();
         let reach = 2.0 * max_radius + self.skin;
-        self.grid.build(pos, reach);
+        self.grid.build_packed(pos, radius, reach);
         self.scratch.start.clear();
         self.scratch.partner.clear();
         self.scratch.history.clear();
@@ -229,10 +296,10 @@ impl NeighbourList {
             let lo = p - DVec3::splat(reach);
             let hi = p + DVec3::splat(reach);
             let partner = &mut self.scratch.partner;
-            self.grid.for_each_in_box(lo, hi, |j| {
+            self.grid.for_each_packed_in_box(lo, hi, |j, pj, rj| {
                 if j > i {
-                    let cut = ri + radius[j];
-                    if (pos[j] - p).length_squared() < cut * cut {
+                    let cut = ri + rj;
+                    if (pj - p).length_squared() < cut * cut {
                         partner.push(j as u32);
                     }
                 }
@@ -267,6 +334,7 @@ impl NeighbourList {
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(pos);
         self.valid = true;
+        self.moved = None;
         self.builds += 1;
     }
 
@@ -344,6 +412,7 @@ impl CellGrid {
             + self.cell_of.capacity()
             + self.next.capacity())
             * 4
+            + self.packed.capacity() * 32
     }
 }
 

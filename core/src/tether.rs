@@ -483,12 +483,24 @@ impl Tether {
     /// substeps took it: the world's integration gave it the same velocity, from the
     /// time-averaged force, but would move it by its end-of-step velocity alone.
     pub fn place_touching_grains(&self, g: &mut Grains, sleep: &Sleep) {
-        for lg in &self.scratch.local {
-            let i = lg.grain as usize;
-            if lg.touched && sleep.is_awake(i) {
-                g.pos[i] = lg.pos;
-            }
+        for i in self.placed_grains(sleep) {
+            let lg = &self.scratch.local[i];
+            g.pos[lg.grain as usize] = lg.pos;
         }
+    }
+
+    /// The grains [`Tether::place_touching_grains`] places, as indices into the
+    /// scratch list of local grains.
+    fn placed_grains<'a>(&'a self, sleep: &'a Sleep) -> impl Iterator<Item = usize> + 'a {
+        let local = &self.scratch.local;
+        (0..local.len())
+            .filter(move |&k| local[k].touched && sleep.is_awake(local[k].grain as usize))
+    }
+
+    /// The grains [`Tether::place_touching_grains`] places.
+    pub fn placed<'a>(&'a self, sleep: &'a Sleep) -> impl Iterator<Item = u32> + 'a {
+        self.placed_grains(sleep)
+            .map(|k| self.scratch.local[k].grain)
     }
 
     /// Inverse mass of an anchored node along no particular direction (1/kg): the

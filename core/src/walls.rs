@@ -75,6 +75,9 @@ pub struct Walls {
     /// build; only they can touch a wall until the next build, since no grain moves
     /// more than half the skin in between.
     pub candidates: Vec<u32>,
+    /// For each candidate, bit w set when it is that near plane w: the only planes
+    /// it can touch until the next build.
+    pub near: Vec<u8>,
 }
 
 impl Walls {
@@ -84,12 +87,27 @@ impl Walls {
         assert_eq!(planes.len(), ids.len(), "one id per plane");
         let history = vec![DVec3::ZERO; planes.len() * grains];
         Walls {
-            planes,
             ids,
             history,
             live: vec![0; grains],
             candidates: (0..grains as u32).collect(),
+            near: vec![Self::all_planes(planes.len()); grains],
+            planes,
         }
+    }
+
+    /// The mask of every one of `n` planes.
+    fn all_planes(n: usize) -> u8 {
+        ((1u16 << n) - 1) as u8
+    }
+
+    /// Every grain a candidate for every plane (until the next neighbour build).
+    fn all_candidates(&mut self, grains: usize) {
+        self.candidates.clear();
+        self.candidates.extend(0..grains as u32);
+        self.near.clear();
+        self.near
+            .resize(grains, Self::all_planes(self.planes.len()));
     }
 
     /// Resizes the history after grains were added or removed (history is dropped).
@@ -98,8 +116,7 @@ impl Walls {
         self.history.resize(self.planes.len() * grains, DVec3::ZERO);
         self.live.clear();
         self.live.resize(grains, 0);
-        self.candidates.clear();
-        self.candidates.extend(0..grains as u32);
+        self.all_candidates(grains);
     }
 
     /// Makes room for appended grains (their history is empty); every grain is a
@@ -107,8 +124,7 @@ impl Walls {
     pub fn grow(&mut self, grains: usize) {
         self.history.resize(self.planes.len() * grains, DVec3::ZERO);
         self.live.resize(grains, 0);
-        self.candidates.clear();
-        self.candidates.extend(0..grains as u32);
+        self.all_candidates(grains);
     }
 
     /// Rebuilds the candidate list from the grains' positions (after a neighbour
@@ -116,13 +132,28 @@ impl Walls {
     pub fn update_candidates(&mut self, pos: &[DVec3], radius: &[f64], skin: f64) {
         let nw = self.planes.len();
         self.candidates.clear();
+        self.near.clear();
         for (i, (p, r)) in pos.iter().zip(radius).enumerate() {
-            let near = self.planes.iter().any(|pl| pl.distance(*p) < r + skin);
-            if near {
+            let mut near = 0u8;
+            for (w, pl) in self.planes.iter().enumerate() {
+                if pl.distance(*p) < r + skin {
+                    near |= 1 << w;
+                }
+            }
+            if near != 0 {
                 self.candidates.push(i as u32);
-            } else if self.live[i] != 0 {
-                self.history[i * nw..(i + 1) * nw].fill(DVec3::ZERO);
-                self.live[i] = 0;
+                self.near.push(near);
+            }
+            // A live history against a plane the grain is now far from ended: its
+            // contact stopped.
+            let gone = self.live[i] & !near;
+            if gone != 0 {
+                for w in 0..nw {
+                    if gone & (1 << w) != 0 {
+                        self.history[i * nw + w] = DVec3::ZERO;
+                    }
+                }
+                self.live[i] &= near;
             }
         }
     }
@@ -150,6 +181,9 @@ impl Walls {
             self.live[i] = low | high;
         }
         self.history = history;
+        for m in &mut self.near {
+            *m = (*m & ((1u8 << w) - 1)) | ((*m >> (w + 1)) << w);
+        }
         self.planes.remove(w);
         self.ids.remove(w);
         touching
@@ -191,7 +225,7 @@ pub fn grain_wall_contacts(
     sleep: &Sleep,
 ) {
     let nw = walls.planes.len();
-    for &i in &walls.candidates {
+    for (&i, &near) in walls.candidates.iter().zip(&walls.near) {
         let i = i as usize;
         if !sleep.is_awake(i) {
             continue;
@@ -199,8 +233,11 @@ pub fn grain_wall_contacts(
         let p = g.pos[i];
         let r = g.radius[i];
         for (w, plane) in walls.planes.iter().enumerate() {
-            let overlap = r - plane.distance(p);
             let bit = 1u8 << w;
+            if near & bit == 0 {
+                continue;
+            }
+            let overlap = r - plane.distance(p);
             if overlap <= 0.0 {
                 if walls.live[i] & bit != 0 {
                     walls.history[i * nw + w] = DVec3::ZERO;

@@ -184,8 +184,14 @@ impl World {
     /// in the last step).
     fn update_neighbours(&mut self) {
         let pos = &self.grains.pos;
-        let moved = self.sleep.awake_list.iter().chain(&self.sleep.just_slept);
-        if self.neighbours.moved_too_far(pos, moved.copied()) {
+        let far = match self.neighbours.take_moved() {
+            Some(far) => far,
+            None => {
+                let moved = self.sleep.awake_list.iter().chain(&self.sleep.just_slept);
+                self.neighbours.moved_too_far(pos, moved.copied())
+            }
+        };
+        if far {
             let r_max = self.grains.max_radius();
             self.neighbours
                 .rebuild_now(&self.grains.pos, &self.grains.radius, r_max);
@@ -378,14 +384,17 @@ impl World {
             steps: &mut sl.quiet,
             from: &mut sl.quiet_from,
         });
-        if let Some(i) = integrate_grains(
+        let n = self.grains.len();
+        let (bad, mut far) = integrate_grains(
             &mut self.grains,
             &sl.awake_list,
             self.gravity,
             self.damping_per_s,
             self.dt,
             quiet,
-        ) {
+            self.neighbours.reference(n),
+        );
+        if let Some(i) = bad {
             let p = self.grains.pos[i];
             return Err(StepError::non_finite(
                 self.time_s + self.dt,
@@ -398,7 +407,12 @@ impl World {
         // them (with the same velocity the world gave them).
         if let Some(t) = &self.tether {
             t.place_touching_grains(&mut self.grains, &self.sleep);
+            if far == Some(false) {
+                let placed = t.placed(&self.sleep);
+                far = Some(self.neighbours.moved_too_far(&self.grains.pos, placed));
+            }
         }
+        self.neighbours.note_moved(far);
         Ok(())
     }
 
