@@ -4,9 +4,10 @@
 //! contacts for its wake check.
 
 use crate::contact_site::{InvInertia, Side};
-use crate::grain_pair::{ball, grain_pair_load, PairLoad, Touch};
+use crate::grain_pair::{ball, grain_pair_load, grain_pair_load2, Balls2, PairLoad, Touch, Touch2};
 use crate::grains::{GrainLoads, GrainSlices, Grains};
 use crate::hertz_mindlin::hertz_energy;
+use crate::lanes::V2;
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
 use crate::sleep::Sleep;
@@ -137,16 +138,24 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
         rev,
         ..
     } = list;
+    let paired = !c.relative_rolling;
+    let mut q = Queue::default();
     for a in 0..s.sleep.awake_list.len() {
         let i = s.sleep.awake_list[a] as usize;
         let (b, e) = (start[i] as usize, start[i + 1] as usize);
         // Row i: the pairs (i, j > i), whatever j's state.
-        let (fi, ti, roll_i) = row(s, i, &partner[b..e], &mut history[b..e]);
-        s.acc.force[i] += fi;
-        s.acc.torque[i] += ti;
-        s.acc.roll[i] += roll_i;
+        if paired {
+            row_paired(s, &mut q, i, &partner[b..e], history, b);
+            q.close(s, i);
+        } else {
+            let (fi, ti, roll_i) = row(s, i, &partner[b..e], &mut history[b..e]);
+            s.acc.force[i] += fi;
+            s.acc.torque[i] += ti;
+            s.acc.roll[i] += roll_i;
+        }
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
         if s.any_asleep {
+            q.flush(s, history);
             let (pi, ri) = (v.pos[i], v.radius[i]);
             for &(h, k) in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
                 let (h, k) = (h as usize, k as usize);
@@ -175,6 +184,157 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
                 s.sleep.touch(h);
             }
         }
+    }
+    q.flush(s, history);
+}
+
+/// A touching pair (i, j) of row i, at slot k of the list, waiting for a second one
+/// to share the two-lane kernel.
+#[derive(Clone, Copy)]
+struct Waiting {
+    i: usize,
+    j: usize,
+    k: usize,
+    t: Touch,
+}
+
+/// The loads waiting to be added in the rows' order: at most one touching pair not
+/// yet evaluated, the rows closed after it (their sums go to their grains once the
+/// pair's load is in), and the running sums of the row being added.
+#[derive(Default)]
+struct Queue {
+    waiting: Option<Waiting>,
+    closed: Vec<u32>,
+    fi: DVec3,
+    ti: DVec3,
+    roll_i: f64,
+}
+
+impl Queue {
+    /// Row i is done: its sums go to grain i, now or after the waiting pair's.
+    #[inline(always)]
+    fn close(&mut self, s: &mut Stage, i: usize) {
+        if self.waiting.is_some() {
+            self.closed.push(i as u32);
+        } else {
+            self.add_row(s, i);
+        }
+    }
+
+    #[inline(always)]
+    fn add_row(&mut self, s: &mut Stage, i: usize) {
+        s.acc.force[i] += self.fi;
+        s.acc.torque[i] += self.ti;
+        s.acc.roll[i] += self.roll_i;
+        (self.fi, self.ti, self.roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+    }
+
+    /// Adds the load `l` of pair (i, j) overlapping by `overlap`.
+    #[inline(always)]
+    fn add_pair(&mut self, s: &mut Stage, i: usize, j: usize, l: &PairLoad, overlap: f64) {
+        self.fi += l.force;
+        self.ti += l.torque_i;
+        self.roll_i += l.roll[0];
+        s.acc.force[j] -= l.force;
+        s.acc.torque[j] += l.torque_j;
+        s.acc.roll[j] += l.roll[1];
+        s.stats.record(overlap, s.v.radius[i].min(s.v.radius[j]), i);
+        if s.any_asleep {
+            s.sleep.touch(j);
+        }
+    }
+
+    /// Rows closed while a pair waited.
+    #[inline(always)]
+    fn add_closed(&mut self, s: &mut Stage) {
+        for r in 0..self.closed.len() {
+            let i = self.closed[r] as usize;
+            self.add_row(s, i);
+        }
+        self.closed.clear();
+    }
+
+    /// The touching pair `p`: waits for a partner, or goes with the waiting one
+    /// through the two-lane kernel; either way loads are added in the rows' order.
+    #[inline(always)]
+    fn push(&mut self, s: &mut Stage, p: Waiting, history: &mut [DVec3]) {
+        let Some(w) = self.waiting.take() else {
+            self.waiting = Some(p);
+            return;
+        };
+        let v = s.v;
+        let a = Balls2::pair(&ball(&v, w.i), &ball(&v, p.i));
+        let b = Balls2::pair(&ball(&v, w.j), &ball(&v, p.j));
+        let l = grain_pair_load2(
+            s.c,
+            &a,
+            &b,
+            Touch2::pair(&w.t, &p.t),
+            V2::pair(history[w.k], history[p.k]),
+            s.dt,
+        );
+        history[w.k] = l.xi.lane(0);
+        history[p.k] = l.xi.lane(1);
+        let lane = |q: usize| PairLoad {
+            force: l.force.lane(q),
+            torque_i: l.torque_a.lane(q),
+            torque_j: l.torque_b.lane(q),
+            roll: [l.roll_a.0[q], l.roll_b.0[q]],
+        };
+        self.add_pair(s, w.i, w.j, &lane(0), w.t.overlap);
+        self.add_closed(s);
+        self.add_pair(s, p.i, p.j, &lane(1), p.t.overlap);
+    }
+
+    /// Evaluates a waiting pair alone and adds everything.
+    #[inline(always)]
+    fn flush(&mut self, s: &mut Stage, history: &mut [DVec3]) {
+        if let Some(w) = self.waiting.take() {
+            let v = s.v;
+            let l = grain_pair_load(
+                s.c,
+                &ball(&v, w.i),
+                &ball(&v, w.j),
+                w.t,
+                &mut history[w.k],
+                s.dt,
+            );
+            self.add_pair(s, w.i, w.j, &l, w.t.overlap);
+            self.add_closed(s);
+        }
+    }
+}
+
+/// Row i (at slot `at` of the list) into the queue: its touching pairs go two at a
+/// time through the two-lane kernel (with the next row's when the row has an odd
+/// number), the others have their history cleared.
+#[inline(always)]
+fn row_paired(
+    s: &mut Stage,
+    q: &mut Queue,
+    i: usize,
+    partner: &[u32],
+    history: &mut [DVec3],
+    at: usize,
+) {
+    let v = s.v;
+    let (pi, ri) = (v.pos[i], v.radius[i]);
+    for (n, &j) in partner.iter().enumerate() {
+        let (j, k) = (j as usize, at + n);
+        let d = pi - v.pos[j];
+        let rsum = ri + v.radius[j];
+        let d2 = d.length_squared();
+        if d2 >= rsum * rsum {
+            history[k] = DVec3::ZERO;
+            continue;
+        }
+        let dist = d2.sqrt();
+        let t = Touch {
+            d,
+            dist,
+            overlap: rsum - dist,
+        };
+        q.push(s, Waiting { i, j, k, t }, history);
     }
 }
 

@@ -5,6 +5,7 @@
 
 use crate::grains::GrainSlices;
 use crate::hertz_mindlin::{contact_force, Contact};
+use crate::lanes::{F2, V2};
 use crate::material::PairConstants;
 use crate::rolling_friction::relative_torque;
 use glam::DVec3;
@@ -110,6 +111,175 @@ pub fn ball(g: &GrainSlices, i: usize) -> Ball {
         inv_inertia: g.inv_inertia[i],
         vel: g.vel[i],
         omega: g.omega[i],
+    }
+}
+
+/// Two pairs' loads on their sides a and b, and their new histories.
+#[derive(Clone, Copy, Debug)]
+pub struct Loads2 {
+    /// Force on a (N).
+    pub force: V2,
+    /// Torque on a (N·m).
+    pub torque_a: V2,
+    /// Torque on b (N·m).
+    pub torque_b: V2,
+    /// Rolling amount of a (N·m).
+    pub roll_a: F2,
+    /// Rolling amount of b (N·m).
+    pub roll_b: F2,
+    /// The new tangential history (m).
+    pub xi: V2,
+}
+
+/// Two pairs' [`Touch`]es, one per lane.
+#[derive(Clone, Copy, Debug)]
+pub struct Touch2 {
+    /// xi − xj (m).
+    pub d: V2,
+    /// |d| (m).
+    pub dist: F2,
+    /// ri + rj − |d| (m).
+    pub overlap: F2,
+}
+
+impl Touch2 {
+    /// Touches `a` and `b` in lanes 0 and 1.
+    #[inline(always)]
+    pub fn pair(a: &Touch, b: &Touch) -> Touch2 {
+        Touch2 {
+            d: V2::pair(a.d, b.d),
+            dist: F2([a.dist, b.dist]),
+            overlap: F2([a.overlap, b.overlap]),
+        }
+    }
+}
+
+/// Two grains' state, one per lane.
+#[derive(Clone, Copy, Debug)]
+pub struct Balls2 {
+    /// Radius (m).
+    pub radius: F2,
+    /// 1 / mass (1/kg).
+    pub inv_mass: F2,
+    /// Velocity (m/s).
+    pub vel: V2,
+    /// Angular velocity (rad/s).
+    pub omega: V2,
+}
+
+impl Balls2 {
+    /// Grains `a` and `b` in lanes 0 and 1.
+    #[inline(always)]
+    pub fn pair(a: &Ball, b: &Ball) -> Balls2 {
+        Balls2 {
+            radius: F2([a.radius, b.radius]),
+            inv_mass: F2([a.inv_mass, b.inv_mass]),
+            vel: V2::pair(a.vel, b.vel),
+            omega: V2::pair(a.omega, b.omega),
+        }
+    }
+}
+
+/// [`grain_pair_load`] with own-spin rolling friction for two pairs at once, one per
+/// lane (with [`contact_force`] inlined): the same operations in the same order, its
+/// branches taken as lane-wise selects, so each lane's result is the scalar one bit
+/// for bit. Both pairs must touch.
+#[inline(always)]
+pub fn grain_pair_load2(
+    c: &PairConstants,
+    a: &Balls2,
+    b: &Balls2,
+    t: Touch2,
+    xi: V2,
+    dt: f64,
+) -> Loads2 {
+    let Touch2 { d, dist, overlap } = t;
+    let s = F2::splat;
+    let n = d.scale(s(1.0) / dist);
+    let half = s(0.5) * overlap;
+    let (ra, rb) = (a.radius, b.radius);
+    let (ca, cb) = (ra - half, rb - half);
+    let (la, lb) = if c.full_radius_velocity {
+        (ra, rb)
+    } else {
+        (ca, cb)
+    };
+    let rsum = ra + rb;
+    let msum = a.inv_mass + b.inv_mass;
+    let inv = s(1.0) / (rsum * msum);
+    let r_eff = ra * rb * msum * inv;
+    let m_eff = rsum * inv;
+    let v_rel = a.vel - b.vel - (a.omega.scale(la) + b.omega.scale(lb)).cross(n);
+
+    // contact_force, lane by lane.
+    let ar = (r_eff * overlap).sqrt();
+    let sn = s(2.0 * c.e_star) * ar;
+    let st = s(8.0 * c.g_star) * ar;
+    let fn_elastic = s(2.0 / 3.0) * sn * overlap;
+    let sqrt_am = (ar * m_eff).sqrt();
+    let gamma_n = s(c.damping_n) * sqrt_am;
+    let gamma_t = s(c.damping_t) * sqrt_am;
+    let vn_mag = v_rel.dot(n);
+    let vt = v_rel - n.scale(vn_mag);
+    let fn_total = fn_elastic - gamma_n * vn_mag;
+    let normal = n.scale(fn_total);
+
+    let off = xi.dot(n);
+    let turned = off.ne(s(0.0));
+    let xi = if turned.any() {
+        let len2 = xi.dot(xi);
+        let proj = xi - n.scale(off);
+        let p2 = len2 - off * off;
+        let x = off * off / len2;
+        let small = x.lt(s(1e-6));
+        let series = proj.scale(s(1.0) + x * (s(0.5) + s(0.375) * x));
+        let rotated = if small.all() {
+            series
+        } else {
+            let root = proj.scale((len2 / p2).sqrt());
+            V2::select(
+                small,
+                series,
+                V2::select(p2.gt(s(0.0)), root, V2::default()),
+            )
+        };
+        V2::select(turned, rotated, xi)
+    } else {
+        xi
+    };
+    let xi = xi + vt.scale(s(dt));
+
+    let ft = xi.scale(-st) - vt.scale(gamma_t);
+    let limit = s(c.friction)
+        * if c.cap_on_total {
+            fn_total.abs()
+        } else {
+            fn_elastic
+        };
+    let ft2 = ft.dot(ft);
+    let slide = ft2.gt(limit * limit);
+    let (ft, xi) = if slide.any() {
+        let dir = ft.over(ft2.sqrt());
+        let ft_s = dir.scale(limit);
+        let xi_s = if c.history_with_damping {
+            (-(ft_s + vt.scale(gamma_t))).over(st)
+        } else {
+            (-ft_s).over(st)
+        };
+        (V2::select(slide, ft_s, ft), V2::select(slide, xi_s, xi))
+    } else {
+        (ft, xi)
+    };
+
+    let arm = n.cross(ft);
+    let amount = s(c.rolling_friction) * fn_elastic;
+    Loads2 {
+        force: normal + ft,
+        torque_a: -arm.scale(ca),
+        torque_b: -arm.scale(cb),
+        roll_a: amount * ca,
+        roll_b: amount * cb,
+        xi,
     }
 }
 
@@ -226,5 +396,104 @@ mod tests {
             }
         }
         println!("{checked} pairs equal bit for bit");
+    }
+
+    /// The two-lane kernel against the scalar one: each lane equals the scalar
+    /// kernel's result for its pair, bit for bit (sticking and sliding, fresh and
+    /// turned histories, both conventions that the lanes serve).
+    #[test]
+    fn two_lane_kernel_equals_the_scalar_kernel_in_each_lane() {
+        use crate::lanes::V2;
+        use crate::params::{CoulombCap, SlidingHistory};
+        let mut s = 0x2545f4914f6cdd1du64;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let base = PairConstants::new(
+            &Material::GRAIN,
+            Partner::Body(Material::GRAIN),
+            &PairProps::GRAIN_GRAIN,
+        );
+        let conventions = [
+            Conventions::default(),
+            Conventions {
+                contact_velocity_lever: VelocityLever::FullRadius,
+                coulomb_cap: CoulombCap::Total,
+                sliding_history: SlidingHistory::SpringAndDamping,
+                ..Conventions::default()
+            },
+        ];
+        let mut checked = 0;
+        for conv in &conventions {
+            let c = base.with_conventions(conv);
+            for k in 0..3000 {
+                let mut ball = || {
+                    let radius = 0.01 * (1.0 + 0.8 * rnd());
+                    let m = Material::GRAIN.sphere_mass(radius);
+                    Ball {
+                        radius,
+                        inv_mass: 1.0 / m,
+                        inv_inertia: 1.0 / (0.4 * m * radius * radius),
+                        vel: DVec3::new(rnd(), rnd(), rnd()) * 0.2,
+                        omega: DVec3::new(rnd(), rnd(), rnd()) * 20.0,
+                    }
+                };
+                let (a, b, a2, b2) = (ball(), ball(), ball(), ball());
+                let mut touch = |a: &Ball, b: &Ball| {
+                    let rsum = a.radius + b.radius;
+                    let d = DVec3::new(rnd(), rnd(), rnd()).normalize()
+                        * (rsum * (1.0 - 0.02 * (rnd() + 0.5)));
+                    let dist = d.length();
+                    Touch {
+                        d,
+                        dist,
+                        overlap: rsum - dist,
+                    }
+                };
+                let (t1, t2) = (touch(&a, &b), touch(&a2, &b2));
+                // Fresh (zero), sticking (small) or sliding (large) histories.
+                let mut hist = |m: usize| match m % 3 {
+                    0 => DVec3::ZERO,
+                    1 => DVec3::new(rnd(), rnd(), rnd()) * 1e-7,
+                    _ => DVec3::new(rnd(), rnd(), rnd()) * 1e-3,
+                };
+                let (x1, x2) = (hist(k), hist(k / 3));
+                let (mut s1, mut s2) = (x1, x2);
+                let l1 = grain_pair_load(&c, &a, &b, t1, &mut s1, 1e-4);
+                let l2 = grain_pair_load(&c, &a2, &b2, t2, &mut s2, 1e-4);
+                let l = grain_pair_load2(
+                    &c,
+                    &Balls2::pair(&a, &a2),
+                    &Balls2::pair(&b, &b2),
+                    Touch2::pair(&t1, &t2),
+                    V2::pair(x1, x2),
+                    1e-4,
+                );
+                for (q, (sl, sx)) in [(l1, s1), (l2, s2)].into_iter().enumerate() {
+                    let same = l.force.lane(q) == sl.force
+                        && l.torque_a.lane(q) == sl.torque_i
+                        && l.torque_b.lane(q) == sl.torque_j
+                        && [l.roll_a.0[q], l.roll_b.0[q]] == sl.roll
+                        && l.xi.lane(q) == sx;
+                    assert!(
+                        same,
+                        "pair {k} lane {q} ({conv:?}): lanes F {} τa {} τb {} ξ {}, \
+                         scalar F {} τi {} τj {} ξ {sx}",
+                        l.force.lane(q),
+                        l.torque_a.lane(q),
+                        l.torque_b.lane(q),
+                        l.xi.lane(q),
+                        sl.force,
+                        sl.torque_i,
+                        sl.torque_j
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        println!("{checked} lanes equal to the scalar kernel bit for bit");
     }
 }

@@ -24,6 +24,7 @@ pub mod hertz_mindlin;
 pub mod integrate;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod io;
+pub mod lanes;
 pub mod material;
 pub mod metrics;
 pub mod neighbour_grid;
