@@ -21,8 +21,20 @@ pub fn reduced_oc2_hash() -> u64 {
     run.world.state_hash()
 }
 
-/// The expected [`reduced_oc2_hash`], asserted natively and under wasm. A change to
-/// the physics that is intended changes it: run
+/// Every physics revision with its golden hash ([`reduced_oc2_hash`]), oldest
+/// first. A change to the step that changes any result (not only this hash) adds a
+/// line: the next revision, with the new hash (run
 /// `cargo test -p tetherdem-tests --test determinism -- --nocapture`, check the
-/// change is wanted, and paste the printed hash here.
-pub const REDUCED_OC2_HASH: &str = "5f020102ec7ff765";
+/// change is wanted, and paste the printed hash). A test holds the list together:
+/// revisions ascending, hashes distinct, the last one the hash the step gives now.
+/// A refactor that leaves the step bit-identical leaves the list alone, and a long
+/// job's checkpoint then resumes across it (`tetherdem paper --resume`).
+pub const PHYSICS_HISTORY: &[(u32, &str)] = &[(1, "5f020102ec7ff765")];
+
+/// The physics revision of this build: the last of [`PHYSICS_HISTORY`]. A checkpoint
+/// resumes only under the revision that wrote it.
+pub const PHYSICS_REVISION: u32 = PHYSICS_HISTORY[PHYSICS_HISTORY.len() - 1].0;
+
+/// The expected [`reduced_oc2_hash`], asserted natively and under wasm: the last of
+/// [`PHYSICS_HISTORY`].
+pub const REDUCED_OC2_HASH: &str = PHYSICS_HISTORY[PHYSICS_HISTORY.len() - 1].1;

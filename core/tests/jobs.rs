@@ -1,7 +1,8 @@
 //! Runs as jobs: shards merge into the same outputs as one `paper` run, runs killed
 //! at any moment (SIGKILL, also during a checkpoint write) resume to byte-identical
 //! outputs and final state, SIGTERM and SIGINT stop with a checkpoint and exit 143 or
-//! 130, checkpoints of another build are refused, and jobs share a bed cache safely.
+//! 130, checkpoints resume across builds of one physics revision only, and jobs share a
+//! bed cache safely.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -250,10 +251,13 @@ fn signals_stop_runs_with_a_checkpoint() {
     resume_and_check(&dir, &reference, "two SIGINTs");
 }
 
-/// A checkpoint written by another build, or for another scenario, is refused with
-/// a message saying so.
+/// A checkpoint written by another build of the same physics revision (a refactor
+/// that leaves the step bit-identical) resumes, to the bytes of an uninterrupted
+/// run; one written under another physics revision, or for another scenario, is
+/// refused with a message saying why.
 #[test]
-fn foreign_checkpoints_are_refused() {
+fn checkpoints_resume_across_builds_of_one_physics_revision_only() {
+    let reference = reference("jobs_foreign_ref");
     let dir = tmp("jobs_foreign");
     let mut c = spawn(&shard_args(&dir), &[]);
     wait_for("a checkpoint", || checkpoint_steps(&dir) > 0);
@@ -262,12 +266,19 @@ fn foreign_checkpoints_are_refused() {
     let path = dir.join("checkpoint.bin");
     let bytes = std::fs::read(&path).expect("checkpoint");
     let text = String::from_utf8_lossy(&bytes[..300.min(bytes.len())]).into_owned();
-    let build = text
-        .split("\"build\":\"")
-        .nth(1)
-        .and_then(|r| r.split('"').next())
-        .expect("a build in the header")
-        .to_string();
+    let field = |name: &str, quoted: bool| {
+        let open = if quoted {
+            format!("\"{name}\":\"")
+        } else {
+            format!("\"{name}\":")
+        };
+        text.split(open.as_str())
+            .nth(1)
+            .and_then(|r| r.split(['"', ',']).next())
+            .unwrap_or_else(|| panic!("{name} in the header: {text}"))
+            .to_string()
+    };
+    let (build, physics) = (field("build", true), field("physics_revision", false));
     let swap = |from: &str, to: &str| {
         let pos = bytes
             .windows(from.len())
@@ -278,22 +289,31 @@ fn foreign_checkpoints_are_refused() {
         b.extend_from_slice(&bytes[pos + from.len()..]);
         std::fs::write(&path, b).expect("write");
     };
-    swap(&build, "0.0.1 (0000000)");
+    // Another physics revision: refused, saying the step changed.
+    swap(
+        &format!("\"physics_revision\":{physics}"),
+        "\"physics_revision\":9999",
+    );
     let (code, _, err) = run(&args(&["paper"], &[("--resume", &dir)]));
+    println!("another physics revision: {err}");
     assert_ne!(code, 0);
     assert!(
-        err.contains("written by tetherdem 0.0.1") && err.contains("cannot resume it"),
+        err.contains("physics revision 9999") && err.contains("the time step has changed"),
         "{err}"
     );
+    // Another scenario: refused.
     let hash = manifest(&dir).expect("manifest")["scenario_hash"]
         .as_str()
         .expect("hash")
         .to_string();
-    std::fs::write(&path, &bytes).expect("restore");
     swap(&hash, "0123456789abcdef");
     let (code, _, err) = run(&args(&["paper"], &[("--resume", &dir)]));
     assert_ne!(code, 0);
     assert!(err.contains("written for another scenario"), "{err}");
+    // Another build (another version and git revision) of the same physics
+    // revision: resumes, to the reference's bytes.
+    swap(&build, "0.0.1 (0000000)");
+    resume_and_check(&dir, &reference, "a checkpoint of another build");
 }
 
 /// Four shards (two conditions × two seeds) run as separate jobs, two of them at

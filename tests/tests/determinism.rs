@@ -38,6 +38,27 @@ fn reduced_oc2_matches_the_golden_hash() {
     assert_eq!(
         h,
         tetherdem::golden::REDUCED_OC2_HASH,
-        "state hash changed; if the physics change is intended, set REDUCED_OC2_HASH in core/src/golden.rs to {h}"
+        "state hash changed; if the physics change is intended, add ({}, \"{h}\") to PHYSICS_HISTORY in core/src/golden.rs",
+        tetherdem::golden::PHYSICS_REVISION + 1
     );
+}
+
+/// The physics revisions and their golden hashes stay together: revisions ascending,
+/// no hash twice (a changed step needs a new revision, so that checkpoints of the old
+/// step are refused), and the build's revision is the last.
+#[test]
+fn physics_revisions_ascend_with_distinct_golden_hashes() {
+    use tetherdem::golden::{PHYSICS_HISTORY, PHYSICS_REVISION, REDUCED_OC2_HASH};
+    println!("physics history {PHYSICS_HISTORY:?}");
+    for w in PHYSICS_HISTORY.windows(2) {
+        assert!(w[0].0 < w[1].0, "revisions must ascend: {w:?}");
+    }
+    for (k, a) in PHYSICS_HISTORY.iter().enumerate() {
+        for b in &PHYSICS_HISTORY[k + 1..] {
+            assert_ne!(a.1, b.1, "revisions {} and {} share a hash", a.0, b.0);
+        }
+        assert_eq!(a.1.len(), 16, "a hash is 16 hex digits: {a:?}");
+    }
+    let last = PHYSICS_HISTORY.last().expect("at least one revision");
+    assert_eq!(*last, (PHYSICS_REVISION, REDUCED_OC2_HASH));
 }

@@ -13,6 +13,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherdem::events::DetectorEvents;
+use tetherdem::golden::PHYSICS_REVISION;
 use tetherdem::hash::StateHasher;
 use tetherdem::run::Run;
 use tetherdem::{OperatingCondition, Scale, Scenario};
@@ -25,14 +26,16 @@ pub const MANIFEST: &str = "manifest.json";
 pub const CHECKPOINT: &str = "checkpoint.bin";
 /// First bytes of a checkpoint file.
 const CHECKPOINT_MAGIC: &[u8] = b"tetherdem checkpoint\n";
-/// Version of the manifest and checkpoint layout.
-const FORMAT: u32 = 1;
+/// Version of the manifest and checkpoint layout (2: grain–wall candidates carry
+/// the planes they are near).
+const FORMAT: u32 = 2;
 /// Environment variable (for tests): pause this many milliseconds between writing
 /// a checkpoint's temporary file and renaming it into place.
 pub const PAUSE_ENV: &str = "TETHERDEM_CHECKPOINT_PAUSE_MS";
 
 /// The build: its version and, when built in a git checkout, its revision. A
-/// checkpoint is resumed only by the build that wrote it.
+/// checkpoint records it, but resumes under any build of the same physics revision
+/// and checkpoint format (see [`tetherdem::golden::PHYSICS_HISTORY`]).
 pub fn build_id() -> String {
     match git_revision() {
         Some(r) => format!("{} ({r})", env!("CARGO_PKG_VERSION")),
@@ -180,6 +183,9 @@ pub struct Manifest {
     pub tetherdem_version: String,
     /// The git revision of the build, if known.
     pub git_revision: Option<String>,
+    /// The physics revision of the build (see [`tetherdem::golden::PHYSICS_HISTORY`]).
+    #[serde(default)]
+    pub physics_revision: u32,
     /// Operating condition, 1 to 6.
     pub oc: u8,
     /// Bed seed.
@@ -295,6 +301,9 @@ fn write_atomically_with(
 struct CheckpointHeader {
     format: u32,
     build: String,
+    /// The physics revision of the build that wrote it (0 before revisions).
+    #[serde(default)]
+    physics_revision: u32,
     scenario_hash: String,
     steps: u64,
     time_s: f64,
@@ -307,6 +316,7 @@ fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64
     let header = CheckpointHeader {
         format: FORMAT,
         build: build_id(),
+        physics_revision: PHYSICS_REVISION,
         scenario_hash: scenario_hash.into(),
         steps: run.world.steps,
         time_s: run.world.time_s,
@@ -329,8 +339,8 @@ fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64
     Ok(std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0))
 }
 
-/// Reads `dir/checkpoint.bin`, refusing one written by another build or for another
-/// scenario than `m`'s.
+/// Reads `dir/checkpoint.bin`, refusing one written under another physics revision
+/// or checkpoint format, or for another scenario than `m`'s.
 fn read_checkpoint(dir: &Path, m: &Manifest) -> CliResult<Run> {
     let path = dir.join(CHECKPOINT);
     let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -344,9 +354,17 @@ fn read_checkpoint(dir: &Path, m: &Manifest) -> CliResult<Run> {
         .ok_or_else(|| bad("truncated header".into()))?;
     let header: CheckpointHeader =
         serde_json::from_slice(&rest[..nl]).map_err(|e| bad(format!("unreadable header: {e}")))?;
-    if header.format != FORMAT || header.build != build_id() {
+    if header.physics_revision != PHYSICS_REVISION {
         return Err(bad(format!(
-            "written by tetherdem {} (checkpoint format {}); this is tetherdem {} (format {FORMAT}), which cannot resume it: run the shard again without --resume",
+            "written by tetherdem {} under physics revision {}; this is tetherdem {} with physics revision {PHYSICS_REVISION}: the time step has changed since, so the run cannot go on from it. Run the shard again without --resume",
+            header.build,
+            header.physics_revision,
+            build_id()
+        )));
+    }
+    if header.format != FORMAT {
+        return Err(bad(format!(
+            "written by tetherdem {} in checkpoint format {}; this is tetherdem {}, which reads format {FORMAT} and cannot resume it: run the shard again without --resume",
             header.build,
             header.format,
             build_id()
@@ -415,6 +433,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         format: FORMAT,
         tetherdem_version: env!("CARGO_PKG_VERSION").into(),
         git_revision: git_revision(),
+        physics_revision: PHYSICS_REVISION,
         oc: shard.oc,
         seed: shard.seed,
         scale: shard.options.scale,
