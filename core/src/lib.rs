@@ -16,6 +16,7 @@ pub mod detector_contacts;
 pub mod diagnostics;
 pub mod dual_quat;
 pub mod events;
+pub mod findings;
 pub mod golden;
 pub mod grain_pair;
 pub mod grains;

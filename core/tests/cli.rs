@@ -331,9 +331,29 @@ fn paper_writes_every_output() {
         assert!(c["max_dev_mm"]["z"].is_number(), "{c}");
         assert!(c["max_dev_mm_before_wall"]["z"].is_number(), "{c}");
         assert!(c["seeds_with_wall_contact"].is_number(), "{c}");
+        // The signed findings, per seed, each ratio's raw value beside its flag.
+        let f = &c["findings"];
+        assert_eq!(f["seeds"], 1, "{c}");
+        let one = &f["per_seed"][0];
+        assert!(one["forward_travel_difference_mm"]["a"].is_number(), "{f}");
+        assert!(one["dominant_axis"].is_string(), "{f}");
+        assert!(c["final_dx_pct_meaningful"]["a"][0].is_boolean(), "{c}");
+        assert!(c["final_dx_pct"]["a"].is_number(), "{c}");
     }
+    assert!(
+        v["peak_force_falls_with_vx"]["per_seed"][0].is_boolean(),
+        "{v}"
+    );
     let md = std::fs::read_to_string(out.join("comparison.md")).expect("md");
     assert!(md.contains("| 1 | OC1 vs OC2 |"), "{md}");
+    assert!(
+        md.contains("Signed findings") && md.contains("tethered a travels less"),
+        "{md}"
+    );
+    assert!(
+        md.contains("Peak connection force falls as Vx falls"),
+        "{md}"
+    );
     assert!(md.contains("first impact: normal restitution"), "{md}");
     let runs = v["runs"].as_array().expect("runs");
     assert_eq!(runs.len(), 6);

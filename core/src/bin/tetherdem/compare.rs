@@ -9,6 +9,7 @@ use crate::shard::{Manifest, Status, EVENTS, MANIFEST};
 use clap::Args;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
+use tetherdem::findings::{peak_force_falls, Axis, Findings};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Sample;
 use tetherdem::{OperatingCondition, COMPARISONS};
@@ -109,27 +110,125 @@ impl Loaded {
     }
 }
 
-/// The eight metric cells of a `comparison.md` row, " | "-separated: the mean, with
-/// ± the standard deviation when there are `several` seeds.
-fn metric_cells(mean: &Metrics, sd: &Metrics, several: bool) -> String {
-    let pm = |v: f64, s: f64| {
-        if several {
-            format!("{v:.3} ± {s:.3}")
+/// The eight metric cells of a `comparison.md` row, " | "-separated: the mean over
+/// the seeds `per_seed`, with ± the standard deviation when there are several. A
+/// ratio (final ΔX, Z spread) is averaged over the seeds where `flags` call it
+/// meaningful (its denominator at least a grain diameter), with "(k of n)" when some
+/// are not, and reads "n/m" (not meaningful) when none is.
+fn metric_cells(per_seed: &[Metrics], flags: &[Findings]) -> String {
+    let several = per_seed.len() > 1;
+    let cell = |vals: Vec<f64>, of: usize| {
+        if vals.is_empty() {
+            return "n/m".to_string();
+        }
+        let n = vals.len() as f64;
+        let mean = vals.iter().sum::<f64>() / n;
+        let text = if vals.len() > 1 {
+            let sd = (vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            format!("{mean:.3} ± {sd:.3}")
         } else {
-            format!("{v:.3}")
+            format!("{mean:.3}")
+        };
+        if several && vals.len() < of {
+            format!("{text} ({} of {of})", vals.len())
+        } else {
+            text
         }
     };
+    let all = |f: &dyn Fn(&Metrics) -> f64| cell(per_seed.iter().map(f).collect(), per_seed.len());
+    let ratio = |f: &dyn Fn(&Metrics) -> f64, ok: &dyn Fn(&Findings) -> bool| {
+        let vals = per_seed
+            .iter()
+            .zip(flags)
+            .filter(|(_, g)| ok(g))
+            .map(|(m, _)| f(m))
+            .collect();
+        cell(vals, per_seed.len())
+    };
     [
-        pm(mean.max_dev_mm.x, sd.max_dev_mm.x),
-        pm(mean.max_dev_mm.y, sd.max_dev_mm.y),
-        pm(mean.max_dev_mm.z, sd.max_dev_mm.z),
-        pm(mean.final_dx_pct.a, sd.final_dx_pct.a),
-        pm(mean.final_dx_pct.b, sd.final_dx_pct.b),
-        pm(mean.z_spread_ratio.a, sd.z_spread_ratio.a),
-        pm(mean.z_spread_ratio.b, sd.z_spread_ratio.b),
-        pm(mean.peak_connection_force_n, sd.peak_connection_force_n),
+        all(&|m| m.max_dev_mm.x),
+        all(&|m| m.max_dev_mm.y),
+        all(&|m| m.max_dev_mm.z),
+        ratio(&|m| m.final_dx_pct.a, &|g| g.final_dx_meaningful.a),
+        ratio(&|m| m.final_dx_pct.b, &|g| g.final_dx_meaningful.b),
+        ratio(&|m| m.z_spread_ratio.a, &|g| g.z_spread_meaningful.a),
+        ratio(&|m| m.z_spread_ratio.b, &|g| g.z_spread_meaningful.b),
+        all(&|m| m.peak_connection_force_n),
     ]
     .join(" | ")
+}
+
+/// "k of n" (or "yes"/"no" for one seed): in how many of the findings `f` holds.
+fn count_cell(fs: &[Findings], f: impl Fn(&Findings) -> bool) -> String {
+    let k = fs.iter().filter(|g| f(g)).count();
+    if fs.len() == 1 {
+        (if k == 1 { "yes" } else { "no" }).to_string()
+    } else {
+        format!("{k} of {}", fs.len())
+    }
+}
+
+/// The axis each seed found largest: "X", or "X 2, Z 1" when seeds differ.
+fn axis_cell(fs: &[Findings], f: impl Fn(&Findings) -> Axis) -> String {
+    let parts: Vec<String> = [Axis::X, Axis::Y, Axis::Z]
+        .into_iter()
+        .filter_map(|a| {
+            let k = fs.iter().filter(|g| f(g) == a).count();
+            (k > 0).then_some((a, k))
+        })
+        .map(|(a, k)| {
+            if k == fs.len() {
+                a.name().to_string()
+            } else {
+                format!("{} {k}", a.name())
+            }
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// Mean (and ± sd with several) of `f` over the findings, to 1 decimal, with its
+/// sign when `signed`.
+fn mean_cell(fs: &[Findings], signed: bool, f: impl Fn(&Findings) -> f64) -> String {
+    let v: Vec<f64> = fs.iter().map(f).collect();
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let m = if signed {
+        format!("{mean:+.1}")
+    } else {
+        format!("{mean:.1}")
+    };
+    if v.len() > 1 {
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        format!("{m} ± {sd:.1}")
+    } else {
+        m
+    }
+}
+
+/// The findings of one comparison as `comparison.json` holds them: per seed, and
+/// counted over seeds.
+fn findings_json(fs: &[Findings]) -> Value {
+    let count = |f: &dyn Fn(&Findings) -> bool| fs.iter().filter(|g| f(g)).count();
+    let axes = |f: &dyn Fn(&Findings) -> Axis| {
+        json!({
+            "X": count(&|g| f(g) == Axis::X),
+            "Y": count(&|g| f(g) == Axis::Y),
+            "Z": count(&|g| f(g) == Axis::Z),
+        })
+    };
+    json!({
+        "seeds": fs.len(),
+        "tethered_travels_less": {
+            "a": count(&|g| g.tethered_travels_less(0)),
+            "b": count(&|g| g.tethered_travels_less(1)),
+        },
+        "tethered_closer_in_z": count(&|g| g.closer_in_z()),
+        "dominant_axis": axes(&|g| g.dominant_axis),
+        "dominant_axis_before_wall": axes(&|g| g.dominant_axis_before_wall),
+        "y_smallest": count(&|g| g.y_smallest),
+        "per_seed": fs,
+    })
 }
 
 /// The first wall contact of either of two runs (s).
@@ -279,6 +378,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     let mut comparisons = Vec::new();
     let mut table = String::new();
     let mut before_table = String::new();
+    let mut findings_table = String::new();
+    let mut peaks: Vec<(u8, Vec<f64>)> = Vec::new();
     for (id, (u_oc, t_oc)) in COMPARISONS {
         if !(ocs.contains(&u_oc) && ocs.contains(&t_oc)) {
             continue;
@@ -288,6 +389,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         let mut per_seed = Vec::new();
         let mut before_wall = Vec::new();
         let mut walls = Vec::new();
+        let mut found = Vec::new();
+        let mut found_before = Vec::new();
         for &sd in &seeds {
             let (Some(u), Some(t)) = (find(u_oc, sd), find(t_oc, sd)) else {
                 continue;
@@ -302,11 +405,21 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
                     .copied()
                     .collect()
             };
-            if let Some(b) = Metrics::compare(&cut(&u.samples), &cut(&t.samples)) {
-                before_wall.push(b);
+            let (cu, ct) = (cut(&u.samples), cut(&t.samples));
+            let b = Metrics::compare(&cu, &ct);
+            let grain = u.m.scenario.grains.diameter_m;
+            let Some(f) = Findings::of(&u.samples, &t.samples, &m, &b.unwrap_or(m), grain) else {
+                continue;
+            };
+            if let Some(b) = b {
+                if let Some(fb) = Findings::of(&cu, &ct, &b, &b, grain) {
+                    before_wall.push(b);
+                    found_before.push(fb);
+                }
             }
             per_seed.push(m);
             walls.push(wall);
+            found.push(f);
         }
         if per_seed.is_empty() {
             continue;
@@ -350,25 +463,56 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             }
             e.insert("seeds_with_wall_contact".into(), json!(touched.len()));
             e.insert("first_wall_contact_s".into(), json!(walls));
+            // The ratios' raw values stay above; these say whether each seed's
+            // denominator was at least a grain diameter.
+            let flags = |f: &dyn Fn(&Findings) -> bool| found.iter().map(f).collect::<Vec<_>>();
+            e.insert(
+                "final_dx_pct_meaningful".into(),
+                json!({"a": flags(&|g| g.final_dx_meaningful.a), "b": flags(&|g| g.final_dx_meaningful.b)}),
+            );
+            e.insert(
+                "z_spread_ratio_meaningful".into(),
+                json!({"a": flags(&|g| g.z_spread_meaningful.a), "b": flags(&|g| g.z_spread_meaningful.b)}),
+            );
+            e.insert("findings".into(), findings_json(&found));
         }
         comparisons.push(entry);
+        peaks.push((
+            id,
+            per_seed
+                .iter()
+                .map(|m| m.peak_connection_force_n)
+                .collect::<Vec<_>>(),
+        ));
+        findings_table.push_str(&format!(
+            "| {id} | {} | {} | {} | {} | {} | {} mm vs {} mm | {} | {} | {} |\n",
+            count_cell(&found, |g| g.tethered_travels_less(0)),
+            mean_cell(&found, true, |g| g.forward_travel_difference_mm.a),
+            count_cell(&found, |g| g.tethered_travels_less(1)),
+            mean_cell(&found, true, |g| g.forward_travel_difference_mm.b),
+            count_cell(&found, |g| g.closer_in_z()),
+            mean_cell(&found, false, |g| g.tethered_final_z_gap_mm),
+            mean_cell(&found, false, |g| g.untethered_final_z_gap_mm),
+            axis_cell(&found, |g| g.dominant_axis),
+            axis_cell(&found, |g| g.dominant_axis_before_wall),
+            count_cell(&found, |g| g.y_smallest),
+        ));
         let wall_cell = match (several, touched.len()) {
             (_, 0) => "none".to_string(),
             (false, _) => format!("⚠ {:.2} s", touched[0]),
             (true, k) => format!("⚠ {k} of {}", walls.len()),
         };
         if !before_wall.is_empty() {
-            let (bm, bs) = Metrics::mean_sd(&before_wall);
             before_table.push_str(&format!(
                 "| {id} | OC{u_oc} vs OC{t_oc} | {} |\n",
-                metric_cells(&bm, &bs, several)
+                metric_cells(&before_wall, &found_before)
             ));
         }
         table.push_str(&format!(
             "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {wall_cell} |\n",
             cond.vx_m_s * 1000.0,
             cond.vy_m_s * 1000.0,
-            metric_cells(&mean, &sd, several)
+            metric_cells(&per_seed, &found)
         ));
         if let (Some(u), Some(t)) = (find(u_oc, seeds[0]), find(t_oc, seeds[0])) {
             plots::comparison_plots(
@@ -381,12 +525,41 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             )?;
         }
     }
+    // Does the peak connection force fall as Vx falls (comparisons 1, 2, 3), per seed
+    // compared in all of those run?
+    let falls: Vec<bool> = if peaks.len() >= 2 {
+        let n = peaks.iter().map(|(_, p)| p.len()).min().unwrap_or(0);
+        (0..n)
+            .filter_map(|k| peak_force_falls(&peaks.iter().map(|(_, p)| p[k]).collect::<Vec<_>>()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let falls_line = if falls.is_empty() {
+        "Peak force against Vx: needs at least two comparisons.".to_string()
+    } else {
+        let k = falls.iter().filter(|&&f| f).count();
+        format!(
+            "Peak connection force falls as Vx falls (comparisons {}): {k} of {} seeds.",
+            peaks
+                .iter()
+                .map(|(id, _)| id.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            falls.len()
+        )
+    };
     let doc = json!({
         "scale": scale.name(),
         "seeds": seeds.len(),
         "seed_list": seeds,
         "duration_s": duration,
         "comparisons": comparisons,
+        "peak_force_falls_with_vx": {
+            "comparisons": peaks.iter().map(|(id, _)| *id).collect::<Vec<_>>(),
+            "per_seed": falls,
+            "count": falls.iter().filter(|&&f| f).count(),
+        },
         "runs": runs.iter().map(|r| json!({
             "oc": r.m.oc,
             "seed": r.m.seed,
@@ -455,6 +628,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
          bounce. The same metrics up to the first wall contact of either run:\n\n\
          | comparison | conditions | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) |\n\
          |---|---|---|---|---|---|---|---|---|---|\n{before_table}\n\
+         n/m: not meaningful: the ratio divides by the untethered detector's final \
+         displacement along that axis, which is under one grain diameter (the detector \
+         came back near its start); `comparison.json` keeps the raw value beside a flag.\n\n\
+         Signed findings (tethered against untethered; counts over seeds, means ± sd; \
+         ΔX(T) < 0 mm: the tethered detector travels less far forward):\n\n\
+         | comparison | tethered a travels less | ΔX(T) a (mm) | tethered b travels less | ΔX(T) b (mm) | tethered pair closer in Z | final Z gap, tethered vs untethered | largest deviation (run) | largest deviation (before wall) | Y smallest deviation |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n{findings_table}\n\
+         {falls_line}\n\n\
          Bounces and walls (first seed; each run's events are in `oc{{N}}_events.csv`):\n\n\
          | run | detector | first impact: normal restitution | horizontal speed kept | hops | first wall contact |\n\
          |---|---|---|---|---|---|\n{bounces}\n\

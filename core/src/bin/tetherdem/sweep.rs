@@ -10,6 +10,7 @@ use clap::Args;
 use plotters::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+use tetherdem::findings::{Axis as FAxis, Findings};
 use tetherdem::OperatingCondition;
 
 /// Arguments of `tetherdem sweep`.
@@ -210,6 +211,57 @@ struct Row {
     first_restitution: f64,
     hops: f64,
     wall_seeds: u64,
+    /// The comparison's signed findings, one per seed.
+    findings: Vec<Findings>,
+}
+
+/// `sweep.csv`'s columns of the signed findings, from a comparison's findings per
+/// seed: means over seeds, counts of seeds where a finding holds, and the axis most
+/// seeds found largest.
+fn findings_columns(fs: &[Findings]) -> [(&'static str, String); 10] {
+    let n = fs.len().max(1) as f64;
+    let mean = |f: &dyn Fn(&Findings) -> f64| format!("{:.6e}", fs.iter().map(f).sum::<f64>() / n);
+    let count = |f: &dyn Fn(&Findings) -> bool| fs.iter().filter(|g| f(g)).count().to_string();
+    let mode = |f: &dyn Fn(&Findings) -> FAxis| {
+        [FAxis::X, FAxis::Y, FAxis::Z]
+            .into_iter()
+            .max_by_key(|a| fs.iter().filter(|g| f(g) == *a).count())
+            .map_or("", |a| a.name())
+            .to_string()
+    };
+    [
+        (
+            "forward_travel_difference_a_mm",
+            mean(&|g| g.forward_travel_difference_mm.a),
+        ),
+        (
+            "forward_travel_difference_b_mm",
+            mean(&|g| g.forward_travel_difference_mm.b),
+        ),
+        (
+            "seeds_tethered_a_travels_less",
+            count(&|g| g.tethered_travels_less(0)),
+        ),
+        (
+            "seeds_tethered_b_travels_less",
+            count(&|g| g.tethered_travels_less(1)),
+        ),
+        (
+            "tethered_final_z_gap_mm",
+            mean(&|g| g.tethered_final_z_gap_mm),
+        ),
+        (
+            "untethered_final_z_gap_mm",
+            mean(&|g| g.untethered_final_z_gap_mm),
+        ),
+        ("seeds_tethered_closer_in_z", count(&|g| g.closer_in_z())),
+        ("dominant_axis", mode(&|g| g.dominant_axis)),
+        (
+            "dominant_axis_before_wall",
+            mode(&|g| g.dominant_axis_before_wall),
+        ),
+        ("seeds_y_smallest", count(&|g| g.y_smallest)),
+    ]
 }
 
 /// Reads every point's `comparison.json` and writes the sweep's tables and plots.
@@ -279,6 +331,8 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
                 first_restitution: if e_n > 0.0 { e_sum / e_n } else { f64::NAN },
                 hops: if hop_n > 0.0 { hops / hop_n } else { f64::NAN },
                 wall_seeds: c["seeds_with_wall_contact"].as_u64().unwrap_or(0),
+                findings: serde_json::from_value(c["findings"]["per_seed"].clone())
+                    .map_err(|e| format!("{}: findings: {e}", jp.display()))?,
             });
         }
     }
@@ -300,6 +354,7 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
         "hops_per_detector".into(),
         "seeds_with_wall_contact".into(),
     ]);
+    header.extend(findings_columns(&[]).map(|(name, _)| name.to_string()));
     let cell = |v: &Value| match v {
         Value::String(s) => s.clone(),
         other => other.to_string(),
@@ -330,6 +385,7 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
             format!("{:.3}", r.hops),
             r.wall_seeds.to_string(),
         ]);
+        c.extend(findings_columns(&r.findings).map(|(_, v)| v));
         csv.push_str(&c.join(","));
         csv.push('\n');
         md.push_str(&format!(
