@@ -486,3 +486,115 @@ fn an_interrupted_study_resumes_to_the_same_outputs() {
         );
     }
 }
+
+/// A second job on a shard folder a running job holds is refused at once, naming
+/// the holder's PID, and writes nothing; the first job ends as if alone. The lock
+/// is the kernel's (`flock`): once the holder is killed, the folder can be resumed.
+#[test]
+fn a_second_job_on_a_held_shard_folder_is_refused_naming_the_holder() {
+    let reference = reference("jobs_lock_ref");
+    let dir = tmp("jobs_lock");
+    // The first job pauses at each checkpoint write, so it is still running.
+    let mut first = spawn(
+        &shard_args(&dir),
+        &[("TETHERDEM_CHECKPOINT_PAUSE_MS", "300")],
+    );
+    wait_for("the first job running", || {
+        manifest(&dir).is_some_and(|m| m["status"] == "running")
+    });
+    let t0 = Instant::now();
+    let (code, _, err) = run(&shard_args(&dir));
+    println!("second job: {err}");
+    assert_ne!(code, 0, "the second job must fail");
+    assert!(
+        err.contains(&format!("PID {}", first.id())) && err.contains("is running this shard"),
+        "{err}"
+    );
+    assert!(
+        t0.elapsed() < Duration::from_secs(30),
+        "refused at once, not after waiting"
+    );
+    // The second job wrote nothing: the manifest is the first job's (it may have
+    // moved on, but never to a fresh start).
+    let now = manifest(&dir).expect("manifest");
+    assert_eq!(now["status"], "running", "{now}");
+    // Kill the holder: its lock goes with it, and the folder resumes to the bytes of
+    // an uninterrupted run.
+    first.kill().expect("kill");
+    let _ = first.wait();
+    resume_and_check(&dir, &reference, "after the lock holder was killed");
+}
+
+/// A cached bed cut short (the first 2,000 bytes of its file) fails its check and is
+/// prepared again, with a warning naming the file and why; the run then gives the
+/// same rows as on the whole bed.
+#[test]
+fn a_cut_cached_bed_is_prepared_again_with_a_warning() {
+    let d = tmp("jobs_cut_bed");
+    let cache = d.join("cache");
+    let study = |out: &Path| {
+        let mut a: Vec<OsString> = ["paper", "--oc", "1", "--duration", "0.2", "--out"]
+            .iter()
+            .map(OsString::from)
+            .collect();
+        a.push(out.as_os_str().to_owned());
+        a.push("--cache".into());
+        a.push(cache.as_os_str().to_owned());
+        run(&a)
+    };
+    let (code, _, err) = study(&d.join("first"));
+    assert_eq!(code, 0, "{err}");
+    let bed = std::fs::read_dir(&cache)
+        .expect("cache")
+        .map(|e| e.expect("entry").path())
+        .find(|p| {
+            let n = p.to_string_lossy();
+            n.ends_with(".csv") && !n.ends_with(".contacts.csv")
+        })
+        .expect("a cached bed");
+    let bytes = std::fs::read(&bed).expect("bed");
+    std::fs::write(&bed, &bytes[..2000]).expect("cut");
+    let (code, _, err) = study(&d.join("second"));
+    println!("{err}");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("is not used") && err.contains("preparing it again"),
+        "{err}"
+    );
+    assert!(err.contains(&bed.display().to_string()), "{err}");
+    assert_eq!(
+        std::fs::read(&bed).expect("bed again"),
+        bytes,
+        "the bed prepared again is the same bed"
+    );
+    assert_eq!(
+        read(&d.join("first").join("oc1.csv")),
+        read(&d.join("second").join("oc1.csv"))
+    );
+}
+
+/// Negative numbers reach the range checks: `--dt -1` and `--duration -1` are
+/// refused naming the field and its range, not taken for flags.
+#[test]
+fn negative_numbers_reach_the_range_checks() {
+    let d = tmp("jobs_negative");
+    for (cmd, flag, field) in [
+        ("run", "--dt", "time_step.dt_s"),
+        ("run", "--duration", "duration_s"),
+        ("paper", "--duration", "duration_s"),
+    ] {
+        let out = d.join(format!("{cmd}{flag}"));
+        let a: Vec<OsString> = [cmd, flag, "-1", "--out"]
+            .iter()
+            .map(OsString::from)
+            .chain([out.as_os_str().to_owned()])
+            .collect();
+        let (code, _, err) = run(&a);
+        assert_ne!(code, 0, "{cmd} {flag} -1");
+        assert!(
+            err.contains(&format!("`{field}` = -1")) && err.contains("allowed"),
+            "{cmd} {flag} -1: {err}"
+        );
+        assert!(!out.exists(), "{cmd} {flag} -1 wrote {}", out.display());
+    }
+}

@@ -3,11 +3,13 @@
 //! cache at once: a job that finds a bed being prepared waits for it (an advisory
 //! `flock` on `KEY.lock`, released by the kernel if its holder dies), and files are
 //! written to temporary names, synced and renamed into place, contacts before
-//! grains, so a bed file that exists is whole and has its contacts beside it.
+//! grains, then a check file with both files' counts and hashes: a bed whose files
+//! do not match it (cut short, changed, or never checked) is prepared again, with a
+//! warning that says why.
 
 use crate::common::{check_settled, CliResult, Progress};
+use crate::locks::FileLock;
 use indicatif::MultiProgress;
-use std::os::fd::AsRawFd;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{prep_time_bound, prepare_bed};
 use tetherdem::hash::StateHasher;
@@ -45,48 +47,79 @@ pub fn bed_path(cache: &Path, s: &Scenario) -> PathBuf {
     cache.join(format!("{}.csv", bed_key(s)))
 }
 
-fn read_cached(path: &Path) -> Option<Bed> {
-    match (read_bed(path), read_contacts(path)) {
-        (Ok(b), Ok(Some(c))) => Some((b, c)),
-        _ => None,
-    }
+/// What a cached bed's sidecar (`KEY.check.json`) records of its two files, written
+/// after both: a bed whose files do not match it was cut short or changed, and is
+/// not used.
+#[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct BedCheck {
+    /// Grains in the bed file.
+    grains: usize,
+    /// Contacts in the contacts file.
+    contacts: usize,
+    /// FNV-1a hashes of the two files' bytes, in hex.
+    bed_hash: String,
+    contacts_hash: String,
 }
 
-/// An exclusive advisory lock on a file, held until dropped.
-struct FileLock(std::fs::File);
+/// The sidecar of cached bed `path`.
+fn check_path(path: &Path) -> PathBuf {
+    path.with_extension("check.json")
+}
 
-impl FileLock {
-    /// Locks `path` (created if missing), calling `waiting` first if another holder
-    /// has it.
-    fn acquire(path: &Path, waiting: impl FnOnce()) -> CliResult<FileLock> {
-        let f = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        let fd = f.as_raw_fd();
-        // SAFETY: flock on a descriptor we own.
-        if unsafe { libc::flock(fd, libc::LOCK_EX | libc::LOCK_NB) } != 0 {
-            waiting();
-            // SAFETY: as above; blocks until the holder releases (or dies).
-            if unsafe { libc::flock(fd, libc::LOCK_EX) } != 0 {
-                return Err(format!(
-                    "{}: cannot lock: {}",
-                    path.display(),
-                    std::io::Error::last_os_error()
-                ));
-            }
+fn file_hash(path: &Path) -> Result<String, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut h = StateHasher::new();
+    h.bytes(&bytes);
+    Ok(format!("{:016x}", h.finish()))
+}
+
+/// The cached bed at `path`: None when there is none, an error saying why when its
+/// files are there but fail their check (cut short, changed, or without a sidecar).
+fn read_cached(path: &Path) -> Option<Result<Bed, String>> {
+    if !path.exists() {
+        return None;
+    }
+    let cp = contacts_path(path);
+    let check = || -> Result<Bed, String> {
+        let text = std::fs::read_to_string(check_path(path))
+            .map_err(|_| "it has no check file (grain count and hashes)".to_string())?;
+        let want: BedCheck = serde_json::from_str(&text)
+            .map_err(|e| format!("its check file is unreadable: {e}"))?;
+        let grains = read_bed(path).map_err(|e| e.to_string())?;
+        let contacts = read_contacts(path)
+            .map_err(|e| e.to_string())?
+            .ok_or_else(|| format!("{} is missing", cp.display()))?;
+        let got = BedCheck {
+            grains: grains.len(),
+            contacts: contacts.len(),
+            bed_hash: file_hash(path)?,
+            contacts_hash: file_hash(&cp)?,
+        };
+        if got != want {
+            return Err(format!(
+                "it holds {} grains and {} contacts (hashes {}, {}) where its check file says {} and {} ({}, {})",
+                got.grains, got.contacts, got.bed_hash, got.contacts_hash,
+                want.grains, want.contacts, want.bed_hash, want.contacts_hash
+            ));
         }
-        Ok(FileLock(f))
-    }
+        Ok((grains, contacts))
+    };
+    Some(check())
 }
 
-impl Drop for FileLock {
-    fn drop(&mut self) {
-        // SAFETY: unlocking a descriptor we own (closing it would do the same).
-        unsafe { libc::flock(self.0.as_raw_fd(), libc::LOCK_UN) };
-    }
+/// Writes the sidecar of the cached bed `path` (its files already in place).
+fn write_check(path: &Path, grains: usize, contacts: usize) -> CliResult<()> {
+    let c = BedCheck {
+        grains,
+        contacts,
+        bed_hash: file_hash(path)?,
+        contacts_hash: file_hash(&contacts_path(path))?,
+    };
+    let text = serde_json::to_string_pretty(&c).map_err(|e| e.to_string())?;
+    let p = check_path(path);
+    let tmp = p.with_extension("json.tmp");
+    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, &p).map_err(|e| format!("{}: {e}", p.display()))
 }
 
 /// The bed of scenario `s` (its seed in `s.bed.seed`): from `cache` if there, else
@@ -98,7 +131,7 @@ pub fn load_or_prepare(
     label: &str,
 ) -> CliResult<Bed> {
     let path = bed_path(cache, s);
-    if let Some(b) = read_cached(&path) {
+    if let Some(Ok(b)) = read_cached(&path) {
         return Ok(b);
     }
     std::fs::create_dir_all(cache).map_err(|e| format!("{}: {e}", cache.display()))?;
@@ -108,9 +141,15 @@ pub fn load_or_prepare(
             path.display()
         )
     })?;
-    // Another job may have finished it while this one waited.
-    if let Some(b) = read_cached(&path) {
-        return Ok(b);
+    // Another job may have finished it while this one waited; a bed that fails its
+    // check is prepared again.
+    match read_cached(&path) {
+        Some(Ok(b)) => return Ok(b),
+        Some(Err(why)) => eprintln!(
+            "{label}: warning: the cached bed {} is not used: {why}; preparing it again",
+            path.display()
+        ),
+        None => {}
     }
     let mut pb = Progress::new(mp, prep_time_bound(s), label);
     let b = prepare_bed(s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
@@ -121,5 +160,6 @@ pub fn load_or_prepare(
     check_settled(&b, s, label);
     write_contacts(&contacts_path(&path), &b.contacts).map_err(|e| e.to_string())?;
     write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
+    write_check(&path, b.grains.len(), b.contacts.len())?;
     Ok((b.grains, b.contacts))
 }

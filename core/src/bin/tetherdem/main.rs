@@ -8,6 +8,7 @@ mod bench;
 mod common;
 mod compare;
 mod jobs;
+mod locks;
 mod paper;
 mod plots;
 mod run;
@@ -31,19 +32,33 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run one scenario and write the final grains and a time series.
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Run(run::RunArgs),
     /// Prepare a settled bed and write it as CSV.
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Bed(bed::BedArgs),
     /// Step a bed in a box and print the throughput (particle steps per CPU second).
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Bench(bench::BenchArgs),
     /// Run the study's operating conditions and write their comparison, tables and plots.
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Paper(paper::PaperArgs),
     /// Merge finished shards (runs of `paper`) into the comparison, tables and plots.
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Compare(compare::CompareArgs),
     /// Run the study over a grid of scenario values and tabulate and plot the metrics.
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Sweep(sweep::SweepArgs),
     /// Run the particle-level benchmarks against independent references and print
     /// measured, reference and error per case.
+    // Negative numbers are values (to reach the range checks), not flags.
+    #[command(allow_negative_numbers = true)]
     Verify(verify::VerifyArgs),
 }
 

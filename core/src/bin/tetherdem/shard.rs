@@ -5,6 +5,7 @@
 
 use crate::bed_cache::load_or_prepare;
 use crate::common::{CliResult, Progress};
+use crate::locks::FileLock;
 use crate::signals::{self, Signal};
 use crate::vtk;
 use indicatif::MultiProgress;
@@ -422,6 +423,8 @@ pub enum Ended {
 pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> CliResult<Ended> {
     let dir = &shard.dir;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    // Held until the shard ends; the kernel drops it if this job dies.
+    let _lock = FileLock::job(dir)?;
     let label = shard.label();
     let s = shard.options.scenario(shard.oc, shard.seed)?;
     let previous = if resume {
