@@ -2,7 +2,7 @@
 
 Usage: bash core/bench/lammps.sh core/bench/lammps_bench.py BED.csv SIDE STEPS [GRAVITY] [DT]
 BED.csv is a tetherdem bed (x,y,z,radius,... in metres; the first four columns are
-read); the box is x,z in [0,SIDE], floor y=0, y up. The contact law is MODEL.md's
+read); the box is x,z in [0,SIDE], floor y=0, y up. The contact law is the model's
 Hertz-Mindlin for these grains (G = 1e7 Pa, nu = 0.3, e = 0.8, mu = 1.5); LAMMPS's
 rolling model (spring-dashpot-slider, mu_r = 0.1) differs from tetherdem's
 constant torque, at a small difference in cost.

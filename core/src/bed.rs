@@ -5,7 +5,7 @@
 //! Two depositions (`bed.method`): `sequential` (default) drops grains one at a time
 //! and rolls each to a stable spot geometrically (see [`crate::deposition`]), so the
 //! bed is in equilibrium before the DEM steps it; `poured` lets a loose lattice fall
-//! under a stronger gravity that is then ramped down slowly with damping (MODEL.md
+//! under a stronger gravity that is then ramped down slowly with damping (core/docs/model.md
 //! "Bed preparation": gravity is never switched abruptly, so the bed does not spring
 //! apart).
 

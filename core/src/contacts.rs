@@ -456,7 +456,7 @@ mod tests {
         )
     }
 
-    /// Rolling friction between two grains. Own spin (EDEM type A, MODEL.md): each
+    /// Rolling friction between two grains. Own spin (EDEM type A, core/docs/model.md): each
     /// grain gets the budget μr |Fn| (r − δ/2). Relative (LIGGGHTS cdt): the torque
     /// μr |Fn| R* against ωi − ωj, equal and opposite, with |Fn| = 4/3 E* √R* δ^{3/2}
     /// (closed-form Hertz) and no budget.
@@ -495,7 +495,7 @@ mod tests {
         assert!((tj + want).length() < 1e-6 * want.length(), "τj = {tj}");
     }
 
-    /// The spins' lever in the contact velocity: r − δ/2 (MODEL.md) or the radius
+    /// The spins' lever in the contact velocity: r − δ/2 (core/docs/model.md) or the radius
     /// (LAMMPS, `conventions.contact_velocity_lever = "full_radius"`). Without
     /// sliding, the tangential force is linear in that velocity, so the torques of
     /// the two conventions stand in the ratio (r − δ/2) / r.

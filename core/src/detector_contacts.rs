@@ -160,7 +160,7 @@ pub const SUBSTEPS_PER_IMPACT: f64 = 100.0;
 /// Two sphere bodies against each other; `xi` is the pair's history.
 ///
 /// Aluminium on aluminium is far stiffer than the soil: at the grains' step an impact
-/// would span only a few steps (MODEL.md's detectors at 0.3 m/s: about 2 in the
+/// would span only a few steps (the model's detectors at 0.3 m/s: about 2 in the
 /// reduced preset). So the pair's contact is sub-cycled: over the step `dt` (s) the
 /// relative motion of the two spheres under their contact force alone is integrated
 /// (symplectic Euler, as the grains) in [`SUBSTEPS_PER_IMPACT`] substeps per impact,

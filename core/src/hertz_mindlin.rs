@@ -1,5 +1,5 @@
 //! The Hertz–Mindlin (no-slip) contact law with damping from the restitution
-//! coefficient and the Coulomb limit, as MODEL.md states it.
+//! coefficient and the Coulomb limit, as the model states it (core/docs/model.md).
 //!
 //! One function, [`contact_force`], serves every kind of contact (grain–grain,
 //! grain–wall, grain–detector, grain–tether, detector–wall, detector–detector). The
@@ -86,7 +86,7 @@ pub fn contact_force(c: &PairConstants, k: &Contact, xi: &mut DVec3, dt: f64) ->
     *xi += vt * dt;
 
     let mut ft = -st * *xi - gamma_t * vt;
-    // The cap: μs on the elastic normal force (MODEL.md), or on the total one.
+    // The cap: μs on the elastic normal force (core/docs/model.md), or on the total one.
     let limit = c.friction
         * if c.cap_on_total {
             fn_total.abs()

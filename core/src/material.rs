@@ -23,7 +23,7 @@ pub struct Material {
 }
 
 impl Material {
-    /// The soil grains of MODEL.md: ρ = 2790 kg/m³, G = 1e7 Pa (assumed), ν = 0.3,
+    /// The soil grains of the model: ρ = 2790 kg/m³, G = 1e7 Pa (assumed), ν = 0.3,
     /// so E = 2G(1+ν) = 2.6e7 Pa.
     pub const GRAIN: Material = Material {
         density_kg_m3: 2790.0,
@@ -204,7 +204,7 @@ impl PairConstants {
     }
 
     /// The levers (m) of the two bodies' spins in the contact points' relative
-    /// velocity: their distances to the contact point `ci`, `cj` (MODEL.md), or
+    /// velocity: their distances to the contact point `ci`, `cj` (core/docs/model.md), or
     /// their radii `ri`, `rj` (LAMMPS). Torques always take `ci`, `cj`.
     #[inline(always)]
     pub fn velocity_levers(&self, ri: f64, rj: f64, ci: f64, cj: f64) -> (f64, f64) {
@@ -231,7 +231,7 @@ impl PairConstants {
 mod tests {
     use super::*;
 
-    /// One material against itself gives G* = G / (2(2−ν)) (MODEL.md).
+    /// One material against itself gives G* = G / (2(2−ν)) (core/docs/model.md).
     #[test]
     fn effective_shear_modulus_of_one_material() {
         let c = PairConstants::new(
@@ -261,7 +261,7 @@ mod tests {
         );
     }
 
-    /// Rayleigh step of the 20 mm grains is about 5.7e-4 s (MODEL.md).
+    /// Rayleigh step of the 20 mm grains is about 5.7e-4 s (core/docs/model.md).
     #[test]
     fn rayleigh_step_of_the_grains() {
         let dt = Material::GRAIN.rayleigh_step(0.01);

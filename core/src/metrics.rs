@@ -1,4 +1,4 @@
-//! The study's comparison metrics (MODEL.md "What each comparison reports"),
+//! The study's comparison metrics (core/docs/model.md, "What each comparison reports"),
 //! computed from the samples of an untethered and a tethered run.
 
 use crate::run::Sample;

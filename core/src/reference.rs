@@ -305,7 +305,7 @@ pub fn planar_impact(
 mod tests {
     use super::*;
 
-    /// MODEL.md's grains: E = 26 MPa, ν = 0.3, 20 mm, ρ = 2500 kg/m³, on a wall of
+    /// the model's grains: E = 26 MPa, ν = 0.3, 20 mm, ρ = 2500 kg/m³, on a wall of
     /// the same material.
     fn grain_on_wall() -> (PlanarBodies, PlanarLaw, f64) {
         let (e, nu, r) = (26e6, 0.3, 0.01);

@@ -1,7 +1,7 @@
 //! Rigid bodies with a dual-quaternion pose: the detectors.
 //!
 //! The pose is a unit dual quaternion q̂ = qr + ε ½ t qr about the centre of mass;
-//! the velocity is the twist ω̂ = ω + ε v. The body-frame dynamics of MODEL.md,
+//! the velocity is the twist ω̂ = ω + ε v. The body-frame dynamics of the model,
 //! Ĵ dω̂/dt = −ω̂ × (Ĵ ω̂) + F̂, are the body-frame form of dP/dt = f and dL/dt = τ
 //! for the world-frame momenta, in which the gyroscopic term vanishes. The integrator
 //! therefore advances the dual momentum in the world frame (exact for the gyroscopic

@@ -1,6 +1,6 @@
 //! Constant-torque rolling friction (EDEM's "type A"): Tr = −μr |Fn| ri ω̂i, capped so
 //! that it cannot reverse ωi within one step (otherwise a resting grain jitters), and
-//! **static** when the body does not spin (MODEL.md): it then cancels the spin the
+//! **static** when the body does not spin (core/docs/model.md): it then cancels the spin the
 //! other torques would start, up to the same magnitude, so a sphere on a slope
 //! gentler than its rolling resistance stays at rest instead of creeping.
 //!

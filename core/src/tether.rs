@@ -4,7 +4,7 @@
 //! **Stiffness and the time step.** One rod has EA/L ≈ 5e7 N/m against node masses of
 //! a few grams, an explicit stability limit near 1e-5 s. The rods are therefore solved
 //! implicitly: each rod is a compliant length constraint (compliance L/(EA)) with the
-//! stiffness-proportional axial damping of MODEL.md, integrated by backward Euler.
+//! stiffness-proportional axial damping of the model, integrated by backward Euler.
 //! Linearised about the current geometry this gives, for the rod impulses P, the
 //! symmetric tridiagonal system (J M⁻¹ Jᵀ + γ′) P = −b − J v*, with
 //! γ′ = 1/(h (k h + c)) and b = k C / (k h + c), solved exactly (Thomas algorithm)

@@ -85,7 +85,7 @@ fn assert_prepared_bed_at_rest(s: &Scenario) -> PreparedBed {
     bed
 }
 
-/// Static equilibrium of a prepared bed (MODEL.md grains, 20 mm): deposited and
+/// Static equilibrium of a prepared bed (the grains of core/docs/model.md, 20 mm): deposited and
 /// settled to 0.01 m/s², it fills the groove to its depth, and left alone for 20 s
 /// with sleeping off, no grain moves by more than 0.1 mm (a bed at rest only by a
 /// mean-speed criterion lets grains creep by millimetres).

@@ -15,7 +15,7 @@ fn rk4_impact(e_star: f64, r_eff: f64, m_eff: f64, restitution: f64, v0: f64) ->
     (n.restitution, n.peak_overlap_m, n.duration_s)
 }
 
-/// The mass (kg) of a MODEL.md grain of radius `r` (m), and the grain–grain pair
+/// The mass (kg) of a grain of core/docs/model.md of radius `r` (m), and the grain–grain pair
 /// constants.
 fn grain_and_pair(r: f64) -> (f64, PairConstants) {
     let c = PairConstants::new(
@@ -211,7 +211,7 @@ fn grain_on_incline(theta: f64) -> World {
     World::new(&s, &[grain(DVec3::new(5.0, r - 1.4e-5, 5.0), r)]).expect("valid")
 }
 
-/// Static rolling resistance (MODEL.md): a sphere on an incline gentler than its
+/// Static rolling resistance (core/docs/model.md): a sphere on an incline gentler than its
 /// rolling friction (tan θ = 0.2 < μr = 0.25 against the wall) comes to rest and
 /// stays there; with the old kinetic-only rule it crept downhill at about
 /// dt g sin θ / 0.8 for ever.

@@ -62,7 +62,7 @@ fn detectors_striking_loose_grains_conserve_momentum() {
 
 /// Hertz with damping from the restitution coefficient, detector on detector: two
 /// aluminium spheres meeting head-on at the grains' time step separate at e times
-/// their approach speed (MODEL.md's P–D e = 0.8), with momentum kept. Their contact is
+/// their approach speed (the model's P–D e = 0.8), with momentum kept. Their contact is
 /// far stiffer than the grains' (a few steps at the grain step), so this checks that
 /// it is resolved finely enough.
 #[test]
@@ -144,7 +144,7 @@ fn twisting_on_a_fixed_grain(
 /// Rolling friction of a detector (EDEM type A), and the lever-arm convention: a
 /// detector resting on one fixed grain under gravity, twisting about the vertical
 /// (so the contact does not slip), slows its spin at μr |Fn| lever / I, with
-/// |Fn| = m g and the lever its own radius to the contact, R − δ/2 (MODEL.md), or
+/// |Fn| = m g and the lever its own radius to the contact, R − δ/2 (core/docs/model.md), or
 /// the contact's effective radius R* (`conventions.detector_rolling_lever`). Within
 /// 2 % of each.
 #[test]

@@ -55,12 +55,12 @@ pub struct Scenario {
     pub tether: TetherParams,
     /// Sleeping of grains at rest (see [`crate::sleep`]).
     pub sleep: SleepParams,
-    /// Contact-law conventions where published codes differ (defaults: MODEL.md).
+    /// Contact-law conventions where published codes differ (defaults: the model's).
     pub conventions: Conventions,
 }
 
 /// Contact-law conventions where published DEM codes differ; the defaults are
-/// MODEL.md's, the alternatives those of LAMMPS's GRANULAR package (for
+/// the model's, the alternatives those of LAMMPS's GRANULAR package (for
 /// cross-checks) or of the literature (see `core/PHYSICS.md`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -83,7 +83,7 @@ pub struct Conventions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum VelocityLever {
-    /// The distance to the contact point, r − δ/2 (MODEL.md; also the torques' lever).
+    /// The distance to the contact point, r − δ/2 (core/docs/model.md; also the torques' lever).
     #[default]
     ContactPoint,
     /// The body's radius r (LAMMPS's GRANULAR package; its torques still take
@@ -96,7 +96,7 @@ pub enum VelocityLever {
 #[serde(rename_all = "snake_case")]
 pub enum RollingModel {
     /// Each body's own angular velocity, with lever r − δ/2 and a static part at
-    /// rest (EDEM's type A; MODEL.md).
+    /// rest (EDEM's type A; core/docs/model.md).
     #[default]
     OwnSpin,
     /// The relative angular velocity ωi − ωj without its twist about the normal,
@@ -110,7 +110,7 @@ pub enum RollingModel {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CoulombCap {
-    /// μs |Fn,elastic| (MODEL.md).
+    /// μs |Fn,elastic| (core/docs/model.md).
     #[default]
     Elastic,
     /// μs |Fn,elastic + Fn,damping| (LAMMPS).
@@ -122,7 +122,7 @@ pub enum CoulombCap {
 #[serde(rename_all = "snake_case")]
 pub enum SlidingHistory {
     /// ξ such that the spring alone gives the limit force; the damping is dropped
-    /// (MODEL.md).
+    /// (core/docs/model.md).
     #[default]
     Spring,
     /// ξ such that spring and damping together give it (LAMMPS).
@@ -133,7 +133,7 @@ pub enum SlidingHistory {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RollingLever {
-    /// The detector's own radius to the contact point, R − δ/2 (MODEL.md).
+    /// The detector's own radius to the contact point, R − δ/2 (core/docs/model.md).
     #[default]
     OwnRadius,
     /// The contact's effective radius R* (as for two grains in LIGGGHTS).

@@ -1,4 +1,4 @@
-//! The presets (reduced and full scale), the shared benchmark box, and MODEL.md's six
+//! The presets (reduced and full scale), the shared benchmark box, and the model's six
 //! operating conditions.
 
 use super::*;
@@ -10,7 +10,7 @@ pub enum Scale {
     /// The default: at most a few thousand grains, the same materials (see
     /// [`Scenario::preset`]).
     Reduced,
-    /// MODEL.md at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (about 162,000).
+    /// The model at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (about 162,000).
     Full,
 }
 
@@ -24,7 +24,7 @@ impl Scale {
     }
 }
 
-/// One of MODEL.md's six operating conditions.
+/// One of the model's six operating conditions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OperatingCondition {
     /// 1 to 6.
@@ -37,7 +37,7 @@ pub struct OperatingCondition {
     pub vy_m_s: f64,
 }
 
-/// OC 1–6 of MODEL.md: odd without tether, even with; Vx = 300, 200, 100 mm/s by
+/// OC 1–6 of the model: odd without tether, even with; Vx = 300, 200, 100 mm/s by
 /// pair; Vy = −100 mm/s.
 pub const OPERATING_CONDITIONS: [OperatingCondition; 6] = {
     const fn oc(id: u8, tethered: bool, vx: f64) -> OperatingCondition {
@@ -58,7 +58,7 @@ pub const OPERATING_CONDITIONS: [OperatingCondition; 6] = {
     ]
 };
 
-/// The three comparisons of MODEL.md, each an untethered and a tethered run at one
+/// The three comparisons of the model, each an untethered and a tethered run at one
 /// speed: (id, (untethered OC, tethered OC)).
 pub const COMPARISONS: [(u8, (u8, u8)); 3] = [(1, (1, 2)), (2, (3, 4)), (3, (5, 6))];
 
@@ -80,7 +80,7 @@ impl OperatingCondition {
 impl Scenario {
     /// A preset.
     ///
-    /// `Full` is MODEL.md as written. `Reduced` keeps every material, pair property,
+    /// `Full` is the model as written. `Reduced` keeps every material, pair property,
     /// the detectors, the tether, gravity and the 20 s duration, and changes only the
     /// bed so that it has about 1,600 grains and runs in real time in a browser:
     /// - grain diameter 50 mm instead of 20 mm (2.5×), so the Rayleigh step, and the
@@ -120,7 +120,7 @@ impl Scenario {
         s
     }
 
-    /// The shared benchmark: grains of MODEL.md in a box of `side` × `side` (m) with
+    /// The shared benchmark: grains of the model in a box of `side` × `side` (m) with
     /// walls at x = 0, x = side, z = 0, z = side and the floor, gravity `gravity`
     /// (m/s²) along −Y, step `dt` (s); no detectors.
     pub fn bench_box(side: f64, gravity: f64, dt: f64) -> Scenario {

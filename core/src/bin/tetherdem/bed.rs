@@ -12,7 +12,7 @@ use tetherdem::DVec3;
 #[derive(Args)]
 pub struct BedArgs {
     /// Scenario TOML whose groove, grains and bed settings to use (default: the
-    /// full-scale grains of MODEL.md).
+    /// full-scale grains of the model).
     scenario: Option<PathBuf>,
     /// Side of a square groove (m), overriding the scenario's.
     #[arg(long)]

@@ -620,7 +620,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     };
     let md = format!(
         "# tetherdem comparison ({} scale, {} seed{}, {duration} s)\n\n\
-         Metrics as in MODEL.md; with several seeds, mean ± standard deviation over beds.\n\n\
+         Metrics as in the model (core/docs/model.md); with several seeds, mean ± standard deviation over beds.\n\n\
          | comparison | conditions | Vx (mm/s) | Vy (mm/s) | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) | wall contact before T |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|\n{table}\n\
          ⚠: a detector of the pair touched a side, front or rear wall before the end \

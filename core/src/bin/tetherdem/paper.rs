@@ -20,7 +20,7 @@ use tetherdem::Scale;
 pub enum ScaleArg {
     /// At most a few thousand grains (the default; see the README).
     Reduced,
-    /// MODEL.md at full size, about 162,000 grains.
+    /// The model at full size, about 162,000 grains.
     Full,
 }
 

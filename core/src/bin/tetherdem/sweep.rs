@@ -362,7 +362,7 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
     let mut csv = header.join(",");
     csv.push('\n');
     let mut md = format!(
-        "# tetherdem sweep\n\nEach row: one grid point and one comparison of MODEL.md (mean ± standard deviation over the seeds; first-impact restitution and hops averaged over both runs' detectors). The grid points' studies are in `points/p{{i}}/`.\n\n| point | {} | comparison | seeds | {} | first-impact e | hops | seeds with wall contact |\n|{}\n",
+        "# tetherdem sweep\n\nEach row: one grid point and one comparison of the model (mean ± standard deviation over the seeds; first-impact restitution and hops averaged over both runs' detectors). The grid points' studies are in `points/p{{i}}/`.\n\n| point | {} | comparison | seeds | {} | first-impact e | hops | seeds with wall contact |\n|{}\n",
         axes.iter().map(|a| a.key.as_str()).collect::<Vec<_>>().join(" | "),
         METRICS.iter().map(|m| m.0).collect::<Vec<_>>().join(" | "),
         "---|".repeat(axes.len() + METRICS.len() + 6)

@@ -43,7 +43,7 @@ impl Case {
     }
 }
 
-/// MODEL.md's grains (20 mm, E = 26 MPa, ν = 0.3) alone, without gravity, in a
+/// the model's grains (20 mm, E = 26 MPa, ν = 0.3) alone, without gravity, in a
 /// 10 m box.
 fn scenario() -> Scenario {
     let mut s = Scenario::preset(Scale::Full);
