@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Throughput on the full bed (162,249 grains of 20 mm, every grain awake), side by
+# side and alternating in one session: LAMMPS (GRANULAR package, serial; installed
+# on first use by lammps.sh), the native `tetherdem bench` of this checkout, and the
+# same of an older revision built from a git worktree (the build the speed-up is
+# measured against). Prints every run, then the medians, the ratios new/old and
+# new/LAMMPS, and the new build's state bytes per grain and peak memory.
+#
+# The bed is the study's seed-1 full bed, from the bed cache of `tetherdem paper
+# --scale full` (prepared there on first use, about 1.5 minutes).
+# Usage: bash core/bench/throughput_full.sh OLD_REV [ROUNDS (default 3)] [STEPS (default 200)] [--no-lammps]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+old_rev=${1:?usage: throughput_full.sh OLD_REV [ROUNDS] [STEPS] [--no-lammps]}
+rounds=${2:-3}
+steps=${3:-200}
+lammps=1
+for a in "$@"; do [ "$a" = "--no-lammps" ] && lammps=0; done
+cache=${TETHERDEM_BED_CACHE:-out/bed-cache}
+# The full scale's step: 0.2 of the Rayleigh step of 20 mm grains.
+dt=1.134e-4
+
+cargo build --release -q -p tetherdem
+new=target/release/tetherdem
+# The older build, in its own worktree and target folder.
+src=target/bench/old-src
+if [ ! -d "$src" ] || [ "$(git -C "$src" rev-parse HEAD 2>/dev/null)" != "$(git rev-parse "$old_rev")" ]; then
+  git worktree remove --force "$src" 2>/dev/null || rm -rf "$src"
+  git worktree add --detach "$src" "$old_rev" >/dev/null
+fi
+(cd "$src" && cargo build --release -q -p tetherdem --target-dir ../old-target)
+old=target/bench/old-target/release/tetherdem
+
+# The bed: a 0.01 s run of OC 1 prepares it into the cache if it is not there.
+"$new" paper --scale full --oc 1 --seed 1 --duration 0.01 --cache "$cache" \
+  --out target/bench/full-prep >/dev/null
+bed=$(ls "$cache"/bed_full_seed1_*.csv | grep -v contacts | head -n 1)
+
+log=$(mktemp)
+mem=$(mktemp)
+trap 'rm -f "$log" "$mem"' EXIT
+rate() { grep -o 'particle_steps_per_cpu_s=[0-9.e+]*' | cut -d= -f2; }
+bench() { "$1" bench --bed "$bed" --side 2.0 --steps "$steps" --gravity 0.01 --dt "$dt" --no-sleep; }
+for r in $(seq "$rounds"); do
+  if [ "$lammps" = 1 ]; then
+    x=$(bash core/bench/lammps.sh core/bench/lammps_bench.py "$bed" 2.0 "$steps" 0.01 "$dt" 2>/dev/null | rate)
+    echo "round $r lammps $x" | tee -a "$log"
+  fi
+  x=$(bench "$old" 2>/dev/null | rate)
+  echo "round $r old $x" | tee -a "$log"
+  x=$(bench "$new" 2>"$mem" | rate)
+  echo "round $r new $x" | tee -a "$log"
+done
+# Memory of the last new run: state bytes per grain and peak RSS.
+tail -n 1 "$mem"
+
+python3 - "$log" <<'EOF'
+import statistics, sys
+runs = {}
+for line in open(sys.argv[1]):
+    _, _, kind, value = line.split()
+    runs.setdefault(kind, []).append(float(value))
+med = {k: statistics.median(v) for k, v in runs.items()}
+for k, v in med.items():
+    print(f"median {k}: {v:.3e} particle steps per CPU second over {len(runs[k])} runs")
+print(f"new / old = {med['new'] / med['old']:.2f}")
+if "lammps" in med:
+    print(f"new / LAMMPS = {med['new'] / med['lammps']:.2f}")
+EOF
