@@ -7,7 +7,11 @@ use std::path::{Path, PathBuf};
 use tetherdem::metrics::{delta, displacement};
 use tetherdem::run::Sample;
 
-const COLORS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+/// Detector a blue, b vermillion (Okabe & Ito's palette: distinct for colour-blind
+/// readers and on white).
+const COLORS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];
+/// The grid: light lines at the labelled ticks only.
+const GRID: RGBColor = RGBColor(225, 225, 225);
 const NAMES: [&str; 2] = ["a", "b"];
 
 /// A named component of a displacement vector.
@@ -53,22 +57,17 @@ fn range(vals: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-/// Draws `lines` on `area` with axes labelled `x_desc` and `y_desc`, a legend, and
-/// an optional caption.
+/// Draws `lines` on `area` with axes labelled `x_desc` and `y_desc` (the figure's
+/// legend is drawn apart, off the data).
 fn chart(
     area: &DrawingArea<SVGBackend, Shift>,
-    caption: Option<&str>,
     x_desc: &str,
     y_desc: &str,
     lines: &[Line],
 ) -> Result<(), String> {
     let xs = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)));
     let ys = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)));
-    let mut b = ChartBuilder::on(area);
-    if let Some(c) = caption {
-        b.caption(c, ("sans-serif", 16));
-    }
-    let mut c = b
+    let mut c = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(64)
@@ -77,13 +76,15 @@ fn chart(
     c.configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_labels(8)
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
     for l in lines {
         let (col, width) = (l.colour, if l.dashed { 1 } else { 2 });
-        let legend = move |(x, y): (i32, i32)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(width))
-        };
         if l.dashed {
             c.draw_series(DashedLineSeries::new(
                 l.points.iter().copied(),
@@ -91,17 +92,13 @@ fn chart(
                 4,
                 col.stroke_width(width),
             ))
-            .map_err(err)?
-            .label(&l.label)
-            .legend(legend);
+            .map_err(err)?;
         } else {
             c.draw_series(LineSeries::new(
                 l.points.iter().copied(),
                 col.stroke_width(width),
             ))
-            .map_err(err)?
-            .label(&l.label)
-            .legend(legend);
+            .map_err(err)?;
         }
         c.draw_series(
             l.marks
@@ -116,11 +113,39 @@ fn chart(
         )
         .map_err(err)?;
     }
-    c.configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.85))
-        .draw()
+    Ok(())
+}
+
+/// The legend of `lines` (each label once), in a row across `area`, off the data:
+/// a line sample (dashed where the line is) and its label.
+fn legend(area: &DrawingArea<SVGBackend, Shift>, lines: &[Line]) -> Result<(), String> {
+    let mut seen: Vec<&str> = Vec::new();
+    let mut x = 70;
+    let y = 12;
+    for l in lines {
+        if seen.contains(&l.label.as_str()) {
+            continue;
+        }
+        seen.push(&l.label);
+        let style = l.colour.stroke_width(if l.dashed { 1 } else { 2 });
+        if l.dashed {
+            for k in 0..3 {
+                let a = x + k * 10;
+                area.draw(&PathElement::new(vec![(a, y), (a + 6, y)], style))
+                    .map_err(err)?;
+            }
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + 26, y)], style))
+                .map_err(err)?;
+        }
+        area.draw(&Text::new(
+            l.label.clone(),
+            (x + 32, y - 7),
+            ("sans-serif", 13),
+        ))
         .map_err(err)?;
+        x += 44 + 8 * l.label.chars().count() as i32;
+    }
     Ok(())
 }
 
@@ -134,10 +159,14 @@ fn figure(
 ) -> Result<(), String> {
     let root = SVGBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let (head, body) = root.split_vertically(30);
+    let (head, rest) = root.split_vertically(30);
     head.titled(title, ("sans-serif", 16)).map_err(err)?;
+    let (key, body) = rest.split_vertically(26);
+    if let Some((_, _, lines)) = panels.first() {
+        legend(&key, lines)?;
+    }
     for (area, (x_desc, y_desc, lines)) in body.split_evenly(grid).iter().zip(panels) {
-        chart(area, None, &x_desc, &y_desc, &lines)?;
+        chart(area, &x_desc, &y_desc, &lines)?;
     }
     root.present().map_err(err)
 }
@@ -189,17 +218,13 @@ pub fn comparison_plots(
             lines.push(l);
         }
     }
-    let top = path("top_view");
-    let root = SVGBackend::new(&top, (800, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    chart(
-        &root,
-        Some(&format!("{title} — top view")),
-        "x (m)",
-        "z (m)",
-        &lines,
+    figure(
+        &path("top_view"),
+        (800, 680),
+        &format!("{title} — top view"),
+        (1, 1),
+        vec![("x (m)".into(), "z (m)".into(), lines)],
     )?;
-    root.present().map_err(err)?;
 
     // Displacement X, Y, Z and total against time.
     let comps: [Component; 4] = [XYZ[0], XYZ[1], XYZ[2], ("total", |d| d.length())];

@@ -431,17 +431,71 @@ fn plot_err(e: impl std::fmt::Display) -> String {
 }
 
 /// `sweep_{key}.svg`: the metrics against axis `k`.
+/// The plots' colours, one per line: Okabe & Ito's palette less its yellow, which
+/// does not hold on white.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 0, 0),
+];
+
+/// The y-axis label of each panel: the metric and its unit (the metrics' order,
+/// then the first-impact restitution).
+const PANEL_LABELS: [&str; 9] = [
+    "max |ΔX| (mm)",
+    "max |ΔY| (mm)",
+    "max |ΔZ| (mm)",
+    "final ΔX a (%)",
+    "final ΔX b (%)",
+    "Z spread a (–)",
+    "Z spread b (–)",
+    "peak connection force (N)",
+    "first-impact restitution (–)",
+];
+
+/// A scenario key as an axis label, its unit suffix as a unit:
+/// `tether.diameter_m` → "tether diameter (m)".
+fn key_label(key: &str) -> String {
+    const UNITS: [(&str, &str); 8] = [
+        ("_m_s2", "m/s²"),
+        ("_m_s", "m/s"),
+        ("_kg_m3", "kg/m³"),
+        ("_pa", "Pa"),
+        ("_kg", "kg"),
+        ("_s", "s"),
+        ("_n", "N"),
+        ("_m", "m"),
+    ];
+    let (name, unit) = UNITS
+        .iter()
+        .find_map(|(suffix, unit)| key.strip_suffix(suffix).map(|n| (n, Some(*unit))))
+        .unwrap_or((key, None));
+    let name = name.replace(['.', '_'], " ");
+    match unit {
+        Some(u) => format!("{name} ({u})"),
+        None => format!("{name} (–)"),
+    }
+}
+
 fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()> {
     let key = &axes[k].key;
     let path = out.join(format!("sweep_{}.svg", key.replace('.', "_")));
-    let root = SVGBackend::new(&path, (1200, 960)).into_drawing_area();
+    let root = SVGBackend::new(&path, (1200, 1000)).into_drawing_area();
     root.fill(&WHITE).map_err(plot_err)?;
-    let (head, body) = root.split_vertically(30);
+    let (head, rest) = root.split_vertically(30);
     head.titled(
-        &format!("metrics against {key} (mean ± sd over seeds)"),
+        &format!(
+            "the metrics against {} (mean ± sd over seeds; bars stop at zero)",
+            key_label(key)
+        ),
         ("sans-serif", 16),
     )
     .map_err(plot_err)?;
+    let (key_area, body) = rest.split_vertically(40);
     // Lines: comparison and the other keys' values.
     let label = |r: &Row| {
         let others: Vec<String> = axes
@@ -487,10 +541,11 @@ fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()>
             f64::INFINITY,
             f64::NEG_INFINITY,
         );
+        // Every metric is a magnitude, ≥ 0: its bar stops there.
         for &(x, y, s) in all {
             x0 = x0.min(x);
             x1 = x1.max(x);
-            y0 = y0.min(y - s);
+            y0 = y0.min((y - s).max(0.0));
             y1 = y1.max(y + s);
         }
         if !x0.is_finite() || !y0.is_finite() {
@@ -505,32 +560,45 @@ fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()>
             .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))
             .map_err(plot_err)?;
         c.configure_mesh()
-            .x_desc(key.as_str())
-            .y_desc(METRICS.get(m).map_or("first_impact_restitution", |x| x.0))
+            .x_desc(key_label(key))
+            .y_desc(PANEL_LABELS[m])
+            .x_labels(5)
+            .bold_line_style(RGBColor(225, 225, 225))
+            .light_line_style(TRANSPARENT)
             .draw()
             .map_err(plot_err)?;
-        for (n, (l, v)) in lines.iter().enumerate() {
-            let col = Palette99::pick(n).to_rgba();
+        for (n, (_, v)) in lines.iter().enumerate() {
+            let col = PALETTE[n % PALETTE.len()];
             c.draw_series(LineSeries::new(
                 v.iter().map(|p| (p.0, p.1)),
                 col.stroke_width(2),
             ))
-            .map_err(plot_err)?
-            .label(l.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-            c.draw_series(
-                v.iter().map(|p| {
-                    ErrorBar::new_vertical(p.0, p.1 - p.2, p.1, p.1 + p.2, col.filled(), 6)
-                }),
-            )
+            .map_err(plot_err)?;
+            c.draw_series(v.iter().map(|p| {
+                ErrorBar::new_vertical(p.0, (p.1 - p.2).max(0.0), p.1, p.1 + p.2, col.filled(), 6)
+            }))
             .map_err(plot_err)?;
         }
+        // One legend for the figure, above the panels, off the data.
         if m == 0 {
-            c.configure_series_labels()
-                .border_style(BLACK)
-                .background_style(WHITE.mix(0.85))
-                .draw()
-                .map_err(plot_err)?;
+            let (mut x, mut y) = (70, 10);
+            for (n, (l, _)) in lines.iter().enumerate() {
+                let width = 40 + 7 * l.chars().count() as i32;
+                if x + width > 1180 {
+                    (x, y) = (70, y + 18);
+                }
+                let col = PALETTE[n % PALETTE.len()];
+                key_area
+                    .draw(&PathElement::new(
+                        vec![(x, y), (x + 26, y)],
+                        col.stroke_width(2),
+                    ))
+                    .map_err(plot_err)?;
+                key_area
+                    .draw(&Text::new(l.clone(), (x + 32, y - 7), ("sans-serif", 13)))
+                    .map_err(plot_err)?;
+                x += width;
+            }
         }
     }
     root.present().map_err(plot_err)
