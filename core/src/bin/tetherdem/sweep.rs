@@ -541,14 +541,15 @@ fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()>
             f64::INFINITY,
             f64::NEG_INFINITY,
         );
-        // Every metric is a magnitude, ≥ 0: its bar stops there.
-        for &(x, y, s) in all {
+        // Every metric is a magnitude, ≥ 0: its bar stops there. Points without a
+        // value (a point that could not run) take no part in the ranges.
+        for &(x, y, s) in all.filter(|p| p.0.is_finite() && p.1.is_finite()) {
             x0 = x0.min(x);
             x1 = x1.max(x);
             y0 = y0.min((y - s).max(0.0));
             y1 = y1.max(y + s);
         }
-        if !x0.is_finite() || !y0.is_finite() {
+        if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
             continue;
         }
         let px = ((x1 - x0) * 0.08).max(x0.abs() * 0.05).max(1e-12);
