@@ -290,6 +290,26 @@ mod tests {
     use crate::material::{Material, PairProps, Partner};
     use crate::params::{Conventions, RollingModel, VelocityLever};
 
+    /// A grain of radius 10 mm ± 40 % moving at up to 0.1 m/s and spinning at up to
+    /// 10 rad/s per axis, from the generator `rnd` (values in [−½, ½)); `fixed`
+    /// gives it no inverse mass or inertia.
+    fn random_ball(rnd: &mut impl FnMut() -> f64, fixed: bool) -> Ball {
+        let radius = 0.01 * (1.0 + 0.8 * rnd());
+        let m = Material::GRAIN.sphere_mass(radius);
+        let (inv_mass, inv_inertia) = if fixed {
+            (0.0, 0.0)
+        } else {
+            (1.0 / m, 1.0 / (0.4 * m * radius * radius))
+        };
+        Ball {
+            radius,
+            inv_mass,
+            inv_inertia,
+            vel: DVec3::new(rnd(), rnd(), rnd()) * 0.2,
+            omega: DVec3::new(rnd(), rnd(), rnd()) * 20.0,
+        }
+    }
+
     fn side(b: &Ball) -> Side {
         Side {
             radius: b.radius,
@@ -333,23 +353,8 @@ mod tests {
         for conv in &conventions {
             let c = base.with_conventions(conv);
             for k in 0..4000 {
-                let mut ball = |fixed: bool| {
-                    let radius = 0.01 * (1.0 + 0.8 * rnd());
-                    let m = Material::GRAIN.sphere_mass(radius);
-                    Ball {
-                        radius,
-                        inv_mass: if fixed { 0.0 } else { 1.0 / m },
-                        inv_inertia: if fixed {
-                            0.0
-                        } else {
-                            1.0 / (0.4 * m * radius * radius)
-                        },
-                        vel: DVec3::new(rnd(), rnd(), rnd()) * 0.2,
-                        omega: DVec3::new(rnd(), rnd(), rnd()) * 20.0,
-                    }
-                };
-                let a = ball(false);
-                let b = ball(k % 7 == 0);
+                let a = random_ball(&mut rnd, false);
+                let b = random_ball(&mut rnd, k % 7 == 0);
                 let rsum = a.radius + b.radius;
                 let dir = DVec3::new(rnd(), rnd(), rnd()).normalize();
                 let dist = rsum * (1.0 - 0.02 * (rnd() + 0.5));
@@ -430,17 +435,7 @@ mod tests {
         for conv in &conventions {
             let c = base.with_conventions(conv);
             for k in 0..3000 {
-                let mut ball = || {
-                    let radius = 0.01 * (1.0 + 0.8 * rnd());
-                    let m = Material::GRAIN.sphere_mass(radius);
-                    Ball {
-                        radius,
-                        inv_mass: 1.0 / m,
-                        inv_inertia: 1.0 / (0.4 * m * radius * radius),
-                        vel: DVec3::new(rnd(), rnd(), rnd()) * 0.2,
-                        omega: DVec3::new(rnd(), rnd(), rnd()) * 20.0,
-                    }
-                };
+                let mut ball = || random_ball(&mut rnd, false);
                 let (a, b, a2, b2) = (ball(), ball(), ball(), ball());
                 let mut touch = |a: &Ball, b: &Ball| {
                     let rsum = a.radius + b.radius;

@@ -107,6 +107,17 @@ impl CellGrid {
         if self.items.is_empty() || self.packed.len() != self.items.len() {
             return;
         }
+        self.runs_in_box(lo, hi, |s, e| {
+            for (&g, q) in self.items[s..e].iter().zip(&self.packed[s..e]) {
+                f(g as usize, DVec3::new(q[0], q[1], q[2]), q[3]);
+            }
+        });
+    }
+
+    /// Calls `f(start, end)` with each run of `items` whose cells overlap the box
+    /// [lo, hi] (a row of cells along x is one run), in a fixed order.
+    #[inline(always)]
+    fn runs_in_box(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(usize, usize)) {
         let a = self.coords(lo);
         let b = self.coords(hi);
         for z in a[2]..=b[2] {
@@ -114,9 +125,7 @@ impl CellGrid {
                 let row = (z * self.dims[1] + y) * self.dims[0];
                 let s = self.cell_start[row + a[0]] as usize;
                 let e = self.cell_start[row + b[0] + 1] as usize;
-                for (&g, q) in self.items[s..e].iter().zip(&self.packed[s..e]) {
-                    f(g as usize, DVec3::new(q[0], q[1], q[2]), q[3]);
-                }
+                f(s, e);
             }
         }
     }
@@ -158,18 +167,11 @@ impl CellGrid {
         {
             return;
         }
-        let a = self.coords(lo);
-        let b = self.coords(hi);
-        for z in a[2]..=b[2] {
-            for y in a[1]..=b[1] {
-                let row = (z * self.dims[1] + y) * self.dims[0];
-                let s = self.cell_start[row + a[0]] as usize;
-                let e = self.cell_start[row + b[0] + 1] as usize;
-                for &g in &self.items[s..e] {
-                    f(g as usize);
-                }
+        self.runs_in_box(lo, hi, |s, e| {
+            for &g in &self.items[s..e] {
+                f(g as usize);
             }
-        }
+        });
     }
 
     /// Edge of one cell (m).
