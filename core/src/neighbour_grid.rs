@@ -209,7 +209,8 @@ pub struct NeighbourList {
     valid: bool,
     /// Whether a grain moved more than half the skin in the last step, as the
     /// integrator found while it moved them; `None` when unknown (then the next
-    /// update checks every moving grain itself). Not state.
+    /// update checks every moving grain itself). Not state. Code that moves grains
+    /// between steps (not through the step) calls [`NeighbourList::force_rebuild`].
     #[serde(skip)]
     moved: Option<bool>,
 }
