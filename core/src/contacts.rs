@@ -138,21 +138,18 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
         rev,
         ..
     } = list;
-    let paired = !c.relative_rolling;
-    let mut q = Queue::default();
+    // Relative rolling friction (not the default) has no two-lane kernel: each
+    // touching pair is then evaluated alone as soon as it is found.
+    let mut q = Queue {
+        paired: !c.relative_rolling,
+        ..Queue::default()
+    };
     for a in 0..s.sleep.awake_list.len() {
         let i = s.sleep.awake_list[a] as usize;
         let (b, e) = (start[i] as usize, start[i + 1] as usize);
         // Row i: the pairs (i, j > i), whatever j's state.
-        if paired {
-            row_paired(s, &mut q, i, &partner[b..e], history, b);
-            q.close(s, i);
-        } else {
-            let (fi, ti, roll_i) = row(s, i, &partner[b..e], &mut history[b..e]);
-            s.acc.force[i] += fi;
-            s.acc.torque[i] += ti;
-            s.acc.roll[i] += roll_i;
-        }
+        row_paired(s, &mut q, i, &partner[b..e], history, b);
+        q.close(s, i);
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
         if s.any_asleep {
             q.flush(s, history);
@@ -203,6 +200,8 @@ struct Waiting {
 /// pair's load is in), and the running sums of the row being added.
 #[derive(Default)]
 struct Queue {
+    /// Whether pairs share the two-lane kernel (else each goes alone at once).
+    paired: bool,
     waiting: Option<Waiting>,
     closed: Vec<u32>,
     fi: DVec3,
@@ -260,6 +259,9 @@ impl Queue {
     fn push(&mut self, s: &mut Stage, p: Waiting, history: &mut [DVec3]) {
         let Some(w) = self.waiting.take() else {
             self.waiting = Some(p);
+            if !self.paired {
+                self.flush(s, history);
+            }
             return;
         };
         let v = s.v;
@@ -336,41 +338,6 @@ fn row_paired(
         };
         q.push(s, Waiting { i, j, k, t }, history);
     }
-}
-
-/// Row i, the pairs (i, j > i): adds the loads on the partners and returns those on
-/// i (force N, torque N·m, rolling budget N·m).
-#[inline(always)]
-fn row(s: &mut Stage, i: usize, partner: &[u32], history: &mut [DVec3]) -> (DVec3, DVec3, f64) {
-    let v = s.v;
-    let bi = ball(&v, i);
-    let (pi, ri) = (v.pos[i], bi.radius);
-    let (mut fi, mut ti, mut roll_i) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-    for (&j, xi) in partner.iter().zip(history.iter_mut()) {
-        let j = j as usize;
-        let d = pi - v.pos[j];
-        let rj = v.radius[j];
-        let rsum = ri + rj;
-        let d2 = d.length_squared();
-        if d2 >= rsum * rsum {
-            *xi = DVec3::ZERO;
-            continue;
-        }
-        let dist = d2.sqrt();
-        let overlap = rsum - dist;
-        let l = grain_pair_load(s.c, &bi, &ball(&v, j), Touch { d, dist, overlap }, xi, s.dt);
-        fi += l.force;
-        ti += l.torque_i;
-        roll_i += l.roll[0];
-        s.acc.force[j] -= l.force;
-        s.acc.torque[j] += l.torque_j;
-        s.acc.roll[j] += l.roll[1];
-        s.stats.record(overlap, ri.min(rj), i);
-        if s.any_asleep {
-            s.sleep.touch(j);
-        }
-    }
-    (fi, ti, roll_i)
 }
 
 /// The load on sleeping grain `i` from its contacts with other sleeping grains,
