@@ -121,13 +121,9 @@ fn metric_cells(per_seed: &[Metrics], flags: &[Findings]) -> String {
         if vals.is_empty() {
             return "n/m".to_string();
         }
-        let n = vals.len() as f64;
-        let mean = vals.iter().sum::<f64>() / n;
-        let text = if vals.len() > 1 {
-            let sd = (vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-            format!("{mean:.3} ± {sd:.3}")
-        } else {
-            format!("{mean:.3}")
+        let text = match mean_sd(&vals) {
+            (mean, Some(sd)) => format!("{mean:.3} ± {sd:.3}"),
+            (mean, None) => format!("{mean:.3}"),
         };
         if several && vals.len() < of {
             format!("{text} ({} of {of})", vals.len())
@@ -190,20 +186,26 @@ fn axis_cell(fs: &[Findings], f: impl Fn(&Findings) -> Axis) -> String {
 /// Mean (and ± sd with several) of `f` over the findings, to 1 decimal, with its
 /// sign when `signed`.
 fn mean_cell(fs: &[Findings], signed: bool, f: impl Fn(&Findings) -> f64) -> String {
-    let v: Vec<f64> = fs.iter().map(f).collect();
-    let n = v.len() as f64;
-    let mean = v.iter().sum::<f64>() / n;
+    let (mean, sd) = mean_sd(&fs.iter().map(f).collect::<Vec<_>>());
     let m = if signed {
         format!("{mean:+.1}")
     } else {
         format!("{mean:.1}")
     };
-    if v.len() > 1 {
-        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        format!("{m} ± {sd:.1}")
-    } else {
-        m
+    match sd {
+        Some(sd) => format!("{m} ± {sd:.1}"),
+        None => m,
     }
+}
+
+/// The mean of `v`, and its sample standard deviation (n − 1) when there are two
+/// values or more.
+fn mean_sd(v: &[f64]) -> (f64, Option<f64>) {
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let sd = (v.len() > 1)
+        .then(|| (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt());
+    (mean, sd)
 }
 
 /// The findings of one comparison as `comparison.json` holds them: per seed, and
