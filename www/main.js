@@ -2,10 +2,13 @@
 // the wasm core on the pre-settled bed: the tethered run and its untethered twin, one
 // per core), keeps them in lockstep by asking both for the same simulated time in
 // rounds, and draws the views (views.js), the live plots (plots.js), the study's
-// metrics (the core's, run here) and the readouts; settings.js keeps the settings.
+// metrics (the core's, run here, over the whole run and up to the first wall
+// contact), the run's marked moments with a caption that narrates the latest, a
+// timeline that scrubs a finished or paused run (from a light record of frames),
+// the run in words, and the readouts; settings.js keeps the settings.
 
-import { applyLimits, defaults, settingsFromUrl, syncControls, writeUrl } from './settings.js';
-import { drawOblique, drawTop, showColourBar } from './views.js';
+import { applyLimits, defaults, sampleFields, settingsFromUrl, syncControls, writeUrl } from './settings.js';
+import { TRACK_WINDOW_S, bindCamera, drawOblique, drawTop, showColourBar } from './views.js';
 import { drawPlots } from './plots.js';
 import init, { compare_metrics } from './pkg/tetherdem_web.js';
 
@@ -29,7 +32,16 @@ let lastIssue = 0;   // wall clock of the last round's planning (ms)
 let inFlight = [];   // the rounds asked for and not yet complete: { targets, time }
 let lastDone = null; // when the last round completed: { at (ms), time (s) }
 let msPerSimS = 2000; // measured wall time per simulated second of a round (ms)
-let metrics = null;  // the study's metrics of the pair so far
+let metrics = null;  // the study's comparison of the pair so far (PairComparison)
+let F = null;        // sample field positions, by name (settings.js sampleFields)
+let scrub = null;    // the time shown while scrubbing (s); null: the run's latest
+let forceRedraw = false; // a size, the camera or the scrub changed: draw again
+let narrated = '';   // the mark the caption narrates
+let wordsAt = -Infinity; // when the run in words was last written (ms)
+/** Simulated time between the frames kept for scrubbing (s). */
+const HISTORY_DT_S = 0.1;
+/** At most this many frames are kept; beyond, every other one is dropped. */
+const HISTORY_MAX = 1200;
 const ROUND_MS = 30; // a round of steps takes at most about this, for ≥ 30 frames a second
 const QUEUED = 3;    // rounds in flight: the threads go on with the next while the page draws
 const perf = { frames: 0, window: [], shown: 0, rtf: NaN, fps: NaN, drawMs: 0, plotted: -Infinity, measured: -Infinity };
@@ -46,6 +58,8 @@ class Sim {
     this.queue = [];     // its frames not yet shown (a round completes when all runs are there)
     this.shown = null;   // the frame of the last completed round: what is drawn
     this.samples = [];   // one array of contract.sample_fields per output interval
+    this.marks = [];     // the run's marked moments (the core's marks)
+    this.history = [];   // frames kept for scrubbing: { time, frame, detectors, tether }
     this.waiting = null; // the one request being waited for: { answer, resolve, reject }
     this.csvWaiter = null;
     this.worker.onmessage = (ev) => this.onMessage(ev.data);
@@ -101,21 +115,249 @@ function runParams() {
 }
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
+const who = (k) => 'ab'[k];
+
+/** The time shown (s): the scrubbed one, or the run's latest. */
+function shownTime() {
+  const f = main && main.current() ? main.shown || main.latest : null;
+  const t = f ? f.time : 0;
+  return scrub === null ? t : Math.min(scrub, t);
+}
+
+/** The first entries of `list` (sorted by `key`) up to `t`. */
+function upTo(list, t, key) {
+  let lo = 0, hi = list.length;
+  while (lo < hi) { const mid = (lo + hi) >> 1; if (key(list[mid]) <= t + 1e-9) lo = mid + 1; else hi = mid; }
+  return lo === list.length ? list : list.slice(0, lo);
+}
+
+/** The samples and marks of `sim` up to the time shown. */
+function shownSamples(sim) { return scrub === null ? sim.samples : upTo(sim.samples, scrub, (x) => x[F.t_s]); }
+function shownMarks(sim) { return scrub === null ? sim.marks : sim.marks.filter((m) => m.t_s <= scrub + 1e-9); }
+
+/** The first side-wall contact of the shown runs: { t, k, wall, untethered }, or null. */
+function firstWall() {
+  let best = null;
+  for (const [sim, untethered] of runCompare ? [[main, false], [twin, true]] : [[main, !settings.tether]]) {
+    for (const m of shownMarks(sim)) {
+      if (m.kind === 'wall' && (!best || m.t_s < best.t)) best = { t: m.t_s, k: m.detector, wall: m.wall, untethered };
+    }
+  }
+  return best;
+}
+
+/** The comparison of the pair as shown (whole run and to the first wall), or null. */
+function computeMetrics() {
+  const w = firstWall();
+  return compare_metrics(flat(shownSamples(twin)), flat(shownSamples(main)), w ? w.t : undefined);
+}
+
+/**
+ * One metric's cells for comparison `m` (metrics `mm`, findings `f`): text, and for
+ * a ratio that is not meaningful, "n/m" with its reason.
+ */
+function metricCells(info, mm, f, untetheredSamples) {
+  const v = mm[info.key];
+  if (info.key === 'max_dev_mm') return [{ text: `${fmt(v.x)} / ${fmt(v.y)} / ${fmt(v.z)}` }];
+  if (info.key === 'peak_connection_force_n') return [{ text: fmt(v, 2) }];
+  const flags = info.key === 'final_dx_pct' ? f.final_dx_meaningful : f.z_spread_meaningful;
+  const axis = info.key === 'final_dx_pct' ? 0 : 2;
+  const cells = [0, 1].map((k) => {
+    if (flags[who(k)]) return { text: info.key === 'final_dx_pct' ? fmt(v[who(k)]) : fmt(v[who(k)], 2) };
+    const s = untetheredSamples;
+    const moved = s.length ? 1000 * Math.abs(s[s.length - 1][F.pos(k, axis)] - s[0][F.pos(k, axis)]) : 0;
+    return {
+      text: 'n/m', nm: true,
+      reason: `not meaningful: the untethered ${who(k)} moved ${moved.toFixed(1)} mm ${axis ? 'sideways (Z)' : 'forward (X)'}, `
+        + `under one grain diameter (${(contract.grain_diameter_m * 1000).toFixed(0)} mm), so the ratio divides by almost nothing`,
+    };
+  });
+  return [cells[0], { text: ' / ' }, cells[1]];
+}
+
+/**
+ * Fills table `table` with the metrics of comparison `c`, whole run and to the wall;
+ * `short` labels where space is short.
+ */
+function fillMetricsTable(table, c, wall, untetheredSamples, short) {
+  const head = document.createElement('tr');
+  const cols = ['', 'whole run'];
+  if (wall && c.before_wall) cols.push(`to wall (${wall.t.toFixed(2)} s)`);
+  for (const h of cols) { const th = document.createElement('th'); th.scope = 'col'; th.textContent = h; head.append(th); }
+  const rows = [head];
+  for (const info of contract.metric_info) {
+    const tr = document.createElement('tr');
+    const label = document.createElement('td');
+    const abbr = document.createElement('abbr');
+    abbr.title = info.meaning;
+    abbr.textContent = `${short ? info.short : info.label}${info.unit ? ` (${info.unit})` : ''}`;
+    label.append(abbr);
+    tr.append(label);
+    const sets = [[c.whole, c.findings]];
+    if (wall && c.before_wall) sets.push([c.before_wall, c.findings_before_wall]);
+    const cut = wall ? upTo(untetheredSamples, wall.t, (x) => x[F.t_s]) : untetheredSamples;
+    sets.forEach(([mm, f], j) => {
+      const td = document.createElement('td');
+      for (const cell of metricCells(info, mm, f, j ? cut : untetheredSamples)) {
+        const span = document.createElement('span');
+        span.textContent = cell.text;
+        if (cell.nm) { span.className = 'nm'; span.title = cell.reason; span.setAttribute('aria-label', `n/m, ${cell.reason}`); }
+        td.append(span);
+      }
+      tr.append(td);
+    });
+    rows.push(tr);
+  }
+  table.replaceChildren(...rows);
+}
+
+/** The wall flag's words, short or in full. */
+function wallText(wall, full) {
+  if (!wall) return full ? 'No detector has touched a side wall: the whole run is free of the walls.' : 'No wall contact yet.';
+  const text = `First wall contact: ${who(wall.k)}${wall.untethered && runCompare ? ' (untethered)' : ''}, ${wall.wall} wall, ${wall.t.toFixed(2)} s.`;
+  return full ? `${text} After it the walls, not the tether, shape the paths: the right column stops there.` : text;
+}
 
 /** The study's metrics (as `tetherdem paper` defines them) in the panel and the card. */
-function showMetrics(m) {
-  const rows = m ? [
-    ['max deviation X / Y / Z', `${fmt(m.max_dev_mm.x)} / ${fmt(m.max_dev_mm.y)} / ${fmt(m.max_dev_mm.z)} mm`],
-    ['final ΔX a / b', `${fmt(m.final_dx_pct.a)} / ${fmt(m.final_dx_pct.b)} %`],
-    ['Z spread ratio a / b', `${fmt(m.z_spread_ratio.a, 2)} / ${fmt(m.z_spread_ratio.b, 2)}`],
-    ['peak connection force', `${fmt(m.peak_connection_force_n, 2)} N`],
-  ] : [];
-  ['m-dev', 'm-final', 'm-spread', 'm-force'].forEach((id, k) => { $(id).textContent = rows[k] ? rows[k][1] : '–'; });
-  $('summary-metrics').replaceChildren(...rows.flatMap(([k, v]) => {
-    const dt = document.createElement('dt'); dt.textContent = k;
-    const dd = document.createElement('dd'); dd.textContent = v;
+function showMetrics(c) {
+  const wall = firstWall();
+  const u = shownSamples(twin);
+  if (c) {
+    fillMetricsTable($('metrics'), c, wall, u, true);
+    fillMetricsTable($('summary-metrics'), c, wall, u, false);
+  } else {
+    $('metrics').replaceChildren();
+    $('summary-metrics').replaceChildren();
+  }
+  for (const [id, full] of [['wall-flag', false], ['summary-wall', true]]) {
+    $(id).textContent = wallText(wall, full);
+    $(id).title = wallText(wall, true);
+    $(id).classList.toggle('hit', Boolean(wall));
+  }
+}
+
+/** The card's one-line explanations of the metrics. */
+function fillExplanations() {
+  $('summary-explain').replaceChildren(...contract.metric_info.flatMap((m) => {
+    const dt = document.createElement('dt'); dt.textContent = `${m.label}${m.unit ? ` (${m.unit})` : ''}`;
+    const dd = document.createElement('dd'); dd.textContent = m.ratio
+      ? `${m.meaning}; "n/m" where the untethered detector moved less than a grain.` : m.meaning;
     return [dt, dd];
   }));
+}
+
+/** A mark in words: "b hit the front wall at 5.40 s". */
+function markWords(m, untethered) {
+  const d = m.detector === null ? '' : `${who(m.detector)}${untethered ? ' (untethered)' : ''}`;
+  const at = `at ${m.t_s.toFixed(2)} s`;
+  switch (m.kind) {
+    case 'touchdown': return `${d} touched down ${at}, coming down at ${Math.abs(m.value * 1000).toFixed(0)} mm/s`;
+    case 'hop_top': return `${d} topped a hop ${(m.value * 1000).toFixed(0)} mm above its start ${at}`;
+    case 'wall': return `${d} hit the ${m.wall} wall ${at}`;
+    case 'taut': return `the tether jerked taut ${at} (${m.value.toFixed(1)} N)`;
+    case 'peak_force': return `the tether's largest pull so far, ${m.value.toFixed(1)} N, came ${at}`;
+    default: return '';
+  }
+}
+
+/** The caption: the latest marked moment up to the time shown. */
+function narrate() {
+  const all = [...shownMarks(main).map((m) => [m, runCompare ? false : !settings.tether]),
+    ...(runCompare ? shownMarks(twin).map((m) => [m, true]) : [])];
+  // The peak-force mark moves as the peak grows: the caption follows events.
+  const events = all.filter(([m]) => m.kind !== 'peak_force');
+  let latest = null;
+  for (const e of events) if (!latest || e[0].t_s >= latest[0].t_s) latest = e;
+  const text = latest ? markWords(...latest) : 'Waiting for the touchdown.';
+  const key = `${text}|${scrub !== null}`;
+  if (key === narrated) return;
+  narrated = key;
+  const p = $('narration');
+  p.textContent = latest ? `${latest[0].detector === null ? 'The' : 'Detector'} ${latest[0].detector === null ? text.slice(4) : text}.` : text;
+}
+
+/** The run in words: settings, what each detector did, the tether, the metrics. */
+function runWords() {
+  const t = shownTime();
+  const parts = [`Vx ${settings.vx} mm/s, Vy ${settings.vy} mm/s, ${runCompare ? 'tethered against untethered on the same soil' : settings.tether ? 'tethered' : 'untethered'}; t = ${t.toFixed(2)} of ${contract.study_duration_s} s${scrub !== null ? ' (scrubbed)' : ''}.`];
+  const describe = (sim, label) => {
+    const ms = shownMarks(sim);
+    const s = shownSamples(sim);
+    for (let k = 0; k < 2; k++) {
+      const mine = ms.filter((m) => m.detector === k);
+      const down = mine.find((m) => m.kind === 'touchdown');
+      const tops = mine.filter((m) => m.kind === 'hop_top');
+      const wall = mine.find((m) => m.kind === 'wall');
+      const last = s[s.length - 1];
+      const moved = last ? ['x', 'y', 'z'].map((a, i) => 1000 * (last[F.pos(k, i)] - s[0][F.pos(k, i)])) : [0, 0, 0];
+      let w = `${label}${who(k)}: `;
+      w += down ? `touched down at ${down.t_s.toFixed(2)} s` : 'has not touched down';
+      if (tops.length) w += `, ${tops.length} hop${tops.length > 1 ? 's' : ''} (highest ${Math.max(...tops.map((m) => m.value * 1000)).toFixed(0)} mm)`;
+      w += wall ? `, hit the ${wall.wall} wall at ${wall.t_s.toFixed(2)} s` : ', no wall';
+      w += `; moved ${moved.map((v) => v.toFixed(0)).join(' / ')} mm in X / Y / Z.`;
+      parts.push(w);
+    }
+  };
+  describe(main, runCompare ? 'tethered ' : '');
+  if (runCompare) describe(twin, 'untethered ');
+  const peak = shownMarks(main).find((m) => m.kind === 'peak_force');
+  if (runCompare || settings.tether) parts.push(peak ? `Tether: largest pull ${peak.value.toFixed(2)} N at ${peak.t_s.toFixed(2)} s.` : 'Tether: no pull yet.');
+  if (runCompare && metrics) {
+    const m = metrics.whole;
+    parts.push(`Max deviation X / Y / Z ${fmt(m.max_dev_mm.x)} / ${fmt(m.max_dev_mm.y)} / ${fmt(m.max_dev_mm.z)} mm over the whole run`
+      + (metrics.first_wall_s != null && metrics.before_wall
+        ? `, ${fmt(metrics.before_wall.max_dev_mm.x)} / ${fmt(metrics.before_wall.max_dev_mm.y)} / ${fmt(metrics.before_wall.max_dev_mm.z)} mm up to the first wall contact at ${metrics.first_wall_s.toFixed(2)} s.`
+        : '; no wall contact.'));
+  }
+  return parts.join(' ');
+}
+
+/** Writes the run in words, and the plots' accessible names, with their values now. */
+function describeRun(now) {
+  if (now - wordsAt < 500) return;
+  wordsAt = now;
+  const text = runWords();
+  $('run-text').textContent = text;
+  const s = shownSamples(main);
+  const last = s[s.length - 1];
+  if (last) {
+    const d = (k) => ['x', 'y', 'z'].map((a, i) => `${a.toUpperCase()} ${(1000 * (last[F.pos(k, i)] - s[0][F.pos(k, i)])).toFixed(0)}`).join(', ');
+    $('plot-disp').setAttribute('aria-label', `Displacement from the start at ${last[F.t_s].toFixed(2)} s: a ${d(0)} mm; b ${d(1)} mm`);
+    $('plot-force').setAttribute('aria-label', `Tether connection force at ${last[F.t_s].toFixed(2)} s: a ${last[F.force_a_n].toFixed(3)} N, b ${last[F.force_b_n].toFixed(3)} N`);
+  }
+}
+
+/** The timeline: the time shown over the study's, and how far the run has computed. */
+function showTimeline() {
+  const f = main.current() ? main.shown || main.latest : null;
+  const computed = f ? f.time : 0;
+  const end = Math.max(contract.study_duration_s, computed);
+  const tl = $('timeline');
+  if (Number(tl.max) !== end) tl.max = String(end);
+  const t = shownTime();
+  if (document.activeElement !== tl || scrub === null) tl.value = String(t);
+  tl.style.setProperty('--computed', `${(100 * computed) / end}%`);
+  $('timeline-out').textContent = scrub === null
+    ? `${t.toFixed(2)} / ${contract.study_duration_s} s`
+    : `${t.toFixed(2)} s (run at ${computed.toFixed(2)})`;
+  tl.setAttribute('aria-valuetext', `${t.toFixed(2)} seconds of ${contract.study_duration_s}`);
+}
+
+/** Shows the run at time `t` (s), pausing it first; past the run's latest, the latest. */
+function scrubTo(t) {
+  if (running) togglePlay();
+  const f = main.current() ? main.shown || main.latest : null;
+  if (!f) return;
+  scrub = Math.max(0, Math.min(t, f.time));
+  forceRedraw = true;
+  perf.measured = -Infinity;
+}
+
+/** The frame of `sim` kept nearest before time `t` (s), or its shown one. */
+function frameAt(sim, t) {
+  if (t === null || !sim.history.length) return sim.shown;
+  const h = upTo(sim.history, t, (x) => x.time);
+  return h.length ? h[h.length - 1] : sim.history[0];
 }
 
 /** Restarts the run with the current settings from the same bed. */
@@ -133,6 +375,7 @@ function restart() {
 /** Forgets the last run's rounds: the new one starts at t = 0. */
 function newRun() {
   for (const sim of [main, twin]) sim.shown = null;
+  scrub = null;
   inFlight = [];
   lastDone = null;
   goal = 0;
@@ -148,14 +391,23 @@ function onFrame(sim, m) {
   if (m.runId !== asked) return;
   if (!sim.current()) {
     sim.samples = [];
+    sim.marks = [];
+    sim.history = [];
     sim.queue = [];
     perf.window = []; // rates restart with the run
     summaryShown = false;
-    $('summary').hidden = true;
+    if ($('summary').open) $('summary').close();
   }
   const n = contract.sample_fields.length;
   for (let i = 0; i < m.samples.length; i += n) sim.samples.push(Array.from(m.samples.subarray(i, i + n)));
   sim.latest = m;
+  sim.marks = m.marks;
+  // A light record for scrubbing: a frame every HISTORY_DT_S of simulated time.
+  const h = sim.history;
+  if (!h.length || m.time - h[h.length - 1].time >= HISTORY_DT_S - 1e-9) {
+    h.push({ time: m.time, frame: m.frame, detectors: m.detectors, tether: m.tether });
+    if (h.length > HISTORY_MAX) sim.history = h.filter((_, i) => i % 2 === 0 || i === h.length - 1);
+  }
   sim.queue.push(m);
   if (m.failed) {
     // The run keeps what it computed; the controls go back to "Play".
@@ -188,15 +440,18 @@ function onFrame(sim, m) {
   const ended = atEnd();
   // The metrics ten times a second (and at the end, or when stopped): the panel
   // needs no more, and each update costs the page a layout.
-  if (runCompare && (now - perf.measured >= PLOT_MS || ended || !running || runs.some((r) => r.latest.failed))) {
+  if (runCompare && scrub === null && (now - perf.measured >= PLOT_MS || ended || !running || runs.some((r) => r.latest.failed))) {
     perf.measured = now;
-    metrics = compare_metrics(flat(twin.samples), flat(main.samples));
+    metrics = computeMetrics();
     showMetrics(metrics);
   }
   if (ended && !summaryShown) {
     summaryShown = true;
-    $('summary').hidden = !runCompare;
-    if (runCompare) $('keep').focus();
+    if (runCompare) {
+      $('summary-text').textContent = runWords();
+      if (!$('summary').open) $('summary').show();
+      $('keep').focus();
+    }
   }
   plan(performance.now());
 }
@@ -257,24 +512,37 @@ function plan(now) {
 
 function tick(now) {
   plan(now);
-  // Redraw only after a new round: a paused, finished or hidden run costs nothing.
-  if (main.current() && main.shown && rounds !== drawn && (!runCompare || (twin.current() && twin.shown))) {
+  // Redraw only after a new round, or when a size, the camera or the scrub changed:
+  // a paused, finished or hidden run costs nothing.
+  const ready = main.current() && main.shown && (!runCompare || (twin.current() && twin.shown));
+  if (ready && (rounds !== drawn || forceRedraw)) {
+    const forced = forceRedraw;
+    forceRedraw = false;
     drawn = rounds;
     const t0 = performance.now();
     const latest = main.shown;
-    const pair = runCompare ? { detectors: twin.shown.detectors, samples: twin.samples } : null;
+    const tShown = shownTime();
+    const mf = scrub === null ? main.shown : frameAt(main, scrub);
+    const tf = runCompare ? (scrub === null ? twin.shown : frameAt(twin, scrub)) : null;
+    const pair = runCompare ? { detectors: tf.detectors, samples: shownSamples(twin) } : null;
     const view = {
-      contract, groove, samples: main.samples, twin: pair, shade: settings.shade,
-      tethered: settings.tether || runCompare,
+      contract, groove, F, samples: shownSamples(main), twin: pair, shade: settings.shade,
+      tethered: settings.tether || runCompare, marks: shownMarks(main), twinMarks: runCompare ? shownMarks(twin) : [],
+      now: tShown, scrubbing: scrub !== null,
     };
-    drawTop($('top-view'), view, latest.frame, latest.detectors, latest.tether);
-    drawOblique($('oblique-view'), view, latest.frame, latest.detectors, latest.tether);
+    drawTop($('top-view'), view, mf.frame, mf.detectors, mf.tether);
+    drawOblique($('oblique-view'), view, mf.frame, mf.detectors, mf.tether);
     // The plots change slowly: ten times a second is enough, and leaves the cores
     // to the simulation (every plot redraw is also a canvas for the compositor).
-    const plotted = now - perf.plotted >= PLOT_MS || !running || atEnd();
+    const plotted = forced || now - perf.plotted >= PLOT_MS || !running || atEnd();
     if (plotted) {
       perf.plotted = now;
       drawPlots(view);
+      if (scrub !== null && runCompare && now - perf.measured >= PLOT_MS) {
+        perf.measured = now;
+        metrics = computeMetrics();
+        showMetrics(metrics);
+      }
     }
     perf.drawMs = 0.9 * perf.drawMs + 0.1 * (performance.now() - t0);
     perf.frames += 1;
@@ -290,9 +558,12 @@ function tick(now) {
       showRates(now - w0 >= 2500);
     }
     if (plotted) {
-      $('time').textContent = `${latest.time.toFixed(2)} / ${contract.study_duration_s} s`;
-      const lastSample = main.samples[main.samples.length - 1];
-      $('force').textContent = view.tethered && lastSample ? `${lastSample[7].toFixed(3)} / ${lastSample[8].toFixed(3)} N` : 'no tether';
+      showTimeline();
+      narrate();
+      describeRun(forced ? Infinity : now);
+      const s = view.samples;
+      const last = s[s.length - 1];
+      $('force').textContent = view.tethered && last ? `${last[F.force_a_n].toFixed(3)} / ${last[F.force_b_n].toFixed(3)} N` : 'no tether';
     }
   }
   requestAnimationFrame(tick);
@@ -316,22 +587,110 @@ function showRates(settled) {
   }
 }
 
+/** How long after the last key press a slider moved by keys restarts the run (ms). */
+const KEY_COMMIT_MS = 600;
+
+/** Whether `t` takes typed text (where letters and Space are the visitor's own). */
+function typing(t) {
+  if (!t) return false;
+  if (t.isContentEditable || t.tagName === 'TEXTAREA') return true;
+  return t.tagName === 'INPUT' && /^(text|search|number|email|url|password|tel)$/.test(t.type);
+}
+
+/** Opens or closes the help dialog (modal, focused on its Close button). */
+function toggleHelp() {
+  const h = $('help');
+  if (h.open) h.close();
+  else { h.showModal(); $('help-close').focus(); }
+}
+
+/** Copies `text` to the clipboard (with a fallback where the API is refused); resolves to success. */
+async function copyText(text) {
+  try {
+    await navigator.clipboard.writeText(text);
+    return true;
+  } catch {
+    const ta = document.createElement('textarea');
+    ta.value = text;
+    ta.setAttribute('readonly', '');
+    ta.style.position = 'fixed';
+    ta.style.opacity = '0';
+    document.body.append(ta);
+    ta.select();
+    const ok = document.execCommand('copy');
+    ta.remove();
+    return ok;
+  }
+}
+
+/** Names button `b` `done` for a moment after it did its job. */
+function confirmButton(b, done) {
+  const text = b.dataset.label || b.textContent;
+  b.dataset.label = text;
+  b.textContent = done;
+  setTimeout(() => { b.textContent = text; }, 1500);
+}
+
+/**
+ * The stage (both views, the timeline and the three plots) as one PNG canvas, at
+ * the views' pixel ratio, with a caption line of the settings and the time.
+ */
+function stagePicture() {
+  const stage = document.querySelector('.stage');
+  const box = stage.getBoundingClientRect();
+  const ratio = Math.min(2, window.devicePixelRatio || 1);
+  const out = document.createElement('canvas');
+  const footer = 24;
+  out.width = Math.round(box.width * ratio);
+  out.height = Math.round((box.height + footer) * ratio);
+  const g = out.getContext('2d');
+  g.fillStyle = '#0f1419';
+  g.fillRect(0, 0, out.width, out.height);
+  for (const c of stage.querySelectorAll('canvas')) {
+    const r = c.getBoundingClientRect();
+    if (!r.width || !r.height || !c.width) continue;
+    g.drawImage(c, (r.left - box.left) * ratio, (r.top - box.top) * ratio, r.width * ratio, r.height * ratio);
+  }
+  g.fillStyle = '#e6edf3';
+  g.font = `${12 * ratio}px system-ui`;
+  g.fillText(`tetherdem, reduced preset: Vx ${settings.vx} mm/s, Vy ${settings.vy} mm/s, ${runCompare ? 'tethered (solid) against untethered (dashed)' : settings.tether ? 'tethered' : 'untethered'}, t = ${shownTime().toFixed(2)} s`,
+    8 * ratio, (box.height + 16) * ratio);
+  return out;
+}
+
 function bindControls() {
-  // Dragging shows the value; the run restarts once, on release (or a key press).
+  // Dragging shows the value; the run restarts once, on release, or after the last
+  // of a series of key presses (every arrow press fires "change").
   const onSlider = (key, id) => {
-    $(id).addEventListener('input', () => {
-      settings[key] = Number($(id).value);
+    const el = $(id);
+    let keyAt = -Infinity;
+    let pending = 0;
+    const commit = () => { clearTimeout(pending); pending = 0; restart(); };
+    el.addEventListener('keydown', () => { keyAt = performance.now(); });
+    el.addEventListener('input', () => {
+      settings[key] = Number(el.value);
       syncControls(settings);
     });
-    $(id).addEventListener('change', () => {
-      settings[key] = Number($(id).value);
+    el.addEventListener('change', () => {
+      settings[key] = Number(el.value);
       syncControls(settings);
-      restart();
+      if (performance.now() - keyAt < 400) {
+        clearTimeout(pending);
+        pending = setTimeout(commit, KEY_COMMIT_MS);
+      } else {
+        commit();
+      }
     });
+    el.addEventListener('blur', () => { if (pending) commit(); });
   };
   onSlider('vx', 'vx');
   onSlider('vy', 'vy');
-  $('tethered').addEventListener('change', () => { settings.tether = $('tethered').checked; restart(); });
+  $('tethered').addEventListener('change', () => {
+    if (settings.compare) { syncControls(settings); return; } // both runs are shown
+    settings.tether = $('tethered').checked;
+    syncControls(settings);
+    restart();
+  });
   $('compare').addEventListener('change', () => {
     settings.compare = $('compare').checked;
     syncControls(settings);
@@ -346,15 +705,16 @@ function bindControls() {
     });
   }
   $('step').addEventListener('click', () => {
+    scrub = null;
     stepRequest = contract.output_interval_s;
     plan(performance.now());
   });
   $('keep').addEventListener('click', () => {
     keepRunning = true;
-    $('summary').hidden = true;
+    $('summary').close();
     plan(performance.now());
   });
-  $('summary-close').addEventListener('click', () => { $('summary').hidden = true; });
+  $('summary-close').addEventListener('click', () => { $('summary').close(); });
   document.addEventListener('visibilitychange', () => {
     hiddenPaused = document.hidden;
     perf.window = [];
@@ -371,7 +731,7 @@ function bindControls() {
     settings.shade = $('shade').value;
     syncControls(settings);
     showColourBar($('colour-bar'), settings.shade, groove[2]);
-    drawn = -1;
+    forceRedraw = true;
   });
   $('play').addEventListener('click', togglePlay);
   $('reset-all').addEventListener('click', () => {
@@ -381,24 +741,32 @@ function bindControls() {
     if (!running) togglePlay();
     restart();
   });
-  $('help-close').addEventListener('click', () => { $('help').hidden = true; });
-  $('help-open').addEventListener('click', () => { $('help').hidden = !$('help').hidden; });
-  // Keyboard shortcuts, outside the form controls: space play/pause, s step,
-  // r reset, a reset all, c compare, ? help.
+  $('help-close').addEventListener('click', () => $('help').close());
+  $('help-open').addEventListener('click', toggleHelp);
+  $('help').addEventListener('close', () => $('help-open').focus());
+  // The timeline: dragging (or its arrow keys) pauses and shows that time.
+  $('timeline').addEventListener('input', () => scrubTo(Number($('timeline').value)));
+  // Keyboard shortcuts wherever the focus is, except in a text field: space
+  // play/pause, s step, , and . scrub, r reset, a reset all, c compare, ? help.
   document.addEventListener('keydown', (ev) => {
     const t = ev.target;
     if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
-    // Escape closes the dialogs wherever the focus is (the summary's buttons hold it).
-    if (ev.key === 'Escape') { $('help').hidden = true; $('summary').hidden = true; return; }
-    if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'BUTTON' || t.tagName === 'SUMMARY')) return;
-    const click = (id) => { ev.preventDefault(); $(id).click(); };
-    if (ev.key === ' ') click('play');
+    // Escape closes the dialogs wherever the focus is (the modal help closes itself).
+    if (ev.key === 'Escape') { if ($('summary').open) $('summary').close(); return; }
+    if (typing(t)) return;
+    if ($('help').open && ev.key !== '?') return; // the modal help has the keyboard
+    const act = (fn) => { ev.preventDefault(); fn(); };
+    const click = (id) => act(() => $(id).click());
+    if (ev.key === ' ') act(togglePlay); // not the focused button's or box's own Space
     else if (ev.key === 's') click('step');
+    else if (ev.key === ',' || ev.key === '.') act(() => scrubTo(shownTime() + (ev.key === ',' ? -0.1 : 0.1)));
     else if (ev.key === 'r') click('reset');
     else if (ev.key === 'a') click('reset-all');
     else if (ev.key === 'c') click('compare');
-    else if (ev.key === '?') { ev.preventDefault(); $('help').hidden = !$('help').hidden; }
+    else if (ev.key === '?') act(toggleHelp);
   });
+  // A focused button or box acts on Space's key-up: the shortcut above had it.
+  document.addEventListener('keyup', (ev) => { if (ev.key === ' ' && !typing(ev.target)) ev.preventDefault(); });
   $('reset').addEventListener('click', () => {
     asked += 1;
     runCompare = settings.compare;
@@ -412,21 +780,44 @@ function bindControls() {
     const runs = runCompare ? [[main, 'tethered'], [twin, 'untethered']] : [[main, settings.tether ? 'tethered' : 'untethered']];
     for (const [sim, label] of runs) {
       const text = await new Promise((resolve) => { sim.csvWaiter = resolve; sim.post({ type: 'csv' }); });
-      const blob = new Blob([text], { type: 'text/csv' });
-      const a = document.createElement('a');
-      a.href = URL.createObjectURL(blob);
-      a.download = `tetherdem_vx${settings.vx}_vy${settings.vy}_${label}.csv`;
-      document.body.appendChild(a);
-      a.click();
-      a.remove();
-      setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+      save(new Blob([text], { type: 'text/csv' }), `tetherdem_vx${settings.vx}_vy${settings.vy}_${label}.csv`);
     }
   });
+  $('copy-link').addEventListener('click', async () => {
+    writeUrl(settings);
+    confirmButton($('copy-link'), (await copyText(location.href)) ? 'Copied' : 'Copy failed');
+  });
+  $('copy-text').addEventListener('click', async () => {
+    confirmButton($('copy-text'), (await copyText(runWords())) ? 'Copied' : 'Copy failed');
+  });
+  $('save-png').addEventListener('click', () => {
+    stagePicture().toBlob((blob) => {
+      if (blob) save(blob, `tetherdem_vx${settings.vx}_vy${settings.vy}_t${shownTime().toFixed(2)}s.png`);
+    }, 'image/png');
+  });
+  // Redraw in every state when a view or a plot changes size (the observers in
+  // views.js and plots.js have the new sizes by the next frame).
+  const resized = new ResizeObserver(() => { forceRedraw = true; });
+  for (const el of document.querySelectorAll('.views canvas, .charts')) resized.observe(el);
+  bindCamera($('oblique-view'), () => { forceRedraw = true; });
+}
+
+/** Saves `blob` as a download named `name`. */
+function save(blob, name) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
 /** Plays or pauses; the button is named after what it does next. */
 function togglePlay() {
   running = !running;
+  if (running) scrub = null; // play goes on from the run's latest
+  forceRedraw = true;
   $('play').textContent = running ? 'Pause' : 'Play';
   $('play').setAttribute('aria-label', running ? 'Pause the simulation' : 'Play the simulation');
   perf.window = [];
@@ -443,6 +834,9 @@ async function start() {
   twin = new Sim();
   contract = (await main.ask('contract', 'contract', { module })).contract;
   applyLimits(contract);
+  F = sampleFields(contract);
+  fillExplanations();
+  $('track-window').textContent = String(TRACK_WINDOW_S);
   const { s, notes } = settingsFromUrl(contract);
   settings = s;
   syncControls(settings);
@@ -498,7 +892,14 @@ window.tetherdem = {
       failed: latest ? latest.failed || (pair && pair.failed) : null,
       compare: latest ? Boolean(pair) : null,
       ended: atEndSafe(),
-      metrics,
+      // The whole run's metrics; `comparison` adds those to the first wall contact.
+      metrics: metrics ? metrics.whole : null,
+      comparison: metrics,
+      marks: main ? main.marks : [],
+      twin_marks: twin ? twin.marks : [],
+      scrub_s: scrub,
+      shown_time_s: main ? shownTime() : 0,
+      narration: document.getElementById('narration').textContent,
       // The threads' state hashes, as of their steps `*_hash_steps` (taken when a
       // thread goes idle and every 16th frame).
       state_hash: latest ? latest.stateHash : null,

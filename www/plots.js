@@ -3,9 +3,11 @@
 // the displacement of both detectors (tethered solid, untethered dashed), the
 // difference tethered − untethered, and the tether's connection force on a log axis
 // that the landing spike does not flatten. Lines carry direct a/b labels, so that
-// they are told apart without colour.
+// they are told apart without colour; dashed means untethered, and nothing else.
+// The run's marked moments are vertical lines (glyphs on each figure's top chart),
+// the time shown while scrubbing a white line, and the cursor reads out the values.
 
-import { COLOR_A, COLOR_B } from './views.js';
+import { COLOR_A, COLOR_B, MARK_STYLE, glyph, markColour } from './views.js';
 
 const uPlot = window.uPlot;
 const AXIS = { stroke: '#9aa7b4', grid: { stroke: '#223041', width: 1 }, ticks: { stroke: '#35506b', width: 1, size: 4 }, font: '11px system-ui', size: 44 };
@@ -17,6 +19,8 @@ const FORCE_FLOOR_N = 1e-3;
 const charts = new Map();
 /** The time axis's end (s) and the force axis's top (N), for the scales' ranges. */
 let tMax = 20, forceTop = 10;
+/** The marks of the run (and of its twin) and the time shown when scrubbing (s). */
+let marks = [], twinMarks = [], cursorT = null;
 
 /** Direct labels at the last point of each labelled series ("a", "b"), in its colour. */
 function directLabels(u) {
@@ -44,20 +48,86 @@ function directLabels(u) {
 }
 
 /**
+ * The marks as vertical lines across the plot, with their glyphs along the top on
+ * charts that carry them (`u.marks_glyphs`), and the scrub time as a white line.
+ */
+function markLines(u) {
+  const g = u.ctx;
+  const px = uPlot.pxRatio;
+  const { left, top, width, height } = u.bbox;
+  g.save();
+  g.beginPath();
+  g.rect(left, top, width, height);
+  g.clip();
+  for (const [list, alpha] of [[twinMarks, 0.35], [marks, 0.8]]) {
+    for (const m of list) {
+      const x = u.valToPos(m.t_s, 'x', true);
+      if (x < left || x > left + width) continue;
+      g.globalAlpha = alpha * 0.6;
+      g.strokeStyle = markColour(m);
+      g.lineWidth = px;
+      g.setLineDash([2 * px, 3 * px]);
+      g.beginPath();
+      g.moveTo(x, top);
+      g.lineTo(x, top + height);
+      g.stroke();
+      if (u.marks_glyphs) {
+        g.setLineDash([]);
+        g.globalAlpha = alpha;
+        g.fillStyle = markColour(m);
+        g.strokeStyle = '#0b0f14';
+        glyph(g, MARK_STYLE[m.kind].glyph, x, top + 5 * px, 4 * px);
+      }
+    }
+  }
+  if (cursorT !== null) {
+    const x = u.valToPos(cursorT, 'x', true);
+    g.globalAlpha = 1;
+    g.setLineDash([]);
+    g.strokeStyle = '#ffffff';
+    g.lineWidth = 1.5 * px;
+    g.beginPath();
+    g.moveTo(x, top);
+    g.lineTo(x, top + height);
+    g.stroke();
+  }
+  g.restore();
+}
+
+/** The values under the cursor, in the chart's read-out box. */
+function hoverValues(u) {
+  const box = u.hover_box;
+  const i = u.cursor.idx;
+  if (i === null || i === undefined || !u.data[0].length) { box.hidden = true; return; }
+  const parts = [`t ${u.data[0][i].toFixed(2)} s`];
+  u.series.forEach((s, j) => {
+    if (j === 0 || !s.show) return;
+    const v = u.data[j][i];
+    if (v === null || v === undefined) return;
+    parts.push(`${s.label} ${Math.abs(v) >= 100 ? v.toFixed(0) : v.toPrecision(3)}`);
+  });
+  box.textContent = `${parts.join(' · ')} ${u.unit || ''}`;
+  box.hidden = false;
+}
+
+/**
  * The chart `key` in `box` (a container element), with `series` ([{label, short,
  * colour, dash}]), y label `yLabel` and y scale options `yScale`; created on first
  * use and sized to its container.
  */
-function chart(box, key, series, yLabel, yScale, xLabel) {
+function chart(box, key, series, yLabel, yScale, xLabel, unit, withGlyphs) {
   let c = charts.get(box.id + key);
   if (!c) {
     const el = document.createElement('div');
     el.className = 'chart';
     box.append(el);
+    const hover = document.createElement('div');
+    hover.className = 'hover';
+    hover.hidden = true;
     const opts = {
       width: 200, height: 100,
       legend: { show: false },
-      cursor: { show: false },
+      cursor: { show: true, x: true, y: false, points: { show: false }, drag: { x: false, y: false } },
       select: { show: false },
       padding: [6, 14, 0, 0],
       scales: { x: { time: false, range: () => [0, tMax] }, y: yScale },
@@ -66,9 +136,13 @@ function chart(box, key, series, yLabel, yScale, xLabel) {
         { ...AXIS, space: 18, label: yLabel, labelSize: 16, labelFont: '11px system-ui', ...(yScale.distr === 3 ? { values: (u, v) => v.map(logTick), splits: decades } : {}) },
       ],
       series: [{}, ...series.map((s) => ({ label: s.label, label_short: s.short, stroke: s.colour, width: 1.6, dash: s.dash, points: { show: false }, spanGaps: false }))],
-      hooks: { draw: [directLabels] },
+      hooks: { draw: [markLines, directLabels], setCursor: [hoverValues] },
     };
     c = { el, u: new uPlot(opts, [[], ...series.map(() => [])], el), size: [el.clientWidth, el.clientHeight] };
+    c.u.hover_box = hover;
+    c.u.unit = unit;
+    c.u.marks_glyphs = withGlyphs;
+    el.append(hover);
     // Sized to its box, as the box changes (not read while drawing: that forces a layout).
     new ResizeObserver(([e]) => { c.size = [e.contentRect.width, e.contentRect.height]; }).observe(el);
     charts.set(box.id + key, c);
@@ -93,11 +167,12 @@ function logTick(v) {
   return e < 0 ? v.toFixed(-e) : String(v);
 }
 
-/** Displacement of detector `det` along axis `k` from its start (mm) per sample. */
-function displacement(samples, det, k) {
+/** Displacement of detector `det` along axis `k` from its start (mm) per sample (fields `F`). */
+function displacement(F, samples, det, k) {
   if (!samples.length) return [];
-  const first = samples[0];
-  return samples.map((s) => 1000 * (s[1 + 3 * det + k] - first[1 + 3 * det + k]));
+  const j = F.pos(det, k);
+  const first = samples[0][j];
+  return samples.map((s) => 1000 * (s[j] - first));
 }
 
 /** Removes the charts of `box` (its series changed). */
@@ -112,9 +187,12 @@ function clear(box, keep) {
 }
 
 export function drawPlots(view) {
-  const { samples, tethered, twin, contract } = view;
+  const { samples, tethered, twin, contract, F } = view;
+  marks = view.marks || [];
+  twinMarks = view.twinMarks || [];
+  cursorT = view.scrubbing ? view.now : null;
   const tEnd = contract.study_duration_s;
-  const t = samples.map((s) => s[0]);
+  const t = samples.map((s) => s[F.t_s]);
   tMax = Math.max(tEnd, t.length ? t[t.length - 1] : tEnd);
   const mode = twin ? 'pair' : 'single';
   const A = (label, colour, dash, short) => ({ label, colour, dash, short });
@@ -122,13 +200,13 @@ export function drawPlots(view) {
   clear(disp, mode);
   ['x', 'y', 'z'].forEach((axis, k) => {
     const series = [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, undefined, 'b')];
-    const data = [t, displacement(samples, 0, k), displacement(samples, 1, k)];
+    const data = [t, displacement(F, samples, 0, k), displacement(F, samples, 1, k)];
     if (twin) {
       series.push(A('a untethered', COLOR_A, DASH), A('b untethered', COLOR_B, DASH));
       const n = t.length;
-      data.push(displacement(twin.samples, 0, k).slice(0, n), displacement(twin.samples, 1, k).slice(0, n));
+      data.push(displacement(F, twin.samples, 0, k).slice(0, n), displacement(F, twin.samples, 1, k).slice(0, n));
     }
-    const u = chart(disp, `${mode}${axis}`, series, `D${axis} (mm)`, { auto: true }, k === 2 ? 't (s)' : undefined);
+    const u = chart(disp, `${mode}${axis}`, series, `D${axis} (mm)`, { auto: true }, k === 2 ? 't (s)' : undefined, 'mm', k === 0);
     u.setData(data);
   });
   // Tethered minus untethered, per axis (compare mode).
@@ -137,25 +215,25 @@ export function drawPlots(view) {
     const n = Math.min(samples.length, twin.samples.length);
     ['X', 'Y', 'Z'].forEach((axis, k) => {
       const d = (det) => {
-        const a = displacement(samples, det, k), b = displacement(twin.samples, det, k);
+        const a = displacement(F, samples, det, k), b = displacement(F, twin.samples, det, k);
         return a.slice(0, n).map((v, i) => v - b[i]);
       };
-      const u = chart(delta, axis, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, [2, 3], 'b')],
-        `Δ${axis} (mm)`, { auto: true }, k === 2 ? 't (s)' : undefined);
+      const u = chart(delta, axis, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, undefined, 'b')],
+        `Δ${axis} (mm)`, { auto: true }, k === 2 ? 't (s)' : undefined, 'mm', k === 0);
       u.setData([t.slice(0, n), d(0), d(1)]);
     });
   }
   // Connection force, on a log axis from FORCE_FLOOR_N to the decade above the peak.
   const force = document.getElementById('plot-force');
   let peak = 0, peakT = 0;
-  for (const s of samples) if (s[9] > peak) { peak = s[9]; peakT = s[0]; }
+  for (const s of samples) if (s[F.peak_force_n] > peak) { peak = s[F.peak_force_n]; peakT = s[F.t_s]; }
   forceTop = 10 ** Math.max(0, Math.ceil(Math.log10(Math.max(peak, 1))));
   const fkey = tethered ? 'f' : 'none';
   clear(force, fkey);
-  const u = chart(force, fkey, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, [2, 3], 'b')],
-    tethered ? 'force (N)' : 'no tether', { distr: 3, log: 10, range: () => [FORCE_FLOOR_N, forceTop] }, 't (s)');
+  const u = chart(force, fkey, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, undefined, 'b')],
+    tethered ? 'force (N)' : 'no tether', { distr: 3, log: 10, range: () => [FORCE_FLOOR_N, forceTop] }, 't (s)', 'N', true);
   const floor = (v) => Math.max(FORCE_FLOOR_N, v);
-  u.setData([t, samples.map((s) => floor(s[7])), samples.map((s) => floor(s[8]))]);
+  u.setData([t, samples.map((s) => floor(s[F.force_a_n])), samples.map((s) => floor(s[F.force_b_n]))]);
   document.getElementById('force-peak').textContent = tethered && peak > 0
     ? `: peak ${peak.toFixed(2)} N at ${peakT.toFixed(2)} s` : '';
 }

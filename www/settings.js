@@ -77,6 +77,7 @@ export function writeUrl(settings) {
 /** Gives the sliders the contract's ranges and step, and the captions its numbers. */
 export function applyLimits(contract) {
   $('mark-interval').textContent = String(contract.mark_interval_s);
+  $('timeline').max = String(contract.study_duration_s);
   $('summary-duration').textContent = String(contract.study_duration_s);
   for (const [id, [lo, hi]] of [['vx', contract.vx_range_mm_s], ['vy', contract.vy_range_mm_s]]) {
     const el = $(id);
@@ -90,12 +91,17 @@ export function applyLimits(contract) {
 export function syncControls(settings) {
   $('vx').value = settings.vx;
   $('vy').value = settings.vy;
-  $('tethered').checked = settings.tether;
   $('compare').checked = settings.compare;
-  // In compare mode both runs are shown: the tether toggle is for a single run.
+  // In compare mode both runs are shown, the tethered one included: the toggle
+  // (for a single run) shows that, dimmed and disabled.
+  $('tethered').checked = settings.compare || settings.tether;
   $('tethered').disabled = settings.compare;
+  $('tethered-row').classList.toggle('dimmed', settings.compare);
+  $('tethered-note').textContent = settings.compare ? '(both shown)' : '(single run)';
   $('metrics-panel').hidden = !settings.compare;
   $('delta-figure').hidden = !settings.compare;
+  // An untethered single run has no connection force to plot.
+  $('force-figure').hidden = !settings.compare && !settings.tether;
   for (const el of document.querySelectorAll('.compare-only')) el.hidden = !settings.compare;
   $('speed').value = String(settings.speed);
   $('shade').value = settings.shade;
@@ -105,4 +111,18 @@ export function syncControls(settings) {
   // Announced with their units.
   $('vx').setAttribute('aria-valuetext', vx);
   $('vy').setAttribute('aria-valuetext', vy);
+}
+
+/**
+ * The position of each sample field in a sample, by its name in the contract
+ * (`t_s`, `a_x_m`, …, `peak_force_n`), with `pos(k, axis)` for detector k's centre
+ * along axis 0–2: nothing else in the page knows the sample layout.
+ */
+export function sampleFields(contract) {
+  const F = Object.fromEntries(contract.sample_fields.map((name, i) => [name, i]));
+  const missing = ['t_s', 'a_x_m', 'b_z_m', 'force_a_n', 'force_b_n', 'peak_force_n'].filter((n) => !(n in F));
+  if (missing.length) throw new Error(`the core's samples lack ${missing.join(', ')}`);
+  const pos = [0, 1].map((k) => ['x', 'y', 'z'].map((a) => F[`${'ab'[k]}_${a}_m`]));
+  F.pos = (k, axis) => pos[k][axis];
+  return F;
 }

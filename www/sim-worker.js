@@ -56,7 +56,7 @@ function sendFrame() {
     type: 'frame', runId, steps: demo.steps(), time: demo.time_s(), frame, samples,
     detectors: demo.detectors(), tether: demo.tether(), params: demo.params(), failed,
     stateHash: hash, hashSteps, awake: demo.awake_fraction(), dt: demo.dt_s(),
-    studySteps: demo.study_steps(), busyMs,
+    studySteps: demo.study_steps(), busyMs, marks: demo.marks(),
   }, [frame.buffer, samples.buffer]);
 }
 

@@ -1,14 +1,19 @@
 // tetherdem browser demo: the two views of the bed (top and oblique), drawn from a
 // frame of the simulation thread at the device's pixel ratio, the grains, detectors
 // and tether through the software rasterizer (raster.js). `view` holds what they
-// need besides the frame: { contract, groove, samples, twin, shade }.
+// need besides the frame: { contract, groove, samples, twin, shade, marks, now }.
+// The tracks fade after TRACK_WINDOW_S; the run's marked moments (touchdown, hop
+// tops, wall contacts, the tether jerking taut, the peak force) are drawn where they
+// happened. The oblique camera follows the detectors and can be turned and zoomed.
 
 import { Raster } from './raster.js';
 
 // Detector a light blue, b dark red: told apart by lightness too (colour-vision
 // deficiencies), and away from the grains' blue-teal-yellow ramp.
 export const COLOR_A = '#8cc8ff';
-export const COLOR_B = '#e0523a';
+export const COLOR_B = '#f26b52';
+/** Track older than this before the time shown is drawn faint (s). */
+export const TRACK_WINDOW_S = 5;
 
 /** CSS sizes of the observed canvases, kept by a ResizeObserver: reading them in
  * the draw path would force a layout every frame. */
@@ -70,7 +75,7 @@ export function showColourBar(bar, shade, depth) {
   if (shade === 'speed') {
     // Square-root scale: the value at fraction f is f² × the top.
     const top = SPEED_TOP_M_S * 1000;
-    ticks = [0, 0.25, 0.5, 0.75, 1].map((f) => [f, `${Math.round(f * f * top)}`]);
+    ticks = [0, 0.5, 1].map((f) => [f, `${Math.round(f * f * top)}`]);
     ticks[ticks.length - 1][1] = `≥${top} mm/s`;
   } else {
     const top = depth * HEIGHT_TOP;
@@ -104,7 +109,7 @@ const topRaster = new Raster(), obliqueRaster = new Raster();
 
 export function drawTop(cv, view, frame, det, tether) {
   const { g, w: W, h: H, dpr } = fit(cv);
-  const { groove, samples, contract } = view;
+  const { groove, samples, contract, F } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
   const [lx, wz] = groove;
   const pad = 30;
@@ -131,27 +136,26 @@ export function drawTop(cv, view, frame, det, tether) {
       frame[o + 1] * k, colourOf(shadeValue(view, frame[o + 1], frame[o + 4])), false);
   }
   topRaster.end(g);
-  // Tracks with a mark every contract.mark_interval_s.
+  // Tracks, faint before the last TRACK_WINDOW_S, with a dot every mark_interval_s.
   const mark = contract.mark_interval_s, half = 0.5 * contract.output_interval_s;
+  const recent = (view.now ?? Infinity) - TRACK_WINDOW_S;
   for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
     g.strokeStyle = col;
     g.lineWidth = 2;
-    g.beginPath();
-    samples.forEach((sm, j) => {
-      const [x, z] = P(sm[1 + 3 * k], sm[3 + 3 * k]);
-      if (j === 0) g.moveTo(x, z); else g.lineTo(x, z);
-    });
-    g.stroke();
+    track(g, F, samples, k, P, recent, 0.3);
     g.fillStyle = col;
     g.font = '11px system-ui';
     for (const sm of samples) {
-      const r = sm[0] / mark;
+      const t = sm[F.t_s];
+      const r = t / mark;
       if (Math.abs(r - Math.round(r)) * mark < half) {
-        const [x, z] = P(sm[1 + 3 * k], sm[3 + 3 * k]);
+        const [x, z] = P(sm[F.pos(k, 0)], sm[F.pos(k, 2)]);
+        g.globalAlpha = t < recent ? 0.4 : 1;
         g.beginPath();
-        g.arc(x, z, 4, 0, 2 * Math.PI);
+        g.arc(x, z, 3, 0, 2 * Math.PI);
         g.fill();
-        if (sm[0] > 0) g.fillText(`${Math.round(sm[0])} s`, x + 6, z - 6);
+        if (t > 0 && t >= recent) g.fillText(`${Math.round(t)} s`, x + 5, z - 5);
+        g.globalAlpha = 1;
       }
     }
   }
@@ -164,12 +168,8 @@ export function drawTop(cv, view, frame, det, tether) {
       g.strokeStyle = col;
       g.globalAlpha = 0.8;
       g.lineWidth = 1.5;
-      g.beginPath();
-      view.twin.samples.forEach((sm, j) => {
-        const [x, z] = P(sm[1 + 3 * k], sm[3 + 3 * k]);
-        if (j === 0) g.moveTo(x, z); else g.lineTo(x, z);
-      });
-      g.stroke();
+      track(g, F, view.twin.samples, k, P, recent, 0.25);
+      g.globalAlpha = 0.8;
       if (td.length) {
         const [x, z] = P(td[L.centre + 3 * k], td[L.centre + 3 * k + 2]);
         g.globalAlpha = 0.35;
@@ -197,7 +197,7 @@ export function drawTop(cv, view, frame, det, tether) {
   }
   for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
     const [x, z] = P(det[L.centre + 3 * k], det[L.centre + 3 * k + 2]);
-    g.fillStyle = col + 'cc';
+    g.fillStyle = col;
     g.strokeStyle = '#fff';
     g.lineWidth = 1.5;
     g.beginPath();
@@ -206,12 +206,90 @@ export function drawTop(cv, view, frame, det, tether) {
     g.stroke();
     label(g, k, x, z);
   }
+  drawMarks(g, view, (p) => P(p[0], p[2]));
   offView(g, W, H, view, det, (x, y, z) => P(x, z));
 }
 
-/** Detector `k`'s letter at (x, y) CSS px, dark on a light detector, light on a dark one. */
+/**
+ * Detector `k`'s track in `samples` (fields `F`) through `P` (x, z → CSS px): the
+ * part before time `recent` (s) at `faint` alpha, the rest at the context's. Keeps
+ * its dash.
+ */
+function track(g, F, samples, k, P, recent, faint) {
+  const alpha = g.globalAlpha;
+  let split = samples.findIndex((sm) => sm[F.t_s] >= recent);
+  if (split < 0) split = samples.length;
+  for (const [from, to, a] of [[0, Math.min(samples.length, split + 1), faint], [split, samples.length, 1]]) {
+    if (to - from < 2) continue;
+    g.globalAlpha = alpha * a;
+    g.beginPath();
+    for (let j = from; j < to; j++) {
+      const sm = samples[j];
+      const [x, z] = P(sm[F.pos(k, 0)], sm[F.pos(k, 2)]);
+      if (j === from) g.moveTo(x, z); else g.lineTo(x, z);
+    }
+    g.stroke();
+  }
+  g.globalAlpha = alpha;
+}
+
+/** The glyph and short label of each kind of mark. */
+export const MARK_STYLE = {
+  touchdown: { glyph: 'down', label: 'land' },
+  hop_top: { glyph: 'up', label: 'top' },
+  wall: { glyph: 'square', label: 'wall' },
+  taut: { glyph: 'diamond', label: 'taut' },
+  peak_force: { glyph: 'diamond', label: 'peak' },
+};
+
+/** The colour of a mark: its detector's, white for the tether's. */
+export function markColour(m) {
+  return m.detector === 0 ? COLOR_A : m.detector === 1 ? COLOR_B : '#f5f5f5';
+}
+
+/** One mark's glyph at (x, y) CSS px, of size r (px). */
+export function glyph(g, kind, x, y, r) {
+  g.beginPath();
+  if (kind === 'down') { g.moveTo(x - r, y - r); g.lineTo(x + r, y - r); g.lineTo(x, y + r * 0.7); }
+  else if (kind === 'up') { g.moveTo(x - r, y + r * 0.7); g.lineTo(x + r, y + r * 0.7); g.lineTo(x, y - r); }
+  else if (kind === 'square') g.rect(x - r * 0.8, y - r * 0.8, 1.6 * r, 1.6 * r);
+  else { g.moveTo(x, y - r); g.lineTo(x + r, y); g.lineTo(x, y + r); g.lineTo(x - r, y); }
+  g.closePath();
+  g.fill();
+  g.stroke();
+}
+
+/**
+ * The run's marks (view.marks, and the twin's, view.twinMarks, fainter) at their
+ * positions through `S` (a position in m → CSS px), with a label for the wall
+ * contacts and the peak force.
+ */
+function drawMarks(g, view, S) {
+  g.save();
+  g.lineWidth = 1;
+  g.font = '10px system-ui';
+  for (const [list, alpha] of [[view.twinMarks || [], 0.5], [view.marks || [], 1]]) {
+    for (const m of list) {
+      const st = MARK_STYLE[m.kind];
+      if (!st) continue;
+      const [x, y] = S(m.pos_m);
+      g.globalAlpha = alpha;
+      g.fillStyle = markColour(m);
+      g.strokeStyle = '#0b0f14';
+      glyph(g, st.glyph, x, y - 9, 4);
+      // Labels for the run's own wall hits and its peak (the twin's glyphs only).
+      if (alpha === 1 && (m.kind === 'wall' || m.kind === 'peak_force')) {
+        g.fillStyle = '#e6edf3';
+        g.fillText(m.kind === 'wall' ? 'wall' : `peak ${m.value.toFixed(1)} N`, x + 6, y - 12);
+      }
+    }
+  }
+  g.restore();
+}
+
+/** Detector `k`'s letter at (x, y) CSS px, dark on the detector's light colour. */
 function label(g, k, x, y) {
-  g.fillStyle = k ? '#fff' : '#0b0f14';
+  g.fillStyle = '#0b0f14';
   g.font = 'bold 13px system-ui';
   g.textAlign = 'center';
   g.textBaseline = 'middle';
@@ -226,6 +304,7 @@ function label(g, k, x, y) {
  */
 function offView(g, W, H, view, det, S) {
   const L = view.contract.detectors;
+  const used = []; // label boxes drawn: [x0, y0, x1, y1]
   for (let k = 0; k < 2; k++) {
     const c = L.centre + 3 * k;
     const [x, y] = S(det[c], det[c + 1], det[c + 2]);
@@ -239,10 +318,53 @@ function offView(g, W, H, view, det, S) {
     g.lineTo(ex + 7 * Math.cos(ang - 2.4), ey + 7 * Math.sin(ang - 2.4));
     g.fill();
     g.font = '11px system-ui';
-    g.textAlign = ex > W / 2 ? 'right' : 'left';
-    g.fillText(`${k ? 'b' : 'a'} off view, y ${det[c + 1].toFixed(2)} m`, ex + (ex > W / 2 ? -12 : 12), ey + (ey > H / 2 ? -6 : 12));
-    g.textAlign = 'left';
+    const text = `${k ? 'b' : 'a'} off view, y ${det[c + 1].toFixed(2)} m`;
+    const tw = g.measureText(text).width;
+    const right = ex > W / 2;
+    const lx = right ? ex - 12 - tw : ex + 12;
+    let ly = ey + (ey > H / 2 ? -6 : 12);
+    // Below (or above, near the bottom) a label it would overlap.
+    for (const b of used) {
+      if (lx < b[2] && lx + tw > b[0] && ly - 11 < b[3] && ly + 2 > b[1]) ly = ey > H / 2 ? b[1] - 4 : b[3] + 13;
+    }
+    used.push([lx, ly - 11, lx + tw, ly + 2]);
+    g.fillText(text, lx, ly);
   }
+}
+
+/**
+ * The oblique view's camera: azimuth about Y and elevation (rad), zoom over the fit
+ * of the whole groove, and whether it follows the detectors.
+ */
+export const camera = { az: -0.65, el: 0.5, zoom: 1, follow: true };
+const CAMERA_HOME = { ...camera };
+
+/**
+ * Lets the visitor turn (drag) and zoom (wheel) the oblique view on canvas `cv`,
+ * and reset it (double-click); `redraw()` is called after each change.
+ */
+export function bindCamera(cv, redraw) {
+  let drag = null;
+  cv.addEventListener('pointerdown', (e) => {
+    drag = { x: e.clientX, y: e.clientY, az: camera.az, el: camera.el };
+    cv.setPointerCapture(e.pointerId);
+    cv.classList.add('dragging');
+  });
+  cv.addEventListener('pointermove', (e) => {
+    if (!drag) return;
+    camera.az = drag.az + (e.clientX - drag.x) * 0.01;
+    camera.el = Math.min(1.45, Math.max(0.05, drag.el + (e.clientY - drag.y) * 0.01));
+    redraw();
+  });
+  const end = () => { drag = null; cv.classList.remove('dragging'); };
+  cv.addEventListener('pointerup', end);
+  cv.addEventListener('pointercancel', end);
+  cv.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    camera.zoom = Math.min(6, Math.max(0.5, camera.zoom * Math.exp(-e.deltaY * 0.0015)));
+    redraw();
+  }, { passive: false });
+  cv.addEventListener('dblclick', () => { Object.assign(camera, CAMERA_HOME); redraw(); });
 }
 
 export function drawOblique(cv, view, frame, det, tether) {
@@ -250,22 +372,28 @@ export function drawOblique(cv, view, frame, det, tether) {
   const { groove, contract } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
   const [lx, wz] = groove;
-  // Camera: azimuth about Y, then elevation; orthographic.
-  const az = -0.65, el = 0.5;
+  // Camera: azimuth about Y, then elevation; orthographic. It looks at the
+  // detectors' midpoint (following them over a hop), or at the groove's centre.
+  const { az, el } = camera;
   const ca = Math.cos(az), sa = Math.sin(az), ce = Math.cos(el), se = Math.sin(el);
-  const cx = lx / 2, cz = wz / 2;
+  const c0 = L.centre;
+  const follow = camera.follow && det.length > c0 + 5;
+  const cx = follow ? 0.5 * (det[c0] + det[c0 + 3]) : lx / 2;
+  const cz = follow ? 0.5 * (det[c0 + 2] + det[c0 + 5]) : wz / 2;
+  const cy = follow ? Math.max(0, 0.5 * (det[c0 + 1] + det[c0 + 4]) - groove[2]) : 0;
   const proj = (x, y, z) => {
-    const X = x - cx, Z = z - cz;
+    const X = x - cx, Z = z - cz, Y = y - cy;
     const u = ca * X - sa * Z;
     const w = sa * X + ca * Z;
-    return [u, y * ce - w * se, w * ce + y * se]; // screen x, screen y (up), nearness to the viewer
+    return [u, Y * ce - w * se, w * ce + Y * se]; // screen x, screen y (up), nearness to the viewer
   };
   const span = Math.hypot(lx, wz);
-  const s = Math.max(1e-3, Math.min(W / (span * 1.05), H / (span * 0.75)));
-  const ox = W / 2, oy = H * 0.62;
+  const s = camera.zoom * Math.max(1e-3, Math.min(W / (span * 1.05), H / (span * 0.75)));
+  const ox = W / 2, oy = H * (follow ? 0.58 : 0.62);
   const S = ([u, v]) => [ox + u * s, oy - v * s];
   // Groove floor and wall edges, then grains, detectors and tether with a depth test.
-  obliqueRaster.begin(cv.width, cv.height, `${W}x${H}@${dpr}:${lx}:${wz}`, (b) => {
+  const key = `${W}x${H}@${dpr}:${lx}:${wz}:${az}:${el}:${s}:${cx}:${cy}:${cz}`;
+  obliqueRaster.begin(cv.width, cv.height, key, (b) => {
     b.scale(dpr, dpr);
     b.fillStyle = '#0b0f14';
     b.fillRect(0, 0, W, H);
@@ -317,8 +445,9 @@ export function drawOblique(cv, view, frame, det, tether) {
     g.stroke();
     g.restore();
   }
+  drawMarks(g, view, (p) => S(proj(p[0], p[1], p[2])));
   g.fillStyle = '#9aa7b4';
   g.font = '12px system-ui';
-  g.fillText(view.twin ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, H - 10);
+  g.fillText(view.twin ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, 16);
   offView(g, W, H, view, det, (x, y, z) => S(proj(x, y, z)));
 }

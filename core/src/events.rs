@@ -70,7 +70,8 @@ pub struct WallContact {
     pub t_end_s: Option<f64>,
     /// Impulse of the wall on the detector, |∫ F dt| (N·s).
     pub impulse_n_s: f64,
-    impulse: DVec3,
+    /// The impulse as a vector (N·s), summed step by step.
+    pub(crate) impulse: DVec3,
 }
 
 /// A detector's events in brief.

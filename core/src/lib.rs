@@ -9,6 +9,7 @@
 
 pub mod bed;
 pub mod bed_csv;
+pub mod comparison;
 pub mod contact_site;
 pub mod contacts;
 pub mod deposition;
@@ -26,6 +27,7 @@ pub mod integrate;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod io;
 pub mod lanes;
+pub mod marks;
 pub mod material;
 pub mod metrics;
 pub mod neighbour_grid;

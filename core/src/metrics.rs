@@ -38,6 +38,63 @@ pub struct Metrics {
     pub peak_connection_force_n: f64,
 }
 
+/// What one of the study's metrics is, for readers of a table or the page.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MetricInfo {
+    /// Its field in [`Metrics`] (and in `comparison.json`).
+    pub key: &'static str,
+    /// Its label.
+    pub label: &'static str,
+    /// Its label where space is short.
+    pub short: &'static str,
+    /// Its unit ("" for a plain ratio).
+    pub unit: &'static str,
+    /// Whether it is a ratio over an untethered displacement, meaningful only where
+    /// that displacement is at least a grain diameter.
+    pub ratio: bool,
+    /// What it measures, in one line.
+    pub meaning: &'static str,
+}
+
+/// The four metrics of a comparison, in the order of [`Metrics`]'s fields.
+pub const METRIC_INFO: [MetricInfo; 4] = [
+    MetricInfo {
+        key: "max_dev_mm",
+        label: "max deviation X / Y / Z",
+        short: "max dev. X / Y / Z",
+        unit: "mm",
+        ratio: false,
+        meaning: "the largest gap, over time and both detectors, between where a tethered \
+                  detector and its untethered twin have moved, per axis",
+    },
+    MetricInfo {
+        key: "final_dx_pct",
+        label: "final ΔX a / b",
+        short: "final ΔX a / b",
+        unit: "%",
+        ratio: true,
+        meaning: "at the end, the tethered detector's forward shortfall (or excess) as a \
+                  share of how far its untethered twin went forward",
+    },
+    MetricInfo {
+        key: "z_spread_ratio",
+        label: "Z spread ratio a / b",
+        short: "Z spread a / b",
+        unit: "",
+        ratio: true,
+        meaning: "at the end, the tethered detector's sideways (Z) displacement over its \
+                  untethered twin's: below 1, the tether kept it on line",
+    },
+    MetricInfo {
+        key: "peak_connection_force_n",
+        label: "peak connection force",
+        short: "peak force",
+        unit: "N",
+        ratio: false,
+        meaning: "the largest pull of the tether on either detector, over every step",
+    },
+];
+
 /// Displacement of detector `k` from its start at sample `i` (m).
 pub fn displacement(s: &[Sample], k: usize, i: usize) -> DVec3 {
     s[i].pos[k] - s[0].pos[k]

@@ -15,7 +15,9 @@
 
 use serde::{Deserialize, Serialize};
 use tetherdem::bed_csv::{parse_bed, parse_contacts};
-use tetherdem::metrics::Metrics;
+use tetherdem::comparison::PairComparison;
+use tetherdem::marks::{marks, TAUT_FORCE_N};
+use tetherdem::metrics::METRIC_INFO;
 use tetherdem::run::{Run, Sample, CSV_HEADER};
 use tetherdem::{ContactRecord, DVec3, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
@@ -176,6 +178,30 @@ pub struct Contract {
     pub output_interval_s: f64,
     /// The study's duration (s).
     pub study_duration_s: f64,
+    /// The grains' diameter (m): a ratio over an untethered displacement shorter
+    /// than this is not meaningful.
+    pub grain_diameter_m: f64,
+    /// The metrics of a comparison: key, label, unit, whether a ratio, meaning.
+    pub metric_info: Vec<MetricHelp>,
+    /// A connection force above this marks the tether jerking taut (N).
+    pub taut_force_n: f64,
+}
+
+/// One metric's description (see [`tetherdem::metrics::MetricInfo`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MetricHelp {
+    /// Its field in the metrics.
+    pub key: String,
+    /// Its label.
+    pub label: String,
+    /// Its label where space is short.
+    pub short: String,
+    /// Its unit ("" for a plain ratio).
+    pub unit: String,
+    /// Whether it is a ratio over an untethered displacement.
+    pub ratio: bool,
+    /// What it measures, in one line.
+    pub meaning: String,
 }
 
 /// The page's contract (see [`Contract`]).
@@ -199,6 +225,19 @@ pub fn page_contract() -> Contract {
         tether_rods: s.tether.segments,
         output_interval_s: s.output_interval_s,
         study_duration_s: Scenario::preset(Scale::Reduced).duration_s,
+        grain_diameter_m: s.grains.diameter_m,
+        metric_info: METRIC_INFO
+            .iter()
+            .map(|m| MetricHelp {
+                key: m.key.into(),
+                label: m.label.into(),
+                short: m.short.into(),
+                unit: m.unit.into(),
+                ratio: m.ratio,
+                meaning: m.meaning.into(),
+            })
+            .collect(),
+        taut_force_n: TAUT_FORCE_N,
     }
 }
 
@@ -424,6 +463,13 @@ impl Demo {
         sample_values(&self.run, from)
     }
 
+    /// The run's marked moments so far, in time order (see [`tetherdem::marks`]):
+    /// `[{kind, detector, t_s, pos_m, wall, value}]`, `kind` one of "touchdown",
+    /// "hop_top", "wall", "taut", "peak_force".
+    pub fn marks(&self) -> Result<JsValue, JsValue> {
+        serde_wasm_bindgen::to_value(&marks(&self.run.events, &self.run.samples)).map_err(js_err)
+    }
+
     /// The run so far as CSV, the columns of `tetherdem paper`'s oc files.
     pub fn csv(&self) -> String {
         self.run.csv()
@@ -462,14 +508,23 @@ fn samples_from(values: &[f64]) -> Result<Vec<Sample>, JsValue> {
         .collect())
 }
 
-/// The study's metrics of a tethered run against its untethered twin, from their
+/// The study's comparison of a tethered run against its untethered twin, from their
 /// [`Demo::samples_since`]`(0)` buffers (sampled at the same times; the shorter one
-/// bounds the comparison): the same [`Metrics`] as `tetherdem paper`'s, or `null`
+/// bounds the comparison), whose first side-wall contact (either run's, see
+/// [`Demo::marks`]) was at `first_wall_s` (s; undefined for none): the same
+/// [`PairComparison`] as `tetherdem paper`'s (the metrics over the whole run and up
+/// to the wall, with the findings that say which ratios are meaningful), or `null`
 /// before two samples each.
 #[wasm_bindgen]
-pub fn compare_metrics(untethered: &[f64], tethered: &[f64]) -> Result<JsValue, JsValue> {
-    match Metrics::compare(&samples_from(untethered)?, &samples_from(tethered)?) {
-        Some(m) => serde_wasm_bindgen::to_value(&m).map_err(js_err),
+pub fn compare_metrics(
+    untethered: &[f64],
+    tethered: &[f64],
+    first_wall_s: Option<f64>,
+) -> Result<JsValue, JsValue> {
+    let grain = DemoParams::default().scenario().grains.diameter_m;
+    let (u, t) = (samples_from(untethered)?, samples_from(tethered)?);
+    match PairComparison::of(&u, &t, first_wall_s, grain) {
+        Some(c) => serde_wasm_bindgen::to_value(&c).map_err(js_err),
         None => Ok(JsValue::NULL),
     }
 }

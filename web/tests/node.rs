@@ -1,7 +1,9 @@
 //! The binding layer under Node (wasm-bindgen-test): construct, set parameters, step,
 //! read state, refuse bad settings, and the golden hash that the native test asserts.
 
+use tetherdem::comparison::PairComparison;
 use tetherdem::golden::REDUCED_OC2_HASH;
+use tetherdem::marks::{marks, Mark};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Run;
 use tetherdem::GrainRecord;
@@ -161,10 +163,16 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
     assert_eq!(tethered.advance(n).expect("steps"), n);
     assert_eq!(untethered.advance(n).expect("steps"), n);
     assert_eq!(tethered.time_s(), untethered.time_s(), "in lockstep");
-    let m: Metrics = serde_wasm_bindgen::from_value(
-        compare_metrics(&untethered.samples_since(0), &tethered.samples_since(0)).expect("metrics"),
+    let c: PairComparison = serde_wasm_bindgen::from_value(
+        compare_metrics(
+            &untethered.samples_since(0),
+            &tethered.samples_since(0),
+            None,
+        )
+        .expect("metrics"),
     )
     .expect("deserialises");
+    let m = c.whole;
     // The same two runs in the core, as `tetherdem paper` makes them.
     let grains: Vec<GrainRecord> = tetherdem::bed_csv::parse_bed(&bed()).expect("bed").0;
     let core_run = |tethered: bool| {
@@ -201,7 +209,35 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
         "{m:?}"
     );
     // A buffer that is not whole samples is refused with a message.
-    let e = compare_metrics(&[1.0, 2.0], &[]).expect_err("not whole samples");
+    // Up to a wall contact at 0.1 s, the core's comparison of the samples up to it.
+    let cut = |s: &[tetherdem::run::Sample]| -> Vec<tetherdem::run::Sample> {
+        s.iter().filter(|p| p.t_s <= 0.1).copied().collect()
+    };
+    let c: PairComparison = serde_wasm_bindgen::from_value(
+        compare_metrics(
+            &untethered.samples_since(0),
+            &tethered.samples_since(0),
+            Some(0.1),
+        )
+        .expect("metrics"),
+    )
+    .expect("deserialises");
+    let want_before = Metrics::compare(&cut(&ru.samples), &cut(&rt.samples)).expect("two samples");
+    assert_eq!(
+        format!("{:?}", c.before_wall),
+        format!("{:?}", Some(want_before)),
+        "metrics before the wall"
+    );
+    assert_eq!(c.first_wall_s, Some(0.1));
+    // The marks the page draws are the core's, of the same run.
+    let got: Vec<Mark> =
+        serde_wasm_bindgen::from_value(tethered.marks().expect("marks")).expect("deserialises");
+    assert_eq!(
+        got,
+        marks(&rt.events, &rt.samples),
+        "marks against the core's"
+    );
+    let e = compare_metrics(&[1.0, 2.0], &[], None).expect_err("not whole samples");
     assert!(
         e.as_string()
             .unwrap_or_default()

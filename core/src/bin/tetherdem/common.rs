@@ -42,6 +42,9 @@ pub struct Progress {
     tty: bool,
     started: Instant,
     last_line: Instant,
+    /// Simulated time at the first update (s): a resumed run starts part way, and
+    /// its rate (so its ETA) counts from there.
+    t0_s: Option<f64>,
 }
 
 /// Seconds between plain progress lines when stderr is not a terminal.
@@ -75,20 +78,28 @@ impl Progress {
             tty,
             started: now,
             last_line: now,
+            t0_s: None,
         }
     }
 
     /// Simulated time now (s) and, where grains sleep, the share of them awake (0–1).
     pub fn set(&mut self, t_s: f64, awake: Option<f64>) {
         let awake_text = awake.map_or(String::new(), |a| format!(", {:.1}% awake", 100.0 * a));
+        let t0 = *self.t0_s.get_or_insert(t_s);
+        if self.pb.position() == 0 && t0 > 0.0 {
+            // indicatif's ETA is rate-based from its own start: begin the bar there.
+            self.pb.set_position((t0 * 1000.0) as u64);
+            self.pb.reset_eta();
+        }
         self.pb.set_position((t_s * 1000.0) as u64);
         self.pb.set_message(format!("t = {t_s:.2} s{awake_text}"));
         if !self.tty && self.last_line.elapsed().as_secs_f64() >= LOG_EVERY_S {
             self.last_line = Instant::now();
             let wall = self.started.elapsed().as_secs_f64();
             let frac = (t_s / self.total_s).clamp(0.0, 1.0);
-            let eta = if frac > 0.0 {
-                format!("{:.0} s", wall * (1.0 - frac) / frac)
+            let done = t_s - t0;
+            let eta = if done > 0.0 {
+                format!("{:.0} s", wall * (self.total_s - t_s).max(0.0) / done)
             } else {
                 "?".into()
             };

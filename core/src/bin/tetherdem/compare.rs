@@ -9,6 +9,7 @@ use crate::shard::{Manifest, Status, EVENTS, MANIFEST};
 use clap::Args;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
+use tetherdem::comparison::PairComparison;
 use tetherdem::findings::{peak_force_falls, Axis, Findings};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Sample;
@@ -397,27 +398,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             let (Some(u), Some(t)) = (find(u_oc, sd), find(t_oc, sd)) else {
                 continue;
             };
-            let Some(m) = Metrics::compare(&u.samples, &t.samples) else {
-                continue;
-            };
             let wall = first_wall(u, t);
-            let cut = |s: &[Sample]| -> Vec<Sample> {
-                s.iter()
-                    .filter(|p| wall.is_none_or(|w| p.t_s <= w))
-                    .copied()
-                    .collect()
-            };
-            let (cu, ct) = (cut(&u.samples), cut(&t.samples));
-            let b = Metrics::compare(&cu, &ct);
             let grain = u.m.scenario.grains.diameter_m;
-            let Some(f) = Findings::of(&u.samples, &t.samples, &m, &b.unwrap_or(m), grain) else {
+            let Some(c) = PairComparison::of(&u.samples, &t.samples, wall, grain) else {
                 continue;
             };
-            if let Some(b) = b {
-                if let Some(fb) = Findings::of(&cu, &ct, &b, &b, grain) {
-                    before_wall.push(b);
-                    found_before.push(fb);
-                }
+            let (m, f) = (c.whole, c.findings);
+            if let (Some(b), Some(fb)) = (c.before_wall, c.findings_before_wall) {
+                before_wall.push(b);
+                found_before.push(fb);
             }
             per_seed.push(m);
             walls.push(wall);
