@@ -248,7 +248,7 @@ function fillExplanations() {
 
 /** A mark in words: "b hit the front wall at 5.40 s". */
 function markWords(m, untethered) {
-  const d = m.detector === null ? '' : `${who(m.detector)}${untethered ? ' (untethered)' : ''}`;
+  const d = m.detector == null ? '' : `${who(m.detector)}${untethered ? ' (untethered)' : ''}`;
   const at = `at ${m.t_s.toFixed(2)} s`;
   switch (m.kind) {
     case 'touchdown': return `${d} touched down ${at}, coming down at ${Math.abs(m.value * 1000).toFixed(0)} mm/s`;
@@ -273,7 +273,7 @@ function narrate() {
   if (key === narrated) return;
   narrated = key;
   const p = $('narration');
-  p.textContent = latest ? `${latest[0].detector === null ? 'The' : 'Detector'} ${latest[0].detector === null ? text.slice(4) : text}.` : text;
+  p.textContent = latest ? `${latest[0].detector == null ? 'The' : 'Detector'} ${latest[0].detector == null ? text.slice(4) : text}.` : text;
 }
 
 /** The run in words: settings, what each detector did, the tether, the metrics. */
@@ -712,6 +712,7 @@ function bindControls() {
   $('keep').addEventListener('click', () => {
     keepRunning = true;
     $('summary').close();
+    if (!running) togglePlay(); // from the run's latest, even if scrubbed back
     plan(performance.now());
   });
   $('summary-close').addEventListener('click', () => { $('summary').close(); });

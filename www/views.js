@@ -112,7 +112,7 @@ export function drawTop(cv, view, frame, det, tether) {
   const { groove, samples, contract, F } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
   const [lx, wz] = groove;
-  const pad = 30;
+  const pad = W < 260 ? 18 : 30;
   const s = Math.max(1e-3, Math.min((W - 2 * pad) / lx, (H - 2 * pad) / wz));
   const ox = (W - s * lx) / 2, oz = (H - s * wz) / 2;
   const P = (x, z) => [ox + x * s, oz + z * s];
@@ -448,6 +448,6 @@ export function drawOblique(cv, view, frame, det, tether) {
   drawMarks(g, view, (p) => S(proj(p[0], p[1], p[2])));
   g.fillStyle = '#9aa7b4';
   g.font = '12px system-ui';
-  g.fillText(view.twin ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, 16);
+  g.fillText(view.twin && W > 360 ? 'x forward →   solid: tethered, ghost: untethered' : 'x forward →', 10, 16);
   offView(g, W, H, view, det, (x, y, z) => S(proj(x, y, z)));
 }

@@ -155,6 +155,32 @@ function canvasStats(page, selector) {
   }, selector);
 }
 
+/** The value at dotted path `k` ("max_dev_mm.x") of `o`. */
+const pick = (o, k) => k.split('.').reduce((a, p) => a[p], o);
+
+/** The events.csv of `tetherdem paper`'s run of OC `oc` beside the comparison, as rows. */
+function readEvents(oc) {
+  const text = readFileSync(join(dirname(process.env.TETHERDEM_PAPER_JSON), 'runs', `oc${oc}-seed1`, 'events.csv'), 'utf8');
+  const [head, ...rows] = text.trim().split('\n');
+  const keys = head.split(',');
+  return rows.map((r) => {
+    const o = Object.fromEntries(r.split(',').map((v, i) => [keys[i], v]));
+    o.t_start_s = Number(o.t_start_s);
+    return o;
+  });
+}
+
+/** A hash of a canvas's pixels. */
+function canvasHash(page, selector) {
+  return page.evaluate((sel) => {
+    const c = document.querySelector(sel);
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let h = 2166136261;
+    for (let i = 0; i < d.length; i += 7) h = Math.imul(h ^ d[i], 16777619) >>> 0;
+    return `${c.width}x${c.height}:${h}`;
+  }, selector);
+}
+
 /** Sets the range input `selector` to `value` with the keyboard (Home, then ArrowRight steps). */
 async function setRangeByKeyboard(page, selector, value) {
   const slider = page.locator(selector);
@@ -257,8 +283,8 @@ async function main() {
         `hashes ${s1.state_hash} / ${s1.twin_state_hash}`);
       // In lockstep: the pair shown is at the same simulated time.
       assert(s1.time_s === s1.twin_time_s, `tethered at t = ${s1.time_s} s, untethered at ${s1.twin_time_s} s`);
-      const shown = (await page.locator('#m-dev').innerText()).trim();
-      assert(/mm$/.test(shown), `#m-dev shows "${shown}"`);
+      const shown = (await page.locator('#metrics').innerText()).trim();
+      assert(/max dev/.test(shown) && /\d+\.\d/.test(shown), `#metrics shows "${shown}"`);
     });
 
     // e1. A study preset sets both speeds and restarts.
@@ -329,56 +355,160 @@ async function main() {
     });
 
     // g2. The study's 20 s: the run stops there with a summary of the metrics, and
-    //     "keep running" goes on.
-    await check('the run ends at the study\'s duration with a summary, and can go on', 170_000, async () => {
-      // The main page pauses meanwhile, so the two do not share the cores.
-      await page.locator('#play').click();
-      const p3 = await context.newPage();
-      watch(p3, 'end');
-      try {
-        await p3.goto(pageUrl('?speed=4'), { waitUntil: 'load' });
-        await waitReady(p3, 15_000);
-        const end = await waitForState(p3, (s) => s.ended === true, 150_000, 'ended');
-        // Stopped at the study's step count, round(20 s / dt), as `tetherdem paper`:
-        // within half a step (dt ≈ 3.5e-4 s) of 20 s.
-        assert(Math.abs(end.time_s - 20) < 2e-4, `ended at t = ${end.time_s} s (want 20)`);
-        assert(end.twin_time_s === end.time_s, `the untethered run ended at ${end.twin_time_s} s`);
-        // Bit-identical to the native runs: the two threads' final states are those
-        // of `tetherdem paper`'s OC 2 (tethered) and OC 1 (untethered) on the same bed.
-        assert(end.state_hash_steps === end.steps && end.twin_state_hash_steps === end.steps,
-          `hashes of steps ${end.state_hash_steps} / ${end.twin_state_hash_steps}, not of the end (${end.steps})`);
-        if (EXPECTED) {
-          assert(end.state_hash === paperHash(2), `tethered state ${end.state_hash}, paper's OC 2 ${paperHash(2)}`);
-          assert(end.twin_state_hash === paperHash(1), `untethered state ${end.twin_state_hash}, paper's OC 1 ${paperHash(1)}`);
-        }
+    //     "keep running" goes on. On that finished run: its marks against the native
+    //     run's events, the metrics to the first wall contact and the n/m ratio,
+    //     scrubbing, and a resize while it is held at the end.
+    await page.locator('#play').click(); // the main page pauses meanwhile, so the two do not share the cores
+    const p3 = await context.newPage();
+    watch(p3, 'end');
+    let end = null;
+    await check('the run ends at the study\'s duration with a summary', 170_000, async () => {
+      await p3.goto(pageUrl('?speed=4'), { waitUntil: 'load' });
+      await waitReady(p3, 15_000);
+      end = await waitForState(p3, (s) => s.ended === true, 150_000, 'ended');
+      // Stopped at the study's step count, round(20 s / dt), as `tetherdem paper`:
+      // within half a step (dt ≈ 3.5e-4 s) of 20 s.
+      assert(Math.abs(end.time_s - 20) < 2e-4, `ended at t = ${end.time_s} s (want 20)`);
+      assert(end.twin_time_s === end.time_s, `the untethered run ended at ${end.twin_time_s} s`);
+      // Bit-identical to the native runs: the two threads' final states are those
+      // of `tetherdem paper`'s OC 2 (tethered) and OC 1 (untethered) on the same bed.
+      assert(end.state_hash_steps === end.steps && end.twin_state_hash_steps === end.steps,
+        `hashes of steps ${end.state_hash_steps} / ${end.twin_state_hash_steps}, not of the end (${end.steps})`);
+      if (EXPECTED) {
+        assert(end.state_hash === paperHash(2), `tethered state ${end.state_hash}, paper's OC 2 ${paperHash(2)}`);
+        assert(end.twin_state_hash === paperHash(1), `untethered state ${end.twin_state_hash}, paper's OC 1 ${paperHash(1)}`);
         // The metrics are those of `tetherdem paper` on the same bed and conditions
         // (OC 1 and 2, reduced scale, seed 1).
-        if (EXPECTED) {
-          const want = EXPECTED.comparisons.find((c) => c.id === 1);
-          const got = end.metrics;
-          for (const [k, v] of [['max_dev_mm.x', 0], ['max_dev_mm.y', 0], ['max_dev_mm.z', 0],
-            ['final_dx_pct.a', 0], ['z_spread_ratio.b', 0], ['peak_connection_force_n', 0]]) {
-            void v;
-            const pick = (o) => k.split('.').reduce((a, p) => a[p], o);
-            const [g, w] = [pick(got), pick(want)];
-            // The paper's merge reads its runs' CSVs (positions to 1e-9 m, forces to 7
-            // digits), so they agree to about 1e-8; allow 1e-6.
-            assert(Math.abs(g - w) <= 1e-6 * Math.max(1, Math.abs(w)), `${k}: demo ${g}, paper ${w}`);
+        const want = EXPECTED.comparisons.find((c) => c.id === 1);
+        for (const k of ['max_dev_mm.x', 'max_dev_mm.y', 'max_dev_mm.z', 'final_dx_pct.a', 'z_spread_ratio.b', 'peak_connection_force_n']) {
+          const [g, w] = [pick(end.metrics, k), pick(want, k)];
+          // The paper's merge reads its runs' CSVs (positions to 1e-9 m, forces to 7
+          // digits), so they agree to about 1e-8; allow 1e-6.
+          assert(Math.abs(g - w) <= 1e-6 * Math.max(1, Math.abs(w)), `${k}: demo ${g}, paper ${w}`);
+        }
+      }
+      await p3.locator('#summary').waitFor({ state: 'visible', timeout: 3_000 });
+      const text = await p3.locator('#summary-metrics').innerText();
+      assert(/max deviation/.test(text) && /\(N\)/.test(text), `summary "${text}"`);
+      const explained = await p3.locator('#summary-explain').innerText();
+      assert(/largest gap/.test(explained) && /largest pull/.test(explained), `explanations "${explained}"`);
+      await sleep(500);
+      const still = await state(p3);
+      assert(still.time_s === end.time_s, `time moved past the end to ${still.time_s}`);
+    });
+
+    // g2a. The marks of the run are the native runs' events: touchdown, wall hits.
+    await check('event marks of the default run: touchdowns and wall hits as the native run recorded them', 10_000, async () => {
+      assert(end, 'the run did not end');
+      if (!EXPECTED) return;
+      for (const [oc, list, label] of [[2, end.marks, 'tethered'], [1, end.twin_marks, 'untethered']]) {
+        const ev = readEvents(oc);
+        for (const k of [0, 1]) {
+          const first = ev.find((e) => e.event === 'bed' && e.detector === 'ab'[k]);
+          const got = list.find((m) => m.kind === 'touchdown' && m.detector === k);
+          assert(got && Math.abs(got.t_s - first.t_start_s) < 2e-6, `${label} ${'ab'[k]} touchdown ${got && got.t_s}, native ${first.t_start_s}`);
+          const walls = ev.filter((e) => e.event === 'wall' && e.detector === 'ab'[k] && e.wall !== 'floor');
+          const marked = list.filter((m) => m.kind === 'wall' && m.detector === k);
+          assert(walls.length > 0 ? marked.length > 0 : marked.length === 0, `${label} ${'ab'[k]}: ${marked.length} wall marks for ${walls.length} contacts`);
+          for (const m of marked) {
+            assert(walls.some((w) => w.wall === m.wall && Math.abs(w.t_start_s - m.t_s) < 2e-6),
+              `${label} ${'ab'[k]} wall mark ${m.wall} at ${m.t_s} is not a native contact`);
           }
         }
-        await p3.locator('#summary').waitFor({ state: 'visible', timeout: 3_000 });
-        const text = await p3.locator('#summary-metrics').innerText();
-        assert(/max deviation/.test(text) && /N/.test(text), `summary "${text}"`);
-        await sleep(500);
-        const still = await state(p3);
-        assert(still.time_s === end.time_s, `time moved past the end to ${still.time_s}`);
-        await p3.locator('#keep').click();
-        await waitForState(p3, (s) => s.time_s > 20, 10_000, 'time past 20 s after keep running');
-      } finally {
-        await p3.close().catch(() => {});
-        await page.locator('#play').click();
+        const peak = list.find((m) => m.kind === 'peak_force');
+        if (label === 'tethered') {
+          const want = EXPECTED.comparisons.find((c) => c.id === 1).peak_connection_force_n;
+          assert(peak && Math.abs(peak.value - want) <= 1e-6 * want, `peak mark ${peak && peak.value} N, paper ${want}`);
+        }
+      }
+      const caption = await p3.locator('#narration').innerText();
+      assert(/ at \d+\.\d\d s/.test(caption), `caption "${caption}"`);
+    });
+
+    // g2b. Metrics up to the first wall contact, and a ratio over almost no
+    //      displacement shown as not meaningful.
+    await check('metrics to the first wall contact equal the paper\'s, and the n/m ratio is explained', 10_000, async () => {
+      assert(end, 'the run did not end');
+      const c = end.comparison;
+      if (EXPECTED) {
+        const want = EXPECTED.comparisons.find((x) => x.id === 1);
+        assert(Math.abs(c.first_wall_s - want.first_wall_contact_s[0]) < 1e-9, `first wall ${c.first_wall_s}, paper ${want.first_wall_contact_s[0]}`);
+        for (const k of ['max_dev_mm.x', 'max_dev_mm.z', 'z_spread_ratio.b', 'peak_connection_force_n']) {
+          const [first, rest] = [k.split('.')[0], k.split('.').slice(1)];
+          const w = rest.length ? want[`${first}_before_wall`][rest[0]] : want[`${first}_before_wall`];
+          const g = pick(c.before_wall, k);
+          assert(Math.abs(g - w) <= 1e-6 * Math.max(1, Math.abs(w)), `${k} before the wall: demo ${g}, paper ${w}`);
+        }
+        assert(c.findings.final_dx_meaningful.b === want.final_dx_pct_meaningful.b[0], `final ΔX b meaningful ${c.findings.final_dx_meaningful.b}`);
+      }
+      // The untethered b comes back to near its start: final ΔX b is "n/m", with its reason.
+      assert(c.findings.final_dx_meaningful.b === false, 'final ΔX b is called meaningful');
+      const nm = await p3.locator('#summary-metrics .nm').first().getAttribute('title');
+      assert(nm && /not meaningful/.test(nm) && /grain/.test(nm), `n/m reason "${nm}"`);
+      const head = await p3.locator('#summary-metrics tr').first().innerText();
+      assert(/whole run/.test(head) && /to wall \(4\.50 s\)/.test(head), `columns "${head}"`);
+      const flag = await p3.locator('#summary-wall').innerText();
+      assert(/front wall, 4\.50 s/.test(flag), `wall flag "${flag}"`);
+    });
+
+    // g2c. The finished run scrubbed back: views, caption and timeline at that time.
+    await check('scrubbing a finished run shows the state at the scrubbed time', 15_000, async () => {
+      assert(end, 'the run did not end');
+      await p3.locator('#summary-close').click();
+      const before = await canvasHash(p3, '#top-view');
+      await p3.locator('#timeline').fill('3');
+      const s = await waitForState(p3, (x) => x.scrub_s !== null && Math.abs(x.shown_time_s - 3) < 1e-9, 3_000, 'shown at 3 s');
+      assert(s.time_s === end.time_s, `the run moved to ${s.time_s}`);
+      await sleep(300);
+      const after = await canvasHash(p3, '#top-view');
+      assert(after !== before, 'the top view did not change when scrubbed');
+      const out = await p3.locator('#timeline-out').innerText();
+      assert(/^3\.00 s \(run at 20\.00\)/.test(out), `timeline says "${out}"`);
+      // The caption narrates the latest mark before 3 s.
+      const latest = [...s.marks, ...s.twin_marks].filter((m) => m.t_s <= 3 && m.kind !== 'peak_force').sort((a, b) => a.t_s - b.t_s).pop();
+      const caption = await p3.locator('#narration').innerText();
+      assert(latest && caption.includes(latest.t_s.toFixed(2)), `caption "${caption}", latest mark ${JSON.stringify(latest)}`);
+      // The metrics at 3 s: no wall yet.
+      const flag = await p3.locator('#wall-flag').innerText();
+      assert(/No wall contact/.test(flag), `wall flag at 3 s "${flag}"`);
+      // And back to the end with the keyboard ('.' steps on).
+      await p3.locator('#timeline').fill('20');
+      await waitForState(p3, (x) => Math.abs(x.shown_time_s - end.time_s) < 0.051, 3_000, 'shown at the end');
+    });
+
+    // g2d. Resizing while held at the end redraws at the new size (no stretched image).
+    await check('resize while held at the end redraws the views and plots at their new size', 15_000, async () => {
+      assert(end, 'the run did not end');
+      for (const [w, h] of [[900, 700], [1400, 900]]) {
+        await p3.setViewportSize({ width: w, height: h });
+        await sleep(600);
+        const sizes = await p3.evaluate(() => {
+          const ratio = Math.min(2, window.devicePixelRatio || 1);
+          const views = [...document.querySelectorAll('.views canvas')].map((c) => [c.width, c.height, c.clientWidth, c.clientHeight]);
+          const charts = [...document.querySelectorAll('.chart')].filter((el) => el.offsetParent).map((el) => {
+            const c = el.querySelector('canvas');
+            return [c.clientWidth, c.clientHeight, el.clientWidth, el.clientHeight];
+          });
+          return { ratio, views, charts };
+        });
+        for (const [cw, ch, w0, h0] of sizes.views) {
+          // The backing store keeps the box's aspect (the pixel ratio may be capped).
+          assert(Math.abs(cw / ch - w0 / h0) < 0.02 && cw >= w0 * 0.99, `view canvas ${cw}×${ch} in a ${w0}×${h0} box`);
+        }
+        for (const [cw, ch, w0, h0] of sizes.charts) {
+          assert(Math.abs(cw - w0) <= 2 && Math.abs(ch - h0) <= 2, `plot ${cw}×${ch} in a ${w0}×${h0} box`);
+        }
       }
     });
+
+    await check('keep running goes on past the study\'s end', 15_000, async () => {
+      assert(end, 'the run did not end');
+      await p3.locator('#summary').evaluate((d) => d.show());
+      await p3.locator('#keep').click();
+      await waitForState(p3, (s) => s.time_s > 20, 10_000, 'time past 20 s after keep running');
+    });
+    await p3.close().catch(() => {});
+    await page.locator('#play').click();
 
     // g3. Every corner of the sliders' ranges runs (compare mode, both runs), past the
     //     landing.
@@ -403,8 +533,8 @@ async function main() {
       }
     });
 
-    // g4. Keyboard shortcuts outside the controls, and Reset all.
-    await check('keyboard: space pauses and plays, ? shows the help; reset all restores the defaults', 20_000, async () => {
+    // g4. Keyboard shortcuts, and Reset all.
+    await check('keyboard: space pauses and plays, ? opens the modal help with the focus; reset all restores the defaults', 20_000, async () => {
       await page.locator('h1').click(); // focus outside the form controls
       const s0 = await state(page);
       await page.keyboard.press(' ');
@@ -413,6 +543,10 @@ async function main() {
       await waitForState(page, (s) => s.running === s0.running, 2_000, 'space toggles it back');
       await page.keyboard.press('?');
       await page.locator('#help').waitFor({ state: 'visible', timeout: 2_000 });
+      const modal = await page.evaluate(() => ({
+        modal: document.querySelector('#help').matches(':modal'), focus: document.activeElement && document.activeElement.id,
+      }));
+      assert(modal.modal && modal.focus === 'help-close', `help modal ${modal.modal}, focus on #${modal.focus}`);
       await page.keyboard.press('Escape');
       await page.locator('#help').waitFor({ state: 'hidden', timeout: 2_000 });
       await setRangeByKeyboard(page, '#vx', 100);
@@ -423,6 +557,32 @@ async function main() {
         (s) => s.run_id > before.run_id && s.core && s.core.vx_mm_s === 300 && s.core.vy_mm_s === -100 && s.core.compare === true,
         3_000, 'the defaults (vx 300, vy -100, compare) in a new run');
       assert(after.running, 'running after reset all');
+    });
+
+    // g5. Shortcuts after a click: Space on a focused button pauses (it does not
+    //     click the button again), c works on a focused checkbox, and a slider moved
+    //     by three key presses restarts the run once.
+    await check('shortcuts after a click: Space on a preset button pauses, c on a checkbox, three arrow presses restart once', 20_000, async () => {
+      const s0 = await state(page);
+      await page.locator('.presets button[data-vx="200"]').click();
+      const s1 = await waitForState(page, (s) => s.run_id > s0.run_id && s.core && s.core.vx_mm_s === 200 && s.running, 3_000, 'preset 200 running');
+      await page.keyboard.press(' '); // the preset button has the focus
+      const s2 = await waitForState(page, (s) => s.running === false, 2_000, 'space pauses');
+      await sleep(400);
+      assert((await state(page)).run_id === s1.run_id, 'space restarted the run (clicked the preset again)');
+      await page.keyboard.press(' ');
+      await waitForState(page, (s) => s.running === true && s.run_id === s2.run_id, 2_000, 'space plays');
+      await page.locator('#compare').click(); // compare off, and the box has the focus
+      const s3 = await waitForState(page, (s) => s.core && s.core.compare === false, 3_000, 'compare off');
+      await page.keyboard.press('c');
+      const s4 = await waitForState(page, (s) => s.core && s.core.compare === true && s.run_id > s3.run_id, 3_000, 'c turns compare on from the checkbox');
+      await page.locator('#vy').focus();
+      for (let i = 0; i < 3; i++) { await page.keyboard.press('ArrowLeft'); await sleep(60); }
+      await sleep(1_500);
+      const s5 = await state(page);
+      assert(s5.run_id === s4.run_id + 1, `three arrow presses made ${s5.run_id - s4.run_id} restarts (want 1)`);
+      assert(s5.core && s5.core.vy_mm_s === -130, `vy ${s5.core && s5.core.vy_mm_s} (want -130)`);
+      await page.locator('.presets button[data-vx="300"]').click();
     });
 
     // h. Settings from the URL, with an out-of-range Vx clamped and reported to the user.
@@ -477,12 +637,37 @@ async function main() {
       assert(first.startsWith(CSV_HEADER), `first line "${first.slice(0, 200)}" (want it to start with ${CSV_HEADER})`);
     });
 
-    // i2. Layout: at 1280×720 both views and the three plots are on the first screen
-    //     (no scrolling); on a 390×844 phone a view comes first, within the first
-    //     screen, and nothing is wider than the screen. A screenshot of each is saved.
+    // i1. The plots read out the values under the cursor, and Save PNG gives one
+    //     picture of the views and plots; Copy link copies the page's address.
+    await check('hover values on the plots, PNG export, and copy link', 15_000, async () => {
+      const box = await page.locator('#plot-disp .chart').first().boundingBox();
+      await page.mouse.move(box.x + box.width * 0.6, box.y + box.height * 0.5);
+      const hover = page.locator('#plot-disp .hover').first();
+      await hover.waitFor({ state: 'visible', timeout: 2_000 });
+      const text = await hover.innerText();
+      assert(/^t \d+\.\d\d s · a -?\d/.test(text) && /mm$/.test(text), `hover "${text}"`);
+      const [download] = await Promise.all([
+        page.waitForEvent('download', { timeout: 10_000 }),
+        page.locator('#save-png').click(),
+      ]);
+      assert(/^tetherdem_vx\d+_vy-?\d+_t\d+\.\d\ds\.png$/.test(download.suggestedFilename()), `file ${download.suggestedFilename()}`);
+      const file = await download.path();
+      const bytes = await readFile(file);
+      assert(bytes.length > 20_000 && bytes.subarray(1, 4).toString() === 'PNG', `a ${bytes.length}-byte file, not a PNG picture`);
+      await page.locator('#copy-link').click();
+      await page.waitForFunction(() => /Copied|failed/.test(document.querySelector('#copy-link').textContent), null, { timeout: 2_000 });
+      const copied = await page.locator('#copy-link').innerText();
+      assert(copied === 'Copied', `copy link says "${copied}"`);
+    });
+
+    // i2. Layout: at 1280×720 and 1920×1080 both views, the three plots and every
+    //     control are on the first screen (no scrolling, the controls column
+    //     included); on a 390×844 phone a view comes first, stays in sight while the
+    //     controls are used, and nothing is wider than the screen. The colour bar's
+    //     ticks and the views' labels do not overlap. A screenshot of each is saved.
     await page.locator('#play').click(); // the main page waits meanwhile
-    for (const [w, h, dpr, name] of [[1280, 720, 1, 'desktop-1280x720'], [390, 844, 3, 'phone-390x844']]) {
-      await check(`layout at ${w}×${h}: ${w > 900 ? 'views and plots on one screen' : 'a view first, no sideways scrolling'}`, 30_000, async () => {
+    for (const [w, h, dpr, name] of [[1280, 720, 1, 'desktop-1280x720'], [1920, 1080, 1, 'desktop-1920x1080'], [390, 844, 3, 'phone-390x844']]) {
+      await check(`layout at ${w}×${h}: ${w > 900 ? 'views, plots and controls on one screen' : 'the views first and in sight over the controls, no sideways scrolling'}`, 30_000, async () => {
         const ctx = await browser.newContext({ viewport: { width: w, height: h }, deviceScaleFactor: dpr });
         const pl = await ctx.newPage();
         watch(pl, name);
@@ -492,18 +677,37 @@ async function main() {
           await waitForState(pl, (s) => s.time_s > 1 && s.samples > 10, 20_000, 't > 1 s');
           const boxes = await pl.evaluate(() => {
             const r = (sel) => { const b = document.querySelector(sel).getBoundingClientRect(); return [b.left, b.top, b.right, b.bottom]; };
+            const c = document.querySelector('.controls');
             return {
               views: ['#top-view', '#oblique-view'].map(r), plots: ['#plot-disp', '#plot-delta', '#plot-force'].map(r),
               scroll: [document.documentElement.scrollWidth, document.documentElement.scrollHeight],
+              controls: [c.scrollHeight, c.clientHeight],
               canvas: [document.querySelector('#top-view').width, document.querySelector('#top-view').clientWidth],
+              ticks: [...document.querySelectorAll('.bar-ticks span')].map((e) => { const b = e.getBoundingClientRect(); return [b.left, b.right]; }),
             };
           });
           const inside = ([l, t, r, b]) => l >= 0 && t >= 0 && r <= w + 0.5 && b <= h + 0.5 && r - l > 100 && b - t > 100;
           if (w > 900) {
             for (const b of [...boxes.views, ...boxes.plots]) assert(inside(b), `box ${b.map(Math.round)} is not within ${w}×${h}: ${JSON.stringify(boxes)}`);
+            assert(boxes.scroll[1] <= h, `the page is ${boxes.scroll[1]} px tall at ${h}`);
+            assert(boxes.controls[0] <= boxes.controls[1] + 1, `the controls need scrolling: ${boxes.controls[0]} px in ${boxes.controls[1]}`);
           } else {
-            assert(inside(boxes.views[0]), `the top view ${boxes.views[0].map(Math.round)} is not on the first screen`);
+            assert(boxes.views[0][1] >= 0 && boxes.views[0][3] <= h && boxes.views[0][3] - boxes.views[0][1] > 100, `the top view ${boxes.views[0].map(Math.round)} is not on the first screen`);
             assert(boxes.scroll[0] <= w, `page is ${boxes.scroll[0]} px wide`);
+            // Scrolled down to the last controls, the views are still in sight above them.
+            await pl.locator('#shade').scrollIntoViewIfNeeded();
+            await pl.evaluate(() => window.scrollBy(0, document.querySelector('#shade').getBoundingClientRect().top - window.innerHeight / 2));
+            const seen = await pl.evaluate(() => {
+              const v = document.querySelector('#oblique-view').getBoundingClientRect();
+              const p = document.querySelector('#shade').getBoundingClientRect();
+              return { view: [v.top, v.bottom], slider: [p.top, p.bottom], scrollY: window.scrollY, h: window.innerHeight };
+            });
+            assert(seen.scrollY > 0, 'the page did not scroll');
+            assert(seen.view[0] >= -1 && seen.view[1] <= seen.h && seen.slider[0] >= seen.view[1],
+              `with the controls in view, the views are at ${seen.view.map(Math.round)} and the slider at ${seen.slider.map(Math.round)} of ${seen.h}`);
+          }
+          for (let i = 1; i < boxes.ticks.length; i++) {
+            assert(boxes.ticks[i][0] >= boxes.ticks[i - 1][1], `colour-bar ticks overlap: ${JSON.stringify(boxes.ticks)}`);
           }
           // Canvases follow the device pixel ratio (the page caps it at 2 and the
           // views' pixel count; on this phone that still leaves at least 1.5).
@@ -516,6 +720,55 @@ async function main() {
         }
       });
     }
+
+    // i3. WCAG AA contrast, computed from the page's styles: every visible text
+    //     against the background it sits on (4.5:1, or 3:1 for large text), the
+    //     controls' borders against the panel (3:1), and the named colours drawn on
+    //     the canvases (detector b's red, the letters on the detectors).
+    await check('contrast: text 4.5:1 (AA) and control borders 3:1 against their backgrounds', 10_000, async () => {
+      const r = await page.evaluate(() => {
+        const parse = (c) => { const m = c.match(/[\d.]+/g).map(Number); return { rgb: m.slice(0, 3), a: m.length > 3 ? m[3] : 1 }; };
+        const lum = ([r, g, b]) => [r, g, b].map((v) => { v /= 255; return v <= 0.03928 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4; })
+          .reduce((s, v, i) => s + v * [0.2126, 0.7152, 0.0722][i], 0);
+        const ratio = (x, y) => { const [a, b] = [lum(x), lum(y)].sort((p, q) => q - p); return (a + 0.05) / (b + 0.05); };
+        const bgOf = (el) => {
+          for (let e = el; e; e = e.parentElement) {
+            const c = parse(getComputedStyle(e).backgroundColor);
+            if (c.a >= 0.99) return c.rgb;
+          }
+          return parse(getComputedStyle(document.body).backgroundColor).rgb;
+        };
+        const bad = [];
+        let checked = 0;
+        for (const el of document.querySelectorAll('body *')) {
+          if (!el.offsetParent && getComputedStyle(el).position !== 'fixed') continue;
+          const own = [...el.childNodes].some((n) => n.nodeType === 3 && n.textContent.trim());
+          if (!own) continue;
+          const st = getComputedStyle(el);
+          const fg = parse(st.color).rgb;
+          const size = parseFloat(st.fontSize), bold = Number(st.fontWeight) >= 700;
+          const need = size >= 24 || (bold && size >= 18.66) ? 3 : 4.5;
+          const cr = ratio(fg, bgOf(el));
+          checked += 1;
+          if (cr < need) bad.push(`${el.tagName.toLowerCase()}${el.id ? `#${el.id}` : ''} "${el.textContent.trim().slice(0, 24)}" ${cr.toFixed(2)}:1`);
+        }
+        const root = getComputedStyle(document.documentElement);
+        const probe = (css) => { const i = document.createElement('i'); i.style.color = css; document.body.append(i); const c = parse(getComputedStyle(i).color).rgb; i.remove(); return c; };
+        const panel = probe(root.getPropertyValue('--panel')), b = probe(root.getPropertyValue('--b'));
+        const named = {
+          'b red on the panel': ratio(b, panel), 'letter on the b disc': ratio(probe('#0b0f14'), b),
+          'button border on the panel': ratio(parse(getComputedStyle(document.querySelector('#play')).borderTopColor).rgb, panel),
+          'doi link on the panel': ratio(parse(getComputedStyle(document.querySelector('.about a')).color).rgb, panel),
+        };
+        return { bad, checked, named };
+      });
+      assert(r.checked > 30, `only ${r.checked} text elements checked`);
+      assert(r.bad.length === 0, `below AA: ${r.bad.join('; ')}`);
+      for (const [k, v] of Object.entries(r.named)) {
+        const need = /border/.test(k) ? 3 : 4.5;
+        assert(v >= need, `${k}: ${v.toFixed(2)}:1 (want ≥ ${need})`);
+      }
+    });
 
     await page.locator('#play').click();
 
