@@ -18,7 +18,7 @@ echo "== native tests"
 cargo test --workspace --exclude tetherdem-web --lib --bins --tests 2>&1 | tee -a "$log"
 
 echo "== verification suite (tetherdem verify)"
-cargo run --release -q -p tetherdem -- verify 2>&1 | tee -a "$log"
+cargo run --release -q -p tetherdem-cli -- verify 2>&1 | tee -a "$log"
 
 echo "== core library for wasm32"
 cargo build -p tetherdem --lib --target wasm32-unknown-unknown --release

@@ -25,5 +25,5 @@ cp web/node_modules/uplot/dist/uPlot.iife.min.js web/node_modules/uplot/dist/uPl
 # The pre-settled bed of the reduced preset (seed 1), the same bed as
 # `tetherdem paper`'s; remade when the solver changes.
 if [ ! -f www/bed.csv ] || [ ! -f www/bed.contacts.csv ] || [ -n "$(find core/src core/Cargo.toml -newer www/bed.csv -print -quit)" ]; then
-  cargo run --release -q -p tetherdem -- bed core/scenarios/reduced.toml --out www/bed.csv
+  cargo run --release -q -p tetherdem-cli -- bed core/scenarios/reduced.toml --out www/bed.csv
 fi

@@ -14,7 +14,7 @@ work=${1:-target/lammps-landing}
 mkdir -p "$work"
 here=core/bench
 scen=$here/landing.toml
-cargo build --release -q -p tetherdem
+cargo build --release -q -p tetherdem-cli
 td=target/release/tetherdem
 radius=0.1
 gravity=-0.01

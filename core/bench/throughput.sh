@@ -17,7 +17,7 @@ bed=target/bench/bed.csv
 args=(0.42 2000 9.81 5e-5)
 
 bash web/tools.sh
-cargo build --release -q -p tetherdem
+cargo build --release -q -p tetherdem-cli
 cargo build -q -p tetherdem-web --lib --target wasm32-unknown-unknown --release
 pkg=target/wasm-node
 wasm-bindgen --target nodejs --no-typescript --out-dir "$pkg" \

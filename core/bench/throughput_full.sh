@@ -20,7 +20,7 @@ cache=${TETHERDEM_BED_CACHE:-out/bed-cache}
 # The full scale's step: 0.2 of the Rayleigh step of 20 mm grains.
 dt=1.134e-4
 
-cargo build --release -q -p tetherdem
+cargo build --release -q -p tetherdem-cli
 new=target/release/tetherdem
 # The older build, in its own worktree and target folder.
 src=target/bench/old-src
@@ -28,7 +28,9 @@ if [ ! -d "$src" ] || [ "$(git -C "$src" rev-parse HEAD 2>/dev/null)" != "$(git 
   git worktree remove --force "$src" 2>/dev/null || rm -rf "$src"
   git worktree add --detach "$src" "$old_rev" >/dev/null
 fi
-(cd "$src" && cargo build --release -q -p tetherdem --target-dir ../old-target)
+# The binary moved to its own package (tetherdem-cli) in a later revision.
+(cd "$src" && { cargo build --release -q -p tetherdem-cli --target-dir ../old-target 2>/dev/null \
+  || cargo build --release -q -p tetherdem --target-dir ../old-target; })
 old=target/bench/old-target/release/tetherdem
 
 # The bed: a 0.01 s run of OC 1 prepares it into the cache if it is not there.

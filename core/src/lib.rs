@@ -24,8 +24,6 @@ pub mod grains;
 pub mod hash;
 pub mod hertz_mindlin;
 pub mod integrate;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod io;
 pub mod lanes;
 pub mod marks;
 pub mod material;

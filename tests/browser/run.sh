@@ -21,7 +21,7 @@ bash web/build.sh
 # The study's comparison 1 (OC 1 and 2, reduced, seed 1) from `tetherdem paper`, on
 # the same bed as the page's: the page's end-of-study metrics must equal it.
 paper_out=target/browser-paper
-cargo run --release -q -p tetherdem -- paper --oc 1,2 --checkpoint-every 0 \
+cargo run --release -q -p tetherdem-cli -- paper --oc 1,2 --checkpoint-every 0 \
   --cache "$paper_out/bed-cache" --out "$paper_out" > "$paper_out.log" 2>&1 \
   || { cat "$paper_out.log"; exit 1; }
 if ! cmp -s "$(ls "$paper_out"/bed-cache/bed_reduced_seed1_*.csv | grep -v contacts | head -1)" www/bed.csv; then

@@ -220,7 +220,8 @@ async function main() {
   }
 
   try {
-    const context = await browser.newContext({ viewport: { width: 1400, height: 900 }, acceptDownloads: true });
+    const context = await browser.newContext({ viewport: { width: 1400, height: 900 }, acceptDownloads: true,
+      permissions: ['clipboard-read', 'clipboard-write'] });
     const page = await context.newPage();
     watch(page, 'main');
 
@@ -315,8 +316,12 @@ async function main() {
 
     // e. Single-run mode: the tethered checkbox removes and brings back the tether,
     //    each time as a new run.
-    await check('tethered toggle removes and restores the tether', 15_000, async () => {
+    await check('tethered toggle removes and restores the tether (and the force plot)', 15_000, async () => {
       const c0 = await state(page);
+      // In compare mode the toggle shows the compared run's tether, dimmed and disabled.
+      const box = await page.evaluate(() => ({ checked: document.querySelector('#tethered').checked, disabled: document.querySelector('#tethered').disabled,
+        dimmed: document.querySelector('#tethered-row').classList.contains('dimmed') }));
+      assert(box.checked && box.disabled && box.dimmed, `compare mode's tether box ${JSON.stringify(box)}`);
       await page.locator('#compare').click();
       const s0 = await waitForState(page, (s) => s.run_id > c0.run_id && s.core && s.core.compare === false, 3_000,
         'a single run, with a new run_id');
@@ -325,11 +330,13 @@ async function main() {
         (s) => s.tethered === false && s.run_id > s0.run_id && s.core && s.core.tethered === false, 3_000,
         'the core run is untethered, with a new run_id');
       assert(s1.tether_nodes === 0, `tether_nodes ${s1.tether_nodes} when untethered (want 0)`);
+      assert(await page.locator('#force-figure').isHidden(), 'an untethered single run shows an empty force plot');
       await page.locator('#tethered').click();
       const s2 = await waitForState(page,
         (s) => s.tethered === true && s.run_id > s1.run_id && s.core && s.core.tethered === true, 3_000,
         'the core run is tethered again, with a new run_id');
       assert(s2.tether_nodes > 0, `tether_nodes ${s2.tether_nodes} when tethered (want > 0)`);
+      assert(await page.locator('#force-figure').isVisible(), 'a tethered run hides its force plot');
     });
 
     // f. Reset starts the run over from t = 0.

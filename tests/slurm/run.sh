@@ -27,7 +27,7 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null \
     if (( own_policy )); then rm -f /usr/sbin/policy-rc.d; fi
 fi
 
-cargo build --release -q -p tetherdem
+cargo build --release -q -p tetherdem-cli
 bin=$root/target/release/tetherdem
 
 # --- a private cluster ------------------------------------------------------------

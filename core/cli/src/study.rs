@@ -1,12 +1,11 @@
-//! `tetherdem paper`: the study's operating conditions on one or more bed seeds.
-//! Every run is a resumable shard in its own folder (see [`crate::shard`]); the
-//! study merges them into its comparison, tables and plots (see [`crate::compare`]).
-//! With one condition and `--seed`, it runs that shard alone, as a cluster job.
+//! The study's machinery: its options and flags shared by `paper` and `sweep`, the
+//! conditions and seeds it runs (`paper.json`), and running its shards, fresh or
+//! resumed, a few at a time, then merging them (see [`crate::merge`]).
 
 use crate::bed_cache::load_or_prepare;
 use crate::common::CliResult;
-use crate::compare::merge;
-use crate::jobs::parallel;
+use crate::merge::merge;
+use crate::pool::parallel;
 use crate::shard::{run_shard, Ended, Manifest, Shard, StudyOptions, CHECKPOINT, MANIFEST};
 use crate::signals::{self, Signal};
 use clap::{Args, ValueEnum};
@@ -107,30 +106,6 @@ impl StudyFlags {
     }
 }
 
-/// Arguments of `tetherdem paper`.
-#[derive(Args)]
-pub struct PaperArgs {
-    #[command(flatten)]
-    study: StudyFlags,
-    /// Number of beds (seeds 1..=K); metrics are then means with standard deviations.
-    #[arg(long, default_value_t = 1, conflicts_with = "seed")]
-    seeds: u64,
-    /// One bed seed K. With a single --oc, the run is one shard: its time series and
-    /// manifest.json go to --out and nothing else is written (but the bed cache).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Output folder.
-    #[arg(long, default_value = "out/paper")]
-    out: PathBuf,
-    /// Write ParaView frames every T simulated seconds (first seed only).
-    #[arg(long)]
-    vtk_every: Option<f64>,
-    /// Continue the shard or study in DIR from its last checkpoints (shards already
-    /// done are kept). Its options come from its manifests; --jobs still applies.
-    #[arg(long, value_name = "DIR")]
-    resume: Option<PathBuf>,
-}
-
 /// The study file of a `paper` output folder: what to run, for `--resume`.
 pub const STUDY_FILE: &str = "paper.json";
 
@@ -177,55 +152,6 @@ pub fn parse_ocs(spec: &str) -> CliResult<Vec<u8>> {
     Ok(out)
 }
 
-/// Runs the selected conditions and writes every output.
-pub fn paper(a: PaperArgs) -> CliResult<()> {
-    signals::install()?;
-    let workers = a.study.workers();
-    if let Some(dir) = &a.resume {
-        return resume(dir, workers);
-    }
-    let ocs = parse_ocs(&a.study.oc)?;
-    check_seeds(a.seeds)?;
-    let seeds: Vec<u64> = match a.seed {
-        Some(0) => return Err("invalid --seed 0: allowed: 1 or more".into()),
-        Some(k) => vec![k],
-        None => (1..=a.seeds).collect(),
-    };
-    if let Some(t) = a.vtk_every {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(format!("invalid --vtk-every {t}: allowed: > 0 s"));
-        }
-    }
-    let options = StudyOptions {
-        vtk_every_s: a.vtk_every,
-        ..a.study.options()?
-    };
-    // Validate every condition before anything is written.
-    for &oc in &ocs {
-        options
-            .scenario(oc, seeds[0])?
-            .validate()
-            .map_err(|e| e.to_string())?;
-    }
-    if a.seed.is_some() && ocs.len() == 1 {
-        let shard = Shard {
-            dir: a.out.clone(),
-            oc: ocs[0],
-            seed: seeds[0],
-            vtk_dir: a.vtk_every.map(|_| a.out.join("vtk")),
-            options,
-        };
-        return shard_job(&shard, false);
-    }
-    let study = Study {
-        options,
-        ocs,
-        seeds,
-    };
-    write_study(&a.out, &study)?;
-    run_study(&a.out, &study, workers, false)
-}
-
 /// Writes `out/paper.json`, what `--resume out` runs.
 pub fn write_study(out: &Path, study: &Study) -> CliResult<()> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -242,7 +168,7 @@ pub fn absolute(path: &Path) -> PathBuf {
 
 /// Continues the shard (a folder with `manifest.json`) or the study (with
 /// `paper.json`) in `dir`.
-fn resume(dir: &Path, workers: usize) -> CliResult<()> {
+pub fn resume(dir: &Path, workers: usize) -> CliResult<()> {
     if dir.join(MANIFEST).exists() {
         let m = Manifest::read(dir)?;
         let shard = Shard {
@@ -269,7 +195,7 @@ fn resume(dir: &Path, workers: usize) -> CliResult<()> {
 
 /// Runs one shard on its own and reports how it ended; exits with 130 or 143 when a
 /// signal stopped it.
-fn shard_job(shard: &Shard, resume: bool) -> CliResult<()> {
+pub fn shard_job(shard: &Shard, resume: bool) -> CliResult<()> {
     let started = std::time::Instant::now();
     let ended = run_shard(shard, resume, None)?;
     let dir = shard.dir.display();

@@ -1,10 +1,10 @@
 //! `tetherdem bed`: prepare a settled bed and write it as CSV.
 
 use crate::common::{load_scenario, CliResult, Progress};
+use crate::files::{contacts_path, write_bed, write_contacts};
 use clap::Args;
 use std::path::PathBuf;
 use tetherdem::bed::{packing_fraction, prep_time_bound, prepare_bed, surface_height};
-use tetherdem::io::{contacts_path, write_bed, write_contacts};
 use tetherdem::params::BedMethod;
 use tetherdem::DVec3;
 

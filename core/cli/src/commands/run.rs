@@ -1,13 +1,13 @@
 //! `tetherdem run`: one scenario, its final grains and its time series.
 
 use crate::common::{check_settled, load_scenario, CliResult, Progress};
+use crate::files::{
+    contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
+};
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
 use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
-use tetherdem::io::{
-    contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
-};
 use tetherdem::run::Run;
 use tetherdem::World;
 
@@ -51,7 +51,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         .iter()
         .map(|spec| {
             spec.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), crate::sweep::parse_value(v)))
+                .map(|(k, v)| (k.trim().to_string(), crate::commands::sweep::parse_value(v)))
                 .ok_or_else(|| format!("invalid --set `{spec}`: allowed: KEY=VALUE"))
         })
         .collect::<CliResult<Vec<_>>>()?;

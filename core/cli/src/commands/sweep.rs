@@ -4,8 +4,8 @@
 //! `sweep.csv`, `sweep.md` and one SVG per swept key of every metric against it.
 
 use crate::common::CliResult;
-use crate::paper::{check_seeds, parse_ocs, run_study, write_study, Study, StudyFlags};
 use crate::shard::StudyOptions;
+use crate::study::{check_seeds, parse_ocs, run_study, write_study, Study, StudyFlags};
 use clap::Args;
 use plotters::prelude::*;
 use serde_json::Value;
@@ -167,7 +167,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         };
         // On resume the study file is written again: a sweep resumed with more
         // seeds keeps its finished shards and records the longer seed list.
-        let resume = a.resume && dir.join(crate::paper::STUDY_FILE).exists();
+        let resume = a.resume && dir.join(crate::study::STUDY_FILE).exists();
         write_study(&dir, &study)?;
         eprintln!("sweep point {} of {}: {}", i + 1, points.len(), describe(p));
         if let Err(e) = run_study(&dir, &study, workers, resume) {

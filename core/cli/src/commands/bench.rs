@@ -2,9 +2,10 @@
 //! steps it in LAMMPS (see `core/bench/throughput.sh`).
 
 use crate::common::{cpu_seconds, peak_rss_bytes, CliResult};
+use crate::files::read_bed;
 use clap::Args;
 use std::path::PathBuf;
-use tetherdem::{io::read_bed, Scenario, World};
+use tetherdem::{Scenario, World};
 
 /// Arguments of `tetherdem bench`.
 #[derive(Args)]

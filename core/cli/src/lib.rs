@@ -1,24 +1,24 @@
-//! The `tetherdem` command line: run a scenario, prepare a bed, benchmark the DEM,
-//! run the study's operating conditions (as resumable shards) and merge them, and
-//! verify the contact laws.
+//! The `tetherdem` command line as a library (its binary, `main.rs`, only calls
+//! [`main`]): run a scenario, prepare a bed, benchmark the DEM, run the study's
+//! operating conditions (as resumable shards) and merge them, sweep them, and
+//! verify the contact laws. The solver is the `tetherdem` crate; this one holds the
+//! files, the jobs, the reports and the plots around it.
 
-mod bed;
-mod bed_cache;
-mod bench;
-mod common;
-mod compare;
-mod jobs;
-mod locks;
-mod paper;
-mod plots;
-mod run;
-mod shard;
-mod signals;
-mod sweep;
-mod verify;
-mod vtk;
+pub mod bed_cache;
+pub mod commands;
+pub mod common;
+pub mod files;
+pub mod locks;
+pub mod merge;
+pub mod plots;
+pub mod pool;
+pub mod shard;
+pub mod signals;
+pub mod study;
+pub mod vtk;
 
 use clap::{Parser, Subcommand};
+use commands::{bed, bench, compare, paper, run, sweep, verify};
 use std::process::ExitCode;
 
 /// Two tethered detectors landing on asteroid regolith, simulated with DEM.
@@ -62,7 +62,8 @@ enum Command {
     Verify(verify::VerifyArgs),
 }
 
-fn main() -> ExitCode {
+/// Parses the command line, runs the subcommand, and reports an error on stderr.
+pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => run::run(a),

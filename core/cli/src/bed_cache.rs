@@ -8,12 +8,12 @@
 //! warning that says why.
 
 use crate::common::{check_settled, CliResult, Progress};
+use crate::files::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use crate::locks::FileLock;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{prep_time_bound, prepare_bed};
 use tetherdem::hash::StateHasher;
-use tetherdem::io::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use tetherdem::{ContactRecord, GrainRecord, Scenario};
 
 /// A bed's grains and the tangential histories of their contacts.

@@ -1,10 +1,10 @@
-//! Files of native builds: bed CSVs (parsed by [`crate::bed_csv`]) read and written atomically,
+//! Files of native builds: bed CSVs (parsed by [`tetherdem::bed_csv`]) read and written atomically,
 //! and scenario TOML on top of a preset.
 
-use crate::bed_csv::{parse_bed, parse_contacts, CsvError, BED_COLUMNS, CONTACT_COLUMNS};
-use crate::grains::{ContactRecord, GrainRecord};
-use crate::params::{Scale, Scenario};
 use std::path::Path;
+use tetherdem::bed_csv::{parse_bed, parse_contacts, CsvError, BED_COLUMNS, CONTACT_COLUMNS};
+use tetherdem::grains::{ContactRecord, GrainRecord};
+use tetherdem::params::{Scale, Scenario};
 use thiserror::Error;
 
 /// A bed file that cannot be read or written.
@@ -33,7 +33,7 @@ pub enum BedFileError {
 /// Reads a bed CSV with a header row; columns 5–10 (velocities) are optional. Errors
 /// name the line and, for a bad value, the column. Whether the grains fit the
 /// scenario (inside the groove, no deep overlaps, speeds in range) is checked by
-/// [`crate::bed::check_grains`].
+/// [`tetherdem::bed::check_grains`].
 pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
     read_bed_with_fixed(path).map(|(grains, _)| grains)
 }

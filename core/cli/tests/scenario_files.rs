@@ -1,12 +1,12 @@
 //! The example scenarios in `core/scenarios/` parse, validate, and the commented
 //! `reduced.toml` and `paper.toml` are exactly the presets they document.
 
-use tetherdem::io::scenario_from_toml;
 use tetherdem::{Scale, Scenario};
+use tetherdem_cli::files::scenario_from_toml;
 
 fn load(name: &str) -> Scenario {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
+        .join("../scenarios")
         .join(name);
     let text = std::fs::read_to_string(&p).expect("scenario file");
     let s = scenario_from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));

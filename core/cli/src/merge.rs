@@ -1,12 +1,10 @@
-//! `tetherdem compare`: merges finished shards (one run each) into the study's
-//! comparison: `comparison.json`, `comparison.md`, the plots and the per-run time
-//! series, exactly as `tetherdem paper` writes them (it merges its own shards with
-//! the same code).
+//! Merging finished shards into the study's comparison: check that they belong
+//! together, load their samples and events, compute the metrics and findings per
+//! comparison and seed, and write `comparison.json`, `comparison.md` and the plots.
 
 use crate::common::CliResult;
 use crate::plots;
 use crate::shard::{Manifest, Status, EVENTS, MANIFEST};
-use clap::Args;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use tetherdem::comparison::PairComparison;
@@ -14,33 +12,6 @@ use tetherdem::findings::{peak_force_falls, Axis, Findings};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Sample;
 use tetherdem::{OperatingCondition, COMPARISONS};
-
-/// Arguments of `tetherdem compare`.
-#[derive(Args)]
-pub struct CompareArgs {
-    /// Shard folders (each with a manifest.json), or folders holding them (such as
-    /// a `tetherdem paper` output with its `runs/`).
-    #[arg(required = true)]
-    dirs: Vec<PathBuf>,
-    /// Output folder.
-    #[arg(long, default_value = "out/paper")]
-    out: PathBuf,
-}
-
-/// Merges the shards found in `a.dirs`.
-pub fn compare(a: CompareArgs) -> CliResult<()> {
-    let mut dirs = Vec::new();
-    for d in &a.dirs {
-        dirs.extend(find_shards(d)?);
-    }
-    let report = merge(&dirs, &a.out)?;
-    println!(
-        "{} shards merged into {}: oc*.csv, comparison.json, comparison.md, plots/",
-        report.done,
-        a.out.display()
-    );
-    report.into_result()
-}
 
 /// The shard folders in `dir`: itself if it has a manifest, else its subfolders
 /// (and those of its `runs/`) that do, in name order.

@@ -1,0 +1,5 @@
+//! The `tetherdem` binary: the command line of [`tetherdem_cli`].
+
+fn main() -> std::process::ExitCode {
+    tetherdem_cli::main()
+}
