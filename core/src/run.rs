@@ -31,11 +31,215 @@ pub struct Sample {
     pub kinetic_energy_j: f64,
 }
 
-/// Column names of [`Sample::csv_row`], with units.
-pub const CSV_HEADER: &str = "t_s,a_x_m,a_y_m,a_z_m,b_x_m,b_y_m,b_z_m,force_a_n,force_b_n,\
-a_vx_m_s,a_vy_m_s,a_vz_m_s,b_vx_m_s,b_vy_m_s,b_vz_m_s,\
-a_qw,a_qx,a_qy,a_qz,b_qw,b_qx,b_qy,b_qz,tether_contacts,tether_length_m,kinetic_energy_j,\
-peak_force_n";
+/// How a sample's column is written: fixed decimals, scientific with decimals, or
+/// a count.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// `{:.N}`.
+    Fixed(usize),
+    /// `{:.Ne}`.
+    Exp(usize),
+    /// A whole number.
+    Count,
+}
+
+/// One field of a [`Sample`]: its column name (with its unit, as in `oc{N}.csv`),
+/// its unit, how it is written, and how it is read from and put into a sample.
+#[derive(Clone, Copy)]
+pub struct SampleField {
+    /// The column name, e.g. `a_x_m`.
+    pub name: &'static str,
+    /// Its unit ("1" for a quaternion component or a count).
+    pub unit: &'static str,
+    /// How the CSV writes it.
+    pub format: Format,
+    /// Its value in a sample.
+    pub get: fn(&Sample) -> f64,
+    /// Sets it in a sample.
+    pub set: fn(&mut Sample, f64),
+}
+
+impl SampleField {
+    /// `v` as the CSV writes this field.
+    pub fn write(&self, v: f64, out: &mut String) {
+        use std::fmt::Write as _;
+        // Writing to a String cannot fail.
+        let _ = match self.format {
+            Format::Fixed(d) => write!(out, "{v:.d$}"),
+            Format::Exp(d) => write!(out, "{v:.d$e}"),
+            Format::Count => write!(out, "{}", v as usize),
+        };
+    }
+}
+
+macro_rules! field {
+    ($name:literal, $unit:literal, $fmt:expr, |$s:ident| $get:expr, |$t:ident, $v:ident| $set:expr) => {
+        SampleField {
+            name: $name,
+            unit: $unit,
+            format: $fmt,
+            get: |$s: &Sample| $get,
+            set: |$t: &mut Sample, $v: f64| $set,
+        }
+    };
+}
+
+/// Every field of a sample, in the order of the CSV's columns: the one declaration
+/// of the layout that the CSV writer and reader, the page's buffers and the page
+/// (by name, through its contract) use.
+pub const SAMPLE_FIELDS: [SampleField; 27] = [
+    field!("t_s", "s", Format::Fixed(6), |s| s.t_s, |s, v| s.t_s = v),
+    field!("a_x_m", "m", Format::Fixed(9), |s| s.pos[0].x, |s, v| s
+        .pos[0]
+        .x =
+        v),
+    field!("a_y_m", "m", Format::Fixed(9), |s| s.pos[0].y, |s, v| s
+        .pos[0]
+        .y =
+        v),
+    field!("a_z_m", "m", Format::Fixed(9), |s| s.pos[0].z, |s, v| s
+        .pos[0]
+        .z =
+        v),
+    field!("b_x_m", "m", Format::Fixed(9), |s| s.pos[1].x, |s, v| s
+        .pos[1]
+        .x =
+        v),
+    field!("b_y_m", "m", Format::Fixed(9), |s| s.pos[1].y, |s, v| s
+        .pos[1]
+        .y =
+        v),
+    field!("b_z_m", "m", Format::Fixed(9), |s| s.pos[1].z, |s, v| s
+        .pos[1]
+        .z =
+        v),
+    field!(
+        "force_a_n",
+        "N",
+        Format::Exp(6),
+        |s| s.force_n[0],
+        |s, v| s.force_n[0] = v
+    ),
+    field!(
+        "force_b_n",
+        "N",
+        Format::Exp(6),
+        |s| s.force_n[1],
+        |s, v| s.force_n[1] = v
+    ),
+    field!("a_vx_m_s", "m/s", Format::Exp(6), |s| s.vel[0].x, |s, v| {
+        s.vel[0].x = v
+    }),
+    field!("a_vy_m_s", "m/s", Format::Exp(6), |s| s.vel[0].y, |s, v| {
+        s.vel[0].y = v
+    }),
+    field!("a_vz_m_s", "m/s", Format::Exp(6), |s| s.vel[0].z, |s, v| {
+        s.vel[0].z = v
+    }),
+    field!("b_vx_m_s", "m/s", Format::Exp(6), |s| s.vel[1].x, |s, v| {
+        s.vel[1].x = v
+    }),
+    field!("b_vy_m_s", "m/s", Format::Exp(6), |s| s.vel[1].y, |s, v| {
+        s.vel[1].y = v
+    }),
+    field!("b_vz_m_s", "m/s", Format::Exp(6), |s| s.vel[1].z, |s, v| {
+        s.vel[1].z = v
+    }),
+    field!(
+        "a_qw",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[0][0],
+        |s, v| s.attitude[0][0] = v
+    ),
+    field!(
+        "a_qx",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[0][1],
+        |s, v| s.attitude[0][1] = v
+    ),
+    field!(
+        "a_qy",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[0][2],
+        |s, v| s.attitude[0][2] = v
+    ),
+    field!(
+        "a_qz",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[0][3],
+        |s, v| s.attitude[0][3] = v
+    ),
+    field!(
+        "b_qw",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[1][0],
+        |s, v| s.attitude[1][0] = v
+    ),
+    field!(
+        "b_qx",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[1][1],
+        |s, v| s.attitude[1][1] = v
+    ),
+    field!(
+        "b_qy",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[1][2],
+        |s, v| s.attitude[1][2] = v
+    ),
+    field!(
+        "b_qz",
+        "1",
+        Format::Fixed(9),
+        |s| s.attitude[1][3],
+        |s, v| s.attitude[1][3] = v
+    ),
+    field!(
+        "tether_contacts",
+        "1",
+        Format::Count,
+        |s| s.tether_contacts as f64,
+        |s, v| s.tether_contacts = v as usize
+    ),
+    field!(
+        "tether_length_m",
+        "m",
+        Format::Fixed(9),
+        |s| s.tether_length_m,
+        |s, v| s.tether_length_m = v
+    ),
+    field!(
+        "kinetic_energy_j",
+        "J",
+        Format::Exp(6),
+        |s| s.kinetic_energy_j,
+        |s, v| s.kinetic_energy_j = v
+    ),
+    field!(
+        "peak_force_n",
+        "N",
+        Format::Exp(6),
+        |s| s.peak_force_n,
+        |s, v| s.peak_force_n = v
+    ),
+];
+
+/// The field named `name`, if a sample has one.
+pub fn sample_field(name: &str) -> Option<&'static SampleField> {
+    SAMPLE_FIELDS.iter().find(|f| f.name == name)
+}
+
+/// The CSV header of a time series: the fields' names, comma-separated.
+pub fn csv_header() -> String {
+    SAMPLE_FIELDS.map(|f| f.name).join(",")
+}
 
 impl Sample {
     /// The sample of world `w` now.
@@ -68,75 +272,60 @@ impl Sample {
         }
         s
     }
-
-    /// One CSV row in the order of [`CSV_HEADER`].
-    pub fn csv_row(&self) -> String {
-        let [a, b] = self.pos;
-        let [va, vb] = self.vel;
-        let [qa, qb] = self.attitude;
-        format!(
-            "{:.6},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{},{:.9},{:.6e},{:.6e}",
-            self.t_s, a.x, a.y, a.z, b.x, b.y, b.z, self.force_n[0], self.force_n[1],
-            va.x, va.y, va.z, vb.x, vb.y, vb.z,
-            qa[0], qa[1], qa[2], qa[3], qb[0], qb[1], qb[2], qb[3],
-            self.tether_contacts, self.tether_length_m, self.kinetic_energy_j,
-            self.peak_force_n
-        )
-    }
 }
 
-/// Number of columns of [`CSV_HEADER`].
-const CSV_COLUMNS: usize = 27;
-
 impl Sample {
+    /// One CSV row in the order of [`SAMPLE_FIELDS`].
+    pub fn csv_row(&self) -> String {
+        let mut out = String::with_capacity(256);
+        for (i, f) in SAMPLE_FIELDS.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            f.write((f.get)(self), &mut out);
+        }
+        out
+    }
+
     /// Reads the samples of a time series written by [`Run::csv`] (its header is
     /// checked). The values are those of the text, rounded as written. Errors name
     /// the line and the column.
     pub fn parse_csv(text: &str) -> Result<Vec<Sample>, String> {
+        let header = csv_header();
         let mut lines = text.lines();
         match lines.next() {
-            Some(h) if h.trim_end() == CSV_HEADER => {}
+            Some(h) if h.trim_end() == header => {}
             Some(h) => {
                 return Err(format!(
-                    "line 1: header `{}` is not that of a tetherdem time series (`{CSV_HEADER}`)",
+                    "line 1: header `{}` is not that of a tetherdem time series (`{header}`)",
                     h.chars().take(120).collect::<String>()
                 ))
             }
             None => return Err("empty file: no header".into()),
         }
-        let names: Vec<&str> = CSV_HEADER.split(',').collect();
+        let n = SAMPLE_FIELDS.len();
         let mut out = Vec::new();
         for (k, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
             let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != CSV_COLUMNS {
+            if cells.len() != n {
                 return Err(format!(
-                    "line {}: {} values, expected {CSV_COLUMNS}",
+                    "line {}: {} values, expected {n}",
                     k + 2,
                     cells.len()
                 ));
             }
-            let mut v = [0.0; CSV_COLUMNS];
-            for (c, cell) in cells.iter().enumerate() {
-                v[c] = cell.trim().parse::<f64>().map_err(|_| {
+            let mut s = Sample::default();
+            for (f, cell) in SAMPLE_FIELDS.iter().zip(&cells) {
+                let v = cell.trim().parse::<f64>().map_err(|_| {
                     format!(
                         "line {}, column {}: `{cell}` is not a number",
                         k + 2,
-                        names[c]
+                        f.name
                     )
                 })?;
+                (f.set)(&mut s, v);
             }
-            let d = |i: usize| DVec3::new(v[i], v[i + 1], v[i + 2]);
-            out.push(Sample {
-                t_s: v[0],
-                pos: [d(1), d(4)],
-                force_n: [v[7], v[8]],
-                vel: [d(9), d(12)],
-                attitude: [[v[15], v[16], v[17], v[18]], [v[19], v[20], v[21], v[22]]],
-                tether_contacts: v[23] as usize,
-                tether_length_m: v[24],
-                kinetic_energy_j: v[25],
-                peak_force_n: v[26],
-            });
+            out.push(s);
         }
         Ok(out)
     }
@@ -245,7 +434,7 @@ impl Run {
     /// The samples as CSV text with the header.
     pub fn csv(&self) -> String {
         let mut out = String::with_capacity(64 + self.samples.len() * 256);
-        out.push_str(CSV_HEADER);
+        out.push_str(&csv_header());
         out.push('\n');
         for s in &self.samples {
             out.push_str(&s.csv_row());

@@ -18,8 +18,8 @@ use tetherdem::bed_csv::{parse_bed, parse_contacts};
 use tetherdem::comparison::PairComparison;
 use tetherdem::marks::{marks, TAUT_FORCE_N};
 use tetherdem::metrics::METRIC_INFO;
-use tetherdem::run::{Run, Sample, CSV_HEADER};
-use tetherdem::{ContactRecord, DVec3, GrainRecord, OperatingCondition, Scale, Scenario};
+use tetherdem::run::{csv_header, sample_field, Run, Sample, SampleField};
+use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
 
 /// The range of the page's Vx slider (mm/s).
@@ -115,8 +115,10 @@ fn js_err(e: impl std::fmt::Display) -> JsValue {
 /// Floats per grain in the frame buffer: x, y, z (m), radius (m), speed (m/s).
 pub const FRAME_STRIDE: usize = 5;
 
-/// The values of one sample of [`Demo::samples_since`], in order.
-pub const SAMPLE_FIELDS: [&str; 10] = [
+/// The fields of one sample of [`Demo::samples_since`], in order, by their names in
+/// the core's declaration ([`tetherdem::run::SAMPLE_FIELDS`]): the page reads them by
+/// name from the contract.
+pub const PAGE_FIELDS: [&str; 10] = [
     "t_s",
     "a_x_m",
     "a_y_m",
@@ -128,6 +130,12 @@ pub const SAMPLE_FIELDS: [&str; 10] = [
     "force_b_n",
     "peak_force_n",
 ];
+
+/// The core's declaration of each of [`PAGE_FIELDS`].
+fn page_fields() -> [&'static SampleField; 10] {
+    // Every name is the core's (a test holds them together).
+    PAGE_FIELDS.map(|n| sample_field(n).unwrap_or(&tetherdem::run::SAMPLE_FIELDS[0]))
+}
 
 /// Where each quantity starts in [`Demo::detectors`]: both centres (m), both
 /// attitudes (w, x, y, z) and both radii (m).
@@ -160,6 +168,8 @@ pub struct Contract {
     pub frame_stride: usize,
     /// Values per sample, and their names (with units).
     pub sample_fields: Vec<String>,
+    /// The unit of each of `sample_fields`.
+    pub sample_units: Vec<String>,
     /// The layout of the detectors' buffer.
     pub detectors: DetectorLayout,
     /// The Vx and Vy sliders' ranges (mm/s) and step (mm/s).
@@ -210,7 +220,8 @@ pub fn page_contract() -> Contract {
     let s = d.scenario();
     Contract {
         frame_stride: FRAME_STRIDE,
-        sample_fields: SAMPLE_FIELDS.iter().map(|f| f.to_string()).collect(),
+        sample_fields: page_fields().iter().map(|f| f.name.to_string()).collect(),
+        sample_units: page_fields().iter().map(|f| f.unit.to_string()).collect(),
         detectors: DETECTOR_LAYOUT,
         vx_range_mm_s: VX_RANGE_MM_S,
         vy_range_mm_s: VY_RANGE_MM_S,
@@ -289,26 +300,11 @@ fn detector_values(run: &Run) -> Vec<f64> {
     out
 }
 
-/// The samples of `run` from `from` on, [`SAMPLE_FIELDS`] each.
+/// The samples of `run` from `from` on, [`PAGE_FIELDS`] each.
 fn sample_values(run: &Run, from: usize) -> Vec<f64> {
     let s: &[Sample] = run.samples.get(from..).unwrap_or(&[]);
-    s.iter()
-        .flat_map(|s| {
-            let [a, b] = s.pos;
-            [
-                s.t_s,
-                a.x,
-                a.y,
-                a.z,
-                b.x,
-                b.y,
-                b.z,
-                s.force_n[0],
-                s.force_n[1],
-                s.peak_force_n,
-            ]
-        })
-        .collect()
+    let fields = page_fields();
+    s.iter().flat_map(|s| fields.map(|f| (f.get)(s))).collect()
 }
 
 #[wasm_bindgen]
@@ -456,7 +452,7 @@ impl Demo {
         self.run.samples.len()
     }
 
-    /// Samples from index `from` on, [`SAMPLE_FIELDS`] each: t (s), a x y z,
+    /// Samples from index `from` on, [`PAGE_FIELDS`] each: t (s), a x y z,
     /// b x y z (m), connection force on a and b (N), and the largest connection
     /// force at either end since the previous sample (N).
     pub fn samples_since(&self, from: usize) -> Vec<f64> {
@@ -477,7 +473,7 @@ impl Demo {
 
     /// The CSV header (units in the column names).
     pub fn csv_header() -> String {
-        CSV_HEADER.to_string()
+        csv_header()
     }
 
     /// FNV-1a hash of the full state, as 16 hex digits.
@@ -489,7 +485,8 @@ impl Demo {
 /// The samples of a [`Demo::samples_since`] buffer, back as core samples (the
 /// fields that the metrics read).
 fn samples_from(values: &[f64]) -> Result<Vec<Sample>, JsValue> {
-    let n = SAMPLE_FIELDS.len();
+    let fields = page_fields();
+    let n = fields.len();
     if values.len() % n != 0 {
         return Err(js_err(format!(
             "a samples buffer holds {n} values per sample; got {}",
@@ -498,12 +495,12 @@ fn samples_from(values: &[f64]) -> Result<Vec<Sample>, JsValue> {
     }
     Ok(values
         .chunks_exact(n)
-        .map(|v| Sample {
-            t_s: v[0],
-            pos: [DVec3::new(v[1], v[2], v[3]), DVec3::new(v[4], v[5], v[6])],
-            force_n: [v[7], v[8]],
-            peak_force_n: v[9],
-            ..Sample::default()
+        .map(|v| {
+            let mut s = Sample::default();
+            for (f, &x) in fields.iter().zip(v) {
+                (f.set)(&mut s, x);
+            }
+            s
         })
         .collect())
 }

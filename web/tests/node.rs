@@ -9,7 +9,7 @@ use tetherdem::run::Run;
 use tetherdem::GrainRecord;
 use tetherdem_web::{
     compare_metrics, golden_hash, page_contract, Demo, DemoParams, DETECTOR_LAYOUT, FRAME_STRIDE,
-    SAMPLE_FIELDS,
+    PAGE_FIELDS,
 };
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -68,13 +68,19 @@ fn construct_step_and_read_state() {
         3 * (c.tether_rods + 1),
         "tether nodes as the contract says"
     );
-    assert_eq!(c.sample_fields.len(), SAMPLE_FIELDS.len());
+    assert_eq!(c.sample_fields.len(), PAGE_FIELDS.len());
+    // The page's fields are the core's, by name (none missing), with their units.
+    assert_eq!(c.sample_fields, PAGE_FIELDS.map(String::from).to_vec());
+    for (name, unit) in c.sample_fields.iter().zip(&c.sample_units) {
+        let f = tetherdem::run::sample_field(name).expect("a field of the core's samples");
+        assert_eq!(f.unit, unit, "{name}");
+    }
     assert!(det[0] > 0.3, "detector a moved forward: x = {}", det[0]);
     assert_eq!(d.tether().len(), 11 * 3, "tether buffer");
     assert!(d.sample_count() >= 4, "{} samples", d.sample_count());
     assert_eq!(
         d.samples_since(0).len(),
-        d.sample_count() * SAMPLE_FIELDS.len()
+        d.sample_count() * PAGE_FIELDS.len()
     );
     let csv = d.csv();
     assert!(
