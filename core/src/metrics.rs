@@ -162,6 +162,22 @@ impl Metrics {
         ]
     }
 
+    /// Column names of the values of [`Metrics::flat`] in tables (`sweep.csv`), over
+    /// the whole run and up to the first wall contact, with units.
+    pub const COLUMNS: [(&'static str, &'static str); 8] = [
+        ("max_dev_x_mm", "max_dev_x_before_wall_mm"),
+        ("max_dev_y_mm", "max_dev_y_before_wall_mm"),
+        ("max_dev_z_mm", "max_dev_z_before_wall_mm"),
+        ("final_dx_a_pct", "final_dx_a_before_wall_pct"),
+        ("final_dx_b_pct", "final_dx_b_before_wall_pct"),
+        ("z_spread_a", "z_spread_a_before_wall"),
+        ("z_spread_b", "z_spread_b_before_wall"),
+        (
+            "peak_connection_force_n",
+            "peak_connection_force_before_wall_n",
+        ),
+    ];
+
     /// Rebuilds metrics from values in the order of [`Metrics::flat`].
     pub fn from_flat(v: &[f64; 8]) -> Metrics {
         Metrics {

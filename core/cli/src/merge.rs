@@ -9,7 +9,7 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use tetherdem::comparison::PairComparison;
 use tetherdem::findings::{peak_force_falls, Axis, Findings};
-use tetherdem::metrics::Metrics;
+use tetherdem::metrics::{Metrics, METRIC_INFO};
 use tetherdem::run::Sample;
 use tetherdem::{OperatingCondition, COMPARISONS};
 
@@ -63,14 +63,15 @@ impl MergeReport {
     }
 }
 
-struct Loaded {
+/// One run of a merge: its manifest, its time series (text and samples) and events.
+struct LoadedRun {
     m: Manifest,
     csv: String,
     events_csv: Option<String>,
     samples: Vec<Sample>,
 }
 
-impl Loaded {
+impl LoadedRun {
     /// When a detector of this run first touched a wall other than the floor (s).
     fn first_wall_s(&self) -> Option<f64> {
         self.m
@@ -206,11 +207,45 @@ fn findings_json(fs: &[Findings]) -> Value {
 }
 
 /// The first wall contact of either of two runs (s).
-fn first_wall(u: &Loaded, t: &Loaded) -> Option<f64> {
+fn first_wall(u: &LoadedRun, t: &LoadedRun) -> Option<f64> {
     [u.first_wall_s(), t.first_wall_s()]
         .into_iter()
         .flatten()
         .min_by(f64::total_cmp)
+}
+
+/// The shards of a merge, loaded: every run that is done or failed (with its rows),
+/// the problems of the others, and the conditions and seeds the shards have.
+struct Shards {
+    runs: Vec<LoadedRun>,
+    problems: Vec<String>,
+    ocs: Vec<u8>,
+    seeds: Vec<u64>,
+    scale: tetherdem::Scale,
+    duration_s: f64,
+}
+
+impl Shards {
+    /// The run of condition `oc` on seed `seed`, if it is done.
+    fn done(&self, oc: u8, seed: u64) -> Option<&LoadedRun> {
+        self.runs
+            .iter()
+            .find(|r| r.m.oc == oc && r.m.seed == seed && r.m.status == Status::Done)
+    }
+}
+
+/// One comparison over the seeds where both its runs are done.
+struct Compared {
+    id: u8,
+    ocs: (u8, u8),
+    cond: OperatingCondition,
+    /// Per seed: the metrics over the whole run, up to the first wall contact (where
+    /// there are two samples before it), that contact, and the findings of each.
+    per_seed: Vec<Metrics>,
+    before_wall: Vec<Metrics>,
+    walls: Vec<Option<f64>>,
+    found: Vec<Findings>,
+    found_before: Vec<Findings>,
 }
 
 /// Reads the shards in `dirs`, checks that they belong to one study, and writes the
@@ -218,6 +253,39 @@ fn first_wall(u: &Loaded, t: &Loaded) -> Option<f64> {
 /// that other shards have), failed and unfinished ones are listed in
 /// `comparison.md` and in the report.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
+    let shards = check(dirs)?;
+    let study = load(&shards)?;
+    copy_series(out, &study)?;
+    let compared = compute(&study)?;
+    for c in &compared {
+        let s0 = study.seeds[0];
+        if let (Some(u), Some(t)) = (study.done(c.ocs.0, s0), study.done(c.ocs.1, s0)) {
+            plots::comparison_plots(
+                &out.join("plots"),
+                c.id,
+                c.ocs,
+                &u.samples,
+                &t.samples,
+                first_wall(u, t),
+            )?;
+        }
+    }
+    let falls = peak_falls(&compared);
+    write_json(out, &study, &compared, &falls)?;
+    write_markdown(out, &study, &compared, &falls)?;
+    Ok(MergeReport {
+        done: study
+            .runs
+            .iter()
+            .filter(|r| r.m.status == Status::Done)
+            .count(),
+        problems: study.problems,
+    })
+}
+
+/// The manifests of the shards in `dirs`, checked to belong to one study (scale,
+/// duration and scenario) with no condition and seed twice.
+fn check(dirs: &[PathBuf]) -> CliResult<Vec<(PathBuf, Manifest)>> {
     let mut shards: Vec<(PathBuf, Manifest)> = Vec::new();
     for d in dirs {
         let m = Manifest::read(d)?;
@@ -264,20 +332,26 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         }
         shards.push((d.clone(), m));
     }
-    let Some((_, first)) = shards.first() else {
+    if shards.is_empty() {
         return Err("no shards to merge".into());
-    };
-    let (scale, duration) = (first.scale, first.duration_s);
+    }
+    Ok(shards)
+}
+
+/// The runs of `shards` that are done or failed, with their rows and events, and
+/// the problems of the others.
+fn load(shards: &[(PathBuf, Manifest)]) -> CliResult<Shards> {
+    let first = &shards[0].1;
+    let (scale, duration_s) = (first.scale, first.duration_s);
     let mut ocs: Vec<u8> = shards.iter().map(|(_, m)| m.oc).collect();
     let mut seeds: Vec<u64> = shards.iter().map(|(_, m)| m.seed).collect();
     ocs.sort_unstable();
     ocs.dedup();
     seeds.sort_unstable();
     seeds.dedup();
-
     // The runs: done ones are compared; failed ones keep their rows; the rest are
     // listed.
-    let mut runs: Vec<Loaded> = Vec::new();
+    let mut runs: Vec<LoadedRun> = Vec::new();
     let mut problems = Vec::new();
     for &seed in &seeds {
         for &oc in &ocs {
@@ -303,7 +377,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
                         std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
                     let samples =
                         Sample::parse_csv(&csv).map_err(|e| format!("{}: {e}", p.display()))?;
-                    runs.push(Loaded {
+                    runs.push(LoadedRun {
                         m: m.clone(),
                         csv,
                         events_csv: std::fs::read_to_string(d.join(EVENTS)).ok(),
@@ -323,8 +397,21 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         }
     }
 
-    // Per-run time series: the first seed's at the top, each seed's in seed{K}/.
-    for r in &runs {
+    Ok(Shards {
+        runs,
+        problems,
+        ocs,
+        seeds,
+        scale,
+        duration_s,
+    })
+}
+
+/// Copies each run's time series and events to `out`: the first seed's at the top,
+/// each seed's in `seed{K}/` when there are several.
+fn copy_series(out: &Path, study: &Shards) -> CliResult<()> {
+    let (runs, seeds) = (&study.runs, &study.seeds);
+    for r in runs {
         let mut to = Vec::new();
         if r.m.seed == seeds[0] {
             to.push(out.to_path_buf());
@@ -343,182 +430,189 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         }
     }
 
-    // Comparisons of the pairs that were run.
-    let find = |oc: u8, seed: u64| {
-        runs.iter()
-            .find(|r| r.m.oc == oc && r.m.seed == seed && r.m.status == Status::Done)
-    };
-    let several = seeds.len() > 1;
-    let mut comparisons = Vec::new();
-    let mut table = String::new();
-    let mut before_table = String::new();
-    let mut findings_table = String::new();
-    let mut peaks: Vec<(u8, Vec<f64>)> = Vec::new();
+    Ok(())
+}
+
+/// The comparisons of the pairs that were run, per seed.
+fn compute(study: &Shards) -> CliResult<Vec<Compared>> {
+    let mut out = Vec::new();
     for (id, (u_oc, t_oc)) in COMPARISONS {
-        if !(ocs.contains(&u_oc) && ocs.contains(&t_oc)) {
+        if !(study.ocs.contains(&u_oc) && study.ocs.contains(&t_oc)) {
             continue;
         }
-        // Per seed: the metrics over the whole run, the first wall contact of
-        // either run, and the metrics up to it.
-        let mut per_seed = Vec::new();
-        let mut before_wall = Vec::new();
-        let mut walls = Vec::new();
-        let mut found = Vec::new();
-        let mut found_before = Vec::new();
-        for &sd in &seeds {
-            let (Some(u), Some(t)) = (find(u_oc, sd), find(t_oc, sd)) else {
+        let mut c = Compared {
+            id,
+            ocs: (u_oc, t_oc),
+            cond: OperatingCondition::get(u_oc).map_err(|e| e.to_string())?,
+            per_seed: Vec::new(),
+            before_wall: Vec::new(),
+            walls: Vec::new(),
+            found: Vec::new(),
+            found_before: Vec::new(),
+        };
+        for &sd in &study.seeds {
+            let (Some(u), Some(t)) = (study.done(u_oc, sd), study.done(t_oc, sd)) else {
                 continue;
             };
             let wall = first_wall(u, t);
             let grain = u.m.scenario.grains.diameter_m;
-            let Some(c) = PairComparison::of(&u.samples, &t.samples, wall, grain) else {
+            let Some(p) = PairComparison::of(&u.samples, &t.samples, wall, grain) else {
                 continue;
             };
-            let (m, f) = (c.whole, c.findings);
-            if let (Some(b), Some(fb)) = (c.before_wall, c.findings_before_wall) {
-                before_wall.push(b);
-                found_before.push(fb);
+            if let (Some(b), Some(fb)) = (p.before_wall, p.findings_before_wall) {
+                c.before_wall.push(b);
+                c.found_before.push(fb);
             }
-            per_seed.push(m);
-            walls.push(wall);
-            found.push(f);
+            c.per_seed.push(p.whole);
+            c.walls.push(wall);
+            c.found.push(p.findings);
         }
-        if per_seed.is_empty() {
-            continue;
-        }
-        let touched: Vec<f64> = walls.iter().flatten().copied().collect();
-        let (mean, sd) = Metrics::mean_sd(&per_seed);
-        let cond = OperatingCondition::get(u_oc).map_err(|e| e.to_string())?;
-        let mut entry = json!({
-            "id": id,
-            "ocs": [u_oc, t_oc],
-            "vx_mm_s": (cond.vx_m_s * 1000.0).round() as i64,
-            "vy_mm_s": (cond.vy_m_s * 1000.0).round() as i64,
-            "seeds_compared": per_seed.len(),
-        });
-        let mo = serde_json::to_value(mean).map_err(|e| e.to_string())?;
-        let so = serde_json::to_value(sd).map_err(|e| e.to_string())?;
-        if let (Value::Object(e), Value::Object(mo), Value::Object(so)) = (&mut entry, mo, so) {
-            for (k, v) in mo {
-                e.insert(k, v);
-            }
-            if several {
-                for (k, v) in so {
-                    e.insert(format!("{k}_sd"), v);
-                }
-            }
-            // Up to the first wall contact of either run (the whole run where none).
-            if !before_wall.is_empty() {
-                let (bm, bs) = Metrics::mean_sd(&before_wall);
-                let bm = serde_json::to_value(bm).map_err(|e| e.to_string())?;
-                let bs = serde_json::to_value(bs).map_err(|e| e.to_string())?;
-                if let (Value::Object(bm), Value::Object(bs)) = (bm, bs) {
-                    for (k, v) in bm {
-                        e.insert(format!("{k}_before_wall"), v);
-                    }
-                    if several {
-                        for (k, v) in bs {
-                            e.insert(format!("{k}_before_wall_sd"), v);
-                        }
-                    }
-                }
-            }
-            e.insert("seeds_with_wall_contact".into(), json!(touched.len()));
-            e.insert("first_wall_contact_s".into(), json!(walls));
-            // The ratios' raw values stay above; these say whether each seed's
-            // denominator was at least a grain diameter.
-            let flags = |f: &dyn Fn(&Findings) -> bool| found.iter().map(f).collect::<Vec<_>>();
-            e.insert(
-                "final_dx_pct_meaningful".into(),
-                json!({"a": flags(&|g| g.final_dx_meaningful.a), "b": flags(&|g| g.final_dx_meaningful.b)}),
-            );
-            e.insert(
-                "z_spread_ratio_meaningful".into(),
-                json!({"a": flags(&|g| g.z_spread_meaningful.a), "b": flags(&|g| g.z_spread_meaningful.b)}),
-            );
-            e.insert("findings".into(), findings_json(&found));
-        }
-        comparisons.push(entry);
-        peaks.push((
-            id,
-            per_seed
-                .iter()
-                .map(|m| m.peak_connection_force_n)
-                .collect::<Vec<_>>(),
-        ));
-        findings_table.push_str(&format!(
-            "| {id} | {} | {} | {} | {} | {} | {} mm vs {} mm | {} | {} | {} |\n",
-            count_cell(&found, |g| g.tethered_travels_less(0)),
-            mean_cell(&found, true, |g| g.forward_travel_difference_mm.a),
-            count_cell(&found, |g| g.tethered_travels_less(1)),
-            mean_cell(&found, true, |g| g.forward_travel_difference_mm.b),
-            count_cell(&found, |g| g.closer_in_z()),
-            mean_cell(&found, false, |g| g.tethered_final_z_gap_mm),
-            mean_cell(&found, false, |g| g.untethered_final_z_gap_mm),
-            axis_cell(&found, |g| g.dominant_axis),
-            axis_cell(&found, |g| g.dominant_axis_before_wall),
-            count_cell(&found, |g| g.y_smallest),
-        ));
-        let wall_cell = match (several, touched.len()) {
-            (_, 0) => "none".to_string(),
-            (false, _) => format!("⚠ {:.2} s", touched[0]),
-            (true, k) => format!("⚠ {k} of {}", walls.len()),
-        };
-        if !before_wall.is_empty() {
-            before_table.push_str(&format!(
-                "| {id} | OC{u_oc} vs OC{t_oc} | {} |\n",
-                metric_cells(&before_wall, &found_before)
-            ));
-        }
-        table.push_str(&format!(
-            "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {wall_cell} |\n",
-            cond.vx_m_s * 1000.0,
-            cond.vy_m_s * 1000.0,
-            metric_cells(&per_seed, &found)
-        ));
-        if let (Some(u), Some(t)) = (find(u_oc, seeds[0]), find(t_oc, seeds[0])) {
-            plots::comparison_plots(
-                &out.join("plots"),
-                id,
-                (u_oc, t_oc),
-                &u.samples,
-                &t.samples,
-                first_wall(u, t),
-            )?;
+        if !c.per_seed.is_empty() {
+            out.push(c);
         }
     }
-    // Does the peak connection force fall as Vx falls (comparisons 1, 2, 3), per seed
-    // compared in all of those run?
-    let falls: Vec<bool> = if peaks.len() >= 2 {
-        let n = peaks.iter().map(|(_, p)| p.len()).min().unwrap_or(0);
-        (0..n)
-            .filter_map(|k| peak_force_falls(&peaks.iter().map(|(_, p)| p[k]).collect::<Vec<_>>()))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let falls_line = if falls.is_empty() {
-        "Peak force against Vx: needs at least two comparisons.".to_string()
-    } else {
-        let k = falls.iter().filter(|&&f| f).count();
-        format!(
-            "Peak connection force falls as Vx falls (comparisons {}): {k} of {} seeds.",
-            peaks
-                .iter()
-                .map(|(id, _)| id.to_string())
-                .collect::<Vec<_>>()
-                .join(", "),
-            falls.len()
-        )
-    };
+    Ok(out)
+}
+
+/// Whether the peak connection force falls as Vx falls (comparisons 1, 2, 3), per
+/// seed compared in all of those run; empty with fewer than two comparisons.
+fn peak_falls(compared: &[Compared]) -> Vec<bool> {
+    if compared.len() < 2 {
+        return Vec::new();
+    }
+    let n = compared.iter().map(|c| c.per_seed.len()).min().unwrap_or(0);
+    (0..n)
+        .filter_map(|k| {
+            peak_force_falls(
+                &compared
+                    .iter()
+                    .map(|c| c.per_seed[k].peak_connection_force_n)
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect()
+}
+
+/// The suffixes of `comparison.json`'s metric entries: the mean over seeds, its
+/// standard deviation, and the same up to the first wall contact.
+#[derive(Clone, Copy)]
+pub enum Variant {
+    /// `max_dev_mm`, …
+    Mean,
+    /// `max_dev_mm_sd`, … (with several seeds).
+    Sd,
+    /// `max_dev_mm_before_wall`, …
+    BeforeWall,
+    /// `max_dev_mm_before_wall_sd`, …
+    BeforeWallSd,
+}
+
+impl Variant {
+    fn suffix(self) -> &'static str {
+        match self {
+            Variant::Mean => "",
+            Variant::Sd => "_sd",
+            Variant::BeforeWall => "_before_wall",
+            Variant::BeforeWallSd => "_before_wall_sd",
+        }
+    }
+}
+
+/// Puts metrics `m` into a comparison entry of `comparison.json` as `variant`.
+fn put_metrics(
+    entry: &mut serde_json::Map<String, Value>,
+    m: &Metrics,
+    variant: Variant,
+) -> CliResult<()> {
+    if let Value::Object(mo) = serde_json::to_value(m).map_err(|e| e.to_string())? {
+        for (k, v) in mo {
+            entry.insert(format!("{k}{}", variant.suffix()), v);
+        }
+    }
+    Ok(())
+}
+
+/// The metrics of a comparison entry of `comparison.json` as `variant`, typed; None
+/// where the entry has none (an sd of one seed, no wall contact in a study from
+/// before the metrics to it).
+pub fn get_metrics(entry: &Value, variant: Variant) -> Option<Metrics> {
+    // A ratio without a denominator (NaN) is written as null: read as 0, as the
+    // tables always have.
+    fn zero_nulls(v: &mut Value) {
+        match v {
+            Value::Null => *v = json!(0.0),
+            Value::Object(o) => o.values_mut().for_each(zero_nulls),
+            _ => {}
+        }
+    }
+    let mut m = serde_json::Map::new();
+    for info in METRIC_INFO {
+        let mut v = entry
+            .get(format!("{}{}", info.key, variant.suffix()))?
+            .clone();
+        zero_nulls(&mut v);
+        m.insert(info.key.into(), v);
+    }
+    serde_json::from_value(Value::Object(m)).ok()
+}
+
+/// Writes `comparison.json`: per comparison its metrics (mean, sd, up to the wall),
+/// wall contacts, ratio flags and findings; the peak-force trend; the runs.
+fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool]) -> CliResult<()> {
+    let several = study.seeds.len() > 1;
+    let mut comparisons = Vec::new();
+    for c in compared {
+        let touched = c.walls.iter().flatten().count();
+        let mut e = serde_json::Map::new();
+        e.insert("id".into(), json!(c.id));
+        e.insert("ocs".into(), json!([c.ocs.0, c.ocs.1]));
+        e.insert(
+            "vx_mm_s".into(),
+            json!((c.cond.vx_m_s * 1000.0).round() as i64),
+        );
+        e.insert(
+            "vy_mm_s".into(),
+            json!((c.cond.vy_m_s * 1000.0).round() as i64),
+        );
+        e.insert("seeds_compared".into(), json!(c.per_seed.len()));
+        let (mean, sd) = Metrics::mean_sd(&c.per_seed);
+        put_metrics(&mut e, &mean, Variant::Mean)?;
+        if several {
+            put_metrics(&mut e, &sd, Variant::Sd)?;
+        }
+        // Up to the first wall contact of either run (the whole run where none).
+        if !c.before_wall.is_empty() {
+            let (bm, bs) = Metrics::mean_sd(&c.before_wall);
+            put_metrics(&mut e, &bm, Variant::BeforeWall)?;
+            if several {
+                put_metrics(&mut e, &bs, Variant::BeforeWallSd)?;
+            }
+        }
+        e.insert("seeds_with_wall_contact".into(), json!(touched));
+        e.insert("first_wall_contact_s".into(), json!(c.walls));
+        // The ratios' raw values stay above; these say whether each seed's
+        // denominator was at least a grain diameter.
+        let flags = |f: &dyn Fn(&Findings) -> bool| c.found.iter().map(f).collect::<Vec<_>>();
+        e.insert(
+            "final_dx_pct_meaningful".into(),
+            json!({"a": flags(&|g| g.final_dx_meaningful.a), "b": flags(&|g| g.final_dx_meaningful.b)}),
+        );
+        e.insert(
+            "z_spread_ratio_meaningful".into(),
+            json!({"a": flags(&|g| g.z_spread_meaningful.a), "b": flags(&|g| g.z_spread_meaningful.b)}),
+        );
+        e.insert("findings".into(), findings_json(&c.found));
+        comparisons.push(Value::Object(e));
+    }
+    let runs = &study.runs;
     let doc = json!({
-        "scale": scale.name(),
-        "seeds": seeds.len(),
-        "seed_list": seeds,
-        "duration_s": duration,
+        "scale": study.scale.name(),
+        "seeds": study.seeds.len(),
+        "seed_list": study.seeds,
+        "duration_s": study.duration_s,
         "comparisons": comparisons,
         "peak_force_falls_with_vx": {
-            "comparisons": peaks.iter().map(|(id, _)| *id).collect::<Vec<_>>(),
+            "comparisons": compared.iter().map(|c| c.id).collect::<Vec<_>>(),
             "per_seed": falls,
             "count": falls.iter().filter(|&&f| f).count(),
         },
@@ -528,7 +622,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             "status": r.m.status.name(),
             "detectors": r.m.events,
         })).collect::<Vec<_>>(),
-        "not_compared": problems,
+        "not_compared": study.problems,
     });
     let jp = out.join("comparison.json");
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -536,7 +630,69 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
         &jp,
         serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?,
     )
-    .map_err(|e| format!("{}: {e}", jp.display()))?;
+    .map_err(|e| format!("{}: {e}", jp.display()))
+}
+
+/// Writes `comparison.md`: the metrics' table, the same up to the first wall
+/// contact, the signed findings, the peak-force trend, the bounces and the runs.
+fn write_markdown(
+    out: &Path,
+    study: &Shards,
+    compared: &[Compared],
+    falls: &[bool],
+) -> CliResult<()> {
+    let (runs, seeds, duration) = (&study.runs, &study.seeds, study.duration_s);
+    let several = seeds.len() > 1;
+    let (mut table, mut before_table, mut findings_table) =
+        (String::new(), String::new(), String::new());
+    for c in compared {
+        let (id, (u_oc, t_oc), found) = (c.id, c.ocs, &c.found);
+        let touched: Vec<f64> = c.walls.iter().flatten().copied().collect();
+        findings_table.push_str(&format!(
+            "| {id} | {} | {} | {} | {} | {} | {} mm vs {} mm | {} | {} | {} |\n",
+            count_cell(found, |g| g.tethered_travels_less(0)),
+            mean_cell(found, true, |g| g.forward_travel_difference_mm.a),
+            count_cell(found, |g| g.tethered_travels_less(1)),
+            mean_cell(found, true, |g| g.forward_travel_difference_mm.b),
+            count_cell(found, |g| g.closer_in_z()),
+            mean_cell(found, false, |g| g.tethered_final_z_gap_mm),
+            mean_cell(found, false, |g| g.untethered_final_z_gap_mm),
+            axis_cell(found, |g| g.dominant_axis),
+            axis_cell(found, |g| g.dominant_axis_before_wall),
+            count_cell(found, |g| g.y_smallest),
+        ));
+        let wall_cell = match (several, touched.len()) {
+            (_, 0) => "none".to_string(),
+            (false, _) => format!("⚠ {:.2} s", touched[0]),
+            (true, k) => format!("⚠ {k} of {}", c.walls.len()),
+        };
+        if !c.before_wall.is_empty() {
+            before_table.push_str(&format!(
+                "| {id} | OC{u_oc} vs OC{t_oc} | {} |\n",
+                metric_cells(&c.before_wall, &c.found_before)
+            ));
+        }
+        table.push_str(&format!(
+            "| {id} | OC{u_oc} vs OC{t_oc} | {:.0} | {:.0} | {} | {wall_cell} |\n",
+            c.cond.vx_m_s * 1000.0,
+            c.cond.vy_m_s * 1000.0,
+            metric_cells(&c.per_seed, found)
+        ));
+    }
+    let falls_line = if falls.is_empty() {
+        "Peak force against Vx: needs at least two comparisons.".to_string()
+    } else {
+        let k = falls.iter().filter(|&&f| f).count();
+        format!(
+            "Peak connection force falls as Vx falls (comparisons {}): {k} of {} seeds.",
+            compared
+                .iter()
+                .map(|c| c.id.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            falls.len()
+        )
+    };
     let run_list = runs
         .iter()
         .map(|r| {
@@ -575,10 +731,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
             })
         })
         .collect();
-    let missing = if problems.is_empty() {
+    let missing = if study.problems.is_empty() {
         String::new()
     } else {
-        format!("\nNot compared:\n\n- {}\n", problems.join("\n- "))
+        format!("\nNot compared:\n\n- {}\n", study.problems.join("\n- "))
     };
     let md = format!(
         "# tetherdem comparison ({} scale, {} seed{}, {duration} s)\n\n\
@@ -602,14 +758,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
          | run | detector | first impact: normal restitution | horizontal speed kept | hops | first wall contact |\n\
          |---|---|---|---|---|---|\n{bounces}\n\
          Runs: {run_list}\n{missing}",
-        scale.name(),
+        study.scale.name(),
         seeds.len(),
         if several { "s" } else { "" },
     );
     let mdp = out.join("comparison.md");
-    std::fs::write(&mdp, md).map_err(|e| format!("{}: {e}", mdp.display()))?;
-    Ok(MergeReport {
-        done: runs.iter().filter(|r| r.m.status == Status::Done).count(),
-        problems,
-    })
+    std::fs::write(&mdp, md).map_err(|e| format!("{}: {e}", mdp.display()))
 }

@@ -4,6 +4,7 @@
 //! `sweep.csv`, `sweep.md` and one SVG per swept key of every metric against it.
 
 use crate::common::CliResult;
+use crate::merge::{get_metrics, Variant};
 use crate::shard::StudyOptions;
 use crate::study::{check_seeds, parse_ocs, run_study, write_study, Study, StudyFlags};
 use clap::Args;
@@ -11,6 +12,7 @@ use plotters::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use tetherdem::findings::{Axis as FAxis, Findings};
+use tetherdem::metrics::Metrics;
 use tetherdem::OperatingCondition;
 
 /// Arguments of `tetherdem sweep`.
@@ -90,36 +92,15 @@ fn grid(axes: &[Axis]) -> Vec<Vec<(String, Value)>> {
     points
 }
 
-/// The metrics of a comparison entry of `comparison.json`, flattened:
-/// (column name, mean, sd).
-const METRICS: [(&str, &str, &str); 8] = [
-    ("max_dev_x_mm", "max_dev_mm", "x"),
-    ("max_dev_y_mm", "max_dev_mm", "y"),
-    ("max_dev_z_mm", "max_dev_mm", "z"),
-    ("final_dx_a_pct", "final_dx_pct", "a"),
-    ("final_dx_b_pct", "final_dx_pct", "b"),
-    ("z_spread_a", "z_spread_ratio", "a"),
-    ("z_spread_b", "z_spread_ratio", "b"),
-    ("peak_connection_force_n", "peak_connection_force_n", ""),
-];
-
-/// `sweep.csv`'s names of the same metrics taken up to the first wall contact
-/// (`comparison.json`'s `..._before_wall` entries), in the order of [`METRICS`].
-const BEFORE_WALL: [&str; 8] = [
-    "max_dev_x_before_wall_mm",
-    "max_dev_y_before_wall_mm",
-    "max_dev_z_before_wall_mm",
-    "final_dx_a_before_wall_pct",
-    "final_dx_b_before_wall_pct",
-    "z_spread_a_before_wall",
-    "z_spread_b_before_wall",
-    "peak_connection_force_before_wall_n",
-];
-
-fn metric(entry: &Value, group: &str, part: &str, suffix: &str) -> f64 {
-    let v = &entry[format!("{group}{suffix}")];
-    let v = if part.is_empty() { v } else { &v[part] };
-    v.as_f64().unwrap_or(0.0)
+/// The eight values of `entry`'s metrics as `variant` (zeros where it has none: the
+/// sd of a single seed).
+fn metric_values(entry: &Value, variant: Variant) -> Vec<f64> {
+    get_metrics(entry, variant)
+        .unwrap_or_default()
+        .flat()
+        .iter()
+        .map(|(_, v)| *v)
+        .collect()
 }
 
 /// Runs the sweep and writes its outputs.
@@ -300,34 +281,15 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
                     hop_n += 1.0;
                 }
             }
-            let several = c.get("max_dev_mm_sd").is_some();
             rows.push(Row {
                 point: i,
                 values: p.iter().map(|(_, v)| v.clone()).collect(),
                 comparison: c["id"].as_u64().unwrap_or(0),
                 seeds: c["seeds_compared"].as_u64().unwrap_or(0),
-                means: METRICS
-                    .iter()
-                    .map(|(_, g, k)| metric(c, g, k, ""))
-                    .collect(),
-                sds: METRICS
-                    .iter()
-                    .map(|(_, g, k)| if several { metric(c, g, k, "_sd") } else { 0.0 })
-                    .collect(),
-                wall_means: METRICS
-                    .iter()
-                    .map(|(_, g, k)| metric(c, &format!("{g}_before_wall"), k, ""))
-                    .collect(),
-                wall_sds: METRICS
-                    .iter()
-                    .map(|(_, g, k)| {
-                        if several {
-                            metric(c, &format!("{g}_before_wall"), k, "_sd")
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect(),
+                means: metric_values(c, Variant::Mean),
+                sds: metric_values(c, Variant::Sd),
+                wall_means: metric_values(c, Variant::BeforeWall),
+                wall_sds: metric_values(c, Variant::BeforeWallSd),
                 first_restitution: if e_n > 0.0 { e_sum / e_n } else { f64::NAN },
                 hops: if hop_n > 0.0 { hops / hop_n } else { f64::NAN },
                 wall_seeds: c["seeds_with_wall_contact"].as_u64().unwrap_or(0),
@@ -341,13 +303,11 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
     let mut header: Vec<String> = vec!["point".into()];
     header.extend(axes.iter().map(|a| a.key.clone()));
     header.extend(["comparison".into(), "seeds".into()]);
-    for (name, _, _) in METRICS {
-        header.push(name.into());
-        header.push(format!("{name}_sd"));
-    }
-    for name in BEFORE_WALL {
-        header.push(name.into());
-        header.push(format!("{name}_sd"));
+    for names in [Metrics::COLUMNS.map(|c| c.0), Metrics::COLUMNS.map(|c| c.1)] {
+        for name in names {
+            header.push(name.into());
+            header.push(format!("{name}_sd"));
+        }
     }
     header.extend([
         "first_impact_restitution".into(),
@@ -364,8 +324,8 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
     let mut md = format!(
         "# tetherdem sweep\n\nEach row: one grid point and one comparison of the model (mean ± standard deviation over the seeds; first-impact restitution and hops averaged over both runs' detectors). The grid points' studies are in `points/p{{i}}/`.\n\n| point | {} | comparison | seeds | {} | first-impact e | hops | seeds with wall contact |\n|{}\n",
         axes.iter().map(|a| a.key.as_str()).collect::<Vec<_>>().join(" | "),
-        METRICS.iter().map(|m| m.0).collect::<Vec<_>>().join(" | "),
-        "---|".repeat(axes.len() + METRICS.len() + 6)
+        Metrics::COLUMNS.map(|m| m.0).join(" | "),
+        "---|".repeat(axes.len() + Metrics::COLUMNS.len() + 6)
     );
     for r in &rows {
         let mut c: Vec<String> = vec![format!("p{}", r.point)];
@@ -523,7 +483,7 @@ fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()>
             let x = r.values[k].as_f64().unwrap_or(0.0);
             let l = label(r);
             let pt = match m {
-                m if m < METRICS.len() => (x, r.means[m], r.sds[m]),
+                m if m < Metrics::COLUMNS.len() => (x, r.means[m], r.sds[m]),
                 _ => (x, r.first_restitution, 0.0),
             };
             match lines.iter_mut().find(|(n, _)| *n == l) {
