@@ -3,6 +3,7 @@
 //! effective radius and mass, the contact points' relative velocity, the law
 //! ([`contact_force`]), both torques and both rolling-friction amounts.
 
+use crate::grains::Grains;
 use crate::hertz_mindlin::{contact_force, Contact};
 use crate::material::PairConstants;
 use crate::rolling_friction::relative_torque;
@@ -180,5 +181,43 @@ pub fn contact_site(
         torque_b,
         roll_a: amount * lever(a, ca),
         roll_b: if flat { 0.0 } else { amount * lever(b, cb) },
+    }
+}
+
+/// Counts and the worst overlap seen in one step's contact stages.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ContactStats {
+    /// Number of contacts evaluated (contacts between sleeping grains are not).
+    pub count: usize,
+    /// Largest overlap divided by the smaller radius of its pair.
+    pub max_overlap_ratio: f64,
+    /// A grain in the contact with the largest overlap.
+    pub worst_grain: usize,
+}
+
+impl ContactStats {
+    /// Records one contact with overlap `overlap` (m) between bodies whose smaller
+    /// radius is `r_min` (m), involving grain `grain`.
+    #[inline(always)]
+    pub fn record(&mut self, overlap: f64, r_min: f64, grain: usize) {
+        self.count += 1;
+        // overlap / r_min > max, without a division in the common case.
+        if overlap > self.max_overlap_ratio * r_min {
+            self.max_overlap_ratio = overlap / r_min;
+            self.worst_grain = grain;
+        }
+    }
+}
+
+/// Grain `i` as one side of a contact.
+#[inline(always)]
+pub fn grain_side(g: &Grains, i: usize) -> Side {
+    Side {
+        radius: g.radius[i],
+        inv_mass: g.inv_mass[i],
+        vel: g.vel[i],
+        omega: g.omega[i],
+        inv_inertia: InvInertia::Sphere(g.inv_inertia[i]),
+        effective_lever: false,
     }
 }

@@ -5,7 +5,7 @@
 //! walls (see [`crate::rolling_friction`]).
 
 use crate::contact_site::{contact_site, reduced, InvInertia, Side};
-use crate::contacts::{grain_side, ContactStats};
+use crate::contact_site::{grain_side, ContactStats};
 use crate::grains::Grains;
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;

@@ -5,7 +5,7 @@
 //! restitution coefficient, and the friction coefficients. [`PairConstants::new`]
 //! computes them from two [`Material`]s and a [`PairProps`] and nothing else does.
 
-use crate::params::{
+use crate::conventions::{
     Conventions, CoulombCap, RollingLever, RollingModel, SlidingHistory, VelocityLever,
 };
 use serde::{Deserialize, Serialize};

@@ -2,8 +2,8 @@
 //! between them, the tether's substeps, and a bed's saved contact histories read out
 //! and put back.
 
+use crate::contact_constants::ContactConstants;
 use crate::grains::{ContactRecord, Grains};
-use crate::pair_table::Constants;
 use crate::params::{Scenario, WallName};
 use crate::rigid_body::RigidBody;
 use crate::tether::{Anchor, Tether};
@@ -17,7 +17,7 @@ impl World {
     pub(crate) fn build_detectors(
         s: &Scenario,
         g: &Grains,
-        c: &Constants,
+        c: &ContactConstants,
         dt: f64,
     ) -> (Vec<RigidBody>, Option<Tether>) {
         let d = &s.detectors;
@@ -95,7 +95,7 @@ impl World {
     pub(crate) fn tether_substeps(
         s: &Scenario,
         g: &Grains,
-        c: &Constants,
+        c: &ContactConstants,
         t: &Tether,
         dt: f64,
     ) -> usize {

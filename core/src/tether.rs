@@ -28,7 +28,7 @@
 //! modelled.
 
 use crate::contact_site::{contact_site, Side};
-use crate::contacts::{grain_side, ContactStats};
+use crate::contact_site::{grain_side, ContactStats};
 use crate::grains::Grains;
 use crate::material::PairConstants;
 use crate::neighbour_grid::CellGrid;

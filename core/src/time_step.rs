@@ -2,9 +2,9 @@
 //! it exceeds the Rayleigh limit or resolves a binary Hertz contact at the scenario's
 //! largest speed in fewer than the required number of steps.
 
+use crate::contact_constants::ContactConstants;
 use crate::grains::Grains;
 use crate::material::PairConstants;
-use crate::pair_table::Constants;
 use crate::params::{InvalidField, Scenario};
 use glam::DVec3;
 
@@ -122,7 +122,11 @@ pub fn max_speed(s: &Scenario, g: &Grains) -> f64 {
 
 /// The step for scenario `s` with grains `g` and pair constants `c`: the checks
 /// of every pair type present, then [`choose`].
-pub fn for_scenario(s: &Scenario, g: &Grains, c: &Constants) -> Result<StepChoice, InvalidField> {
+pub fn for_scenario(
+    s: &Scenario,
+    g: &Grains,
+    c: &ContactConstants,
+) -> Result<StepChoice, InvalidField> {
     let (r, m) = smallest_grain(s, g);
     let speed = max_speed(s, g);
     let mut checks = vec![PairCheck {

@@ -6,7 +6,7 @@
 //! as LAMMPS's granular walls; or rigid; or a material of its own).
 
 use crate::contact_site::{contact_site, Side};
-use crate::contacts::{grain_side, ContactStats};
+use crate::contact_site::{grain_side, ContactStats};
 use crate::grains::Grains;
 use crate::material::PairConstants;
 use crate::sleep::Sleep;

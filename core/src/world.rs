@@ -1,10 +1,11 @@
 //! The world: grains, walls, detectors and tether, and [`World::step`], which reads as
 //! the list of its stages.
 
-use crate::contacts::{frozen_grain_load, grain_grain_contacts, ContactStats};
+use crate::contact_site::ContactStats;
 use crate::detector_contacts::{
     detector_detector_contact, detector_wall_contacts, grain_detector_contacts, DetectorHistory,
 };
+use crate::grain_contacts::{frozen_grain_load, grain_grain_contacts};
 use crate::grains::{GrainRecord, Grains};
 use crate::integrate::{integrate_grains, Quiet};
 use crate::neighbour_grid::NeighbourList;
@@ -17,7 +18,7 @@ use crate::time_step::{self, StepChoice};
 use crate::walls::{frozen_wall_load, grain_wall_contacts, groove_planes, Walls};
 use glam::DVec3;
 
-pub use crate::pair_table::Constants;
+pub use crate::contact_constants::ContactConstants;
 pub use crate::step_error::StepError;
 
 /// Everything that is simulated.
@@ -48,7 +49,7 @@ pub struct World {
     /// Verlet list and grain–grain histories.
     pub neighbours: NeighbourList,
     /// Contact constants.
-    pub constants: Constants,
+    pub constants: ContactConstants,
     /// Contact statistics of the last step.
     pub stats: ContactStats,
     /// The detectors a and b (empty when disabled).
@@ -97,7 +98,7 @@ impl World {
             (Vec::new(), Vec::new())
         };
         let walls = Walls::new(planes, ids, grains.len());
-        let constants = Constants::new(scenario);
+        let constants = ContactConstants::new(scenario);
         let step_choice = time_step::for_scenario(scenario, &grains, &constants)?;
         let r_min = if grains.is_empty() {
             0.5 * scenario.grains.diameter_m
@@ -442,7 +443,7 @@ impl World {
 
     /// Restores the contact constants of the scenario.
     pub fn restore_constants(&mut self) {
-        self.constants = Constants::new(&self.scenario);
+        self.constants = ContactConstants::new(&self.scenario);
     }
 
     /// Keeps only the grains with `keep[i]`; contact histories are dropped and every

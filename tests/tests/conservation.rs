@@ -2,7 +2,7 @@
 //! the first order of the symplectic Euler integrator), linear and angular momentum
 //! with friction on.
 
-use tetherdem::contacts::grain_grain_energy;
+use tetherdem::grain_contacts::grain_grain_energy;
 use tetherdem::hertz_mindlin::hertz_energy;
 use tetherdem::{DVec3, World};
 use tetherdem_tests::{bare_scenario, lattice, Lcg};

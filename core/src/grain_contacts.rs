@@ -3,7 +3,7 @@
 //! (see [`crate::sleep`]); and the read-only evaluation of a sleeping grain's frozen
 //! contacts for its wake check.
 
-use crate::contact_site::{InvInertia, Side};
+use crate::contact_site::ContactStats;
 use crate::grain_pair::{ball, grain_pair_load, grain_pair_load2, Balls2, PairLoad, Touch, Touch2};
 use crate::grains::{GrainLoads, GrainSlices, Grains};
 use crate::hertz_mindlin::hertz_energy;
@@ -12,31 +12,6 @@ use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
 use crate::sleep::Sleep;
 use glam::DVec3;
-
-/// Counts and the worst overlap seen in one step's contact stages.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ContactStats {
-    /// Number of contacts evaluated (contacts between sleeping grains are not).
-    pub count: usize,
-    /// Largest overlap divided by the smaller radius of its pair.
-    pub max_overlap_ratio: f64,
-    /// A grain in the contact with the largest overlap.
-    pub worst_grain: usize,
-}
-
-impl ContactStats {
-    /// Records one contact with overlap `overlap` (m) between bodies whose smaller
-    /// radius is `r_min` (m), involving grain `grain`.
-    #[inline(always)]
-    pub fn record(&mut self, overlap: f64, r_min: f64, grain: usize) {
-        self.count += 1;
-        // overlap / r_min > max, without a division in the common case.
-        if overlap > self.max_overlap_ratio * r_min {
-            self.max_overlap_ratio = overlap / r_min;
-            self.worst_grain = grain;
-        }
-    }
-}
 
 /// Hertz–Mindlin between grains i and j (the pair's row owner i, its history `xi`),
 /// or None when they do not touch: the load and the overlap (m).
@@ -67,19 +42,6 @@ pub fn pair_load(
         dt,
     );
     Some((l, overlap))
-}
-
-/// Grain `i` as one side of a contact.
-#[inline(always)]
-pub fn grain_side(g: &Grains, i: usize) -> Side {
-    Side {
-        radius: g.radius[i],
-        inv_mass: g.inv_mass[i],
-        vel: g.vel[i],
-        omega: g.omega[i],
-        inv_inertia: InvInertia::Sphere(g.inv_inertia[i]),
-        effective_lever: false,
-    }
 }
 
 /// Grain–grain contacts of one material pair: adds forces, torques and rolling

@@ -7,7 +7,7 @@ use crate::params::{Scenario, WallKind, WallMaterial};
 
 /// Contact constants of every pair type, derived once from the scenario.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Constants {
+pub struct ContactConstants {
     /// Grain–grain.
     pub grain_grain: PairConstants,
     /// Grain–wall.
@@ -22,7 +22,7 @@ pub struct Constants {
     pub detector_detector: PairConstants,
 }
 
-impl Constants {
+impl ContactConstants {
     /// From the scenario's materials and pair table.
     pub fn new(s: &Scenario) -> Self {
         let gm = s.grains.material;
@@ -37,7 +37,7 @@ impl Constants {
         let pair = |a: &Material, b: Partner, p: &PairProps| {
             PairConstants::new(a, b, p).with_conventions(conv)
         };
-        Constants {
+        ContactConstants {
             grain_grain: pair(&gm, Partner::Body(gm), &s.pairs.grain_grain),
             grain_wall: pair(&gm, wall, &s.pairs.grain_wall),
             grain_detector: pair(&gm, Partner::Body(dm), &s.pairs.grain_detector),
