@@ -45,7 +45,9 @@
 //! so with sleeping off (or before any grain sleeps) the contact stages visit pairs
 //! in exactly the order they would without this module.
 
+use crate::grains::Grains;
 use crate::params::SleepParams;
+use crate::rolling_friction::static_rolling;
 use glam::DVec3;
 
 /// Per-grain sleep state and the lists the step works from.
@@ -205,6 +207,54 @@ impl Sleep {
         for i in 0..self.awake.len() {
             self.wake(i);
         }
+        self.merge_woken();
+    }
+
+    /// The wake rule, for each sleeping grain that felt a force from an awake body
+    /// this step: its frozen contacts are evaluated (read only) by `frozen` (its
+    /// grain–grain and its wall loads: force N, torque N·m, rolling amount N·m, added
+    /// in that order); it wakes, keeping the load, when the net force with `gravity`
+    /// (m/s²) would accelerate it by more than `wake_acceleration_m_s2`, or the torque
+    /// spin it up past the same at its surface over step `dt` (s). The others, and
+    /// fixed grains, drop what they gathered.
+    pub fn wake_check(
+        &mut self,
+        g: &mut Grains,
+        gravity: DVec3,
+        dt: f64,
+        frozen: impl Fn(&Grains, &Sleep, usize) -> [(DVec3, DVec3, f64); 2],
+    ) {
+        let boundary = self.take_boundary();
+        let a2 = self.wake_acceleration_m_s2 * self.wake_acceleration_m_s2;
+        for &k in &boundary {
+            let k = k as usize;
+            if self.fixed[k] != 0 {
+                // Fixed grains never wake: drop what they gathered.
+                g.force[k] = DVec3::ZERO;
+                g.torque[k] = DVec3::ZERO;
+                g.roll[k] = 0.0;
+                continue;
+            }
+            let [(f1, t1, r1), (f2, t2, r2)] = frozen(g, self, k);
+            let f = g.force[k] + f1 + f2;
+            let t = g.torque[k] + t1 + t2;
+            let roll = g.roll[k] + r1 + r2;
+            let acc = f * g.inv_mass[k] + gravity;
+            let inv_i = g.inv_inertia[k];
+            let spin = static_rolling(dt * inv_i * t, roll * dt * inv_i);
+            let spin2 = spin.length_squared() * g.radius[k] * g.radius[k];
+            if acc.length_squared() > a2 || spin2 > a2 * dt * dt {
+                g.force[k] = f;
+                g.torque[k] = t;
+                g.roll[k] = roll;
+                self.wake(k);
+            } else {
+                g.force[k] = DVec3::ZERO;
+                g.torque[k] = DVec3::ZERO;
+                g.roll[k] = 0.0;
+            }
+        }
+        self.return_boundary(boundary);
         self.merge_woken();
     }
 

@@ -11,7 +11,6 @@ use crate::integrate::{integrate_grains, Quiet};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario, WallName};
 use crate::rigid_body::RigidBody;
-use crate::rolling_friction::static_rolling;
 use crate::sleep::Sleep;
 use crate::tether::Tether;
 use crate::time_step::{self, StepChoice};
@@ -288,50 +287,14 @@ impl World {
     /// integrated in this step, when the net force would accelerate it by more than
     /// `sleep.wake_acceleration_m_s2`. The others drop the gathered load.
     fn wake_check(&mut self) {
-        let boundary = self.sleep.take_boundary();
-        let (dt, a) = (self.dt, self.sleep.wake_acceleration_m_s2);
-        let a2 = a * a;
-        for &k in &boundary {
-            let k = k as usize;
-            if self.sleep.fixed[k] != 0 {
-                // Fixed grains never wake: drop what they gathered.
-                let g = &mut self.grains;
-                g.force[k] = DVec3::ZERO;
-                g.torque[k] = DVec3::ZERO;
-                g.roll[k] = 0.0;
-                continue;
-            }
-            let g = &self.grains;
-            let (f1, t1, r1) = frozen_grain_load(
-                g,
-                &self.neighbours,
-                &self.constants.grain_grain,
-                dt,
-                &self.sleep,
-                k,
-            );
-            let (f2, t2, r2) = frozen_wall_load(g, &self.walls, &self.constants.grain_wall, dt, k);
-            let f = g.force[k] + f1 + f2;
-            let t = g.torque[k] + t1 + t2;
-            let roll = g.roll[k] + r1 + r2;
-            let acc = f * g.inv_mass[k] + self.gravity;
-            let inv_i = g.inv_inertia[k];
-            let spin = static_rolling(dt * inv_i * t, roll * dt * inv_i);
-            let spin2 = spin.length_squared() * g.radius[k] * g.radius[k];
-            let g = &mut self.grains;
-            if acc.length_squared() > a2 || spin2 > a2 * dt * dt {
-                g.force[k] = f;
-                g.torque[k] = t;
-                g.roll[k] = roll;
-                self.sleep.wake(k);
-            } else {
-                g.force[k] = DVec3::ZERO;
-                g.torque[k] = DVec3::ZERO;
-                g.roll[k] = 0.0;
-            }
-        }
-        self.sleep.return_boundary(boundary);
-        self.sleep.merge_woken();
+        let (dt, nb, walls, c) = (self.dt, &self.neighbours, &self.walls, &self.constants);
+        self.sleep
+            .wake_check(&mut self.grains, self.gravity, dt, |g, sleep, k| {
+                [
+                    frozen_grain_load(g, nb, &c.grain_grain, dt, sleep, k),
+                    frozen_wall_load(g, walls, &c.grain_wall, dt, k),
+                ]
+            });
     }
 
     /// Stage 10, sleeping: grains quiet for `sleep.time_s` fall asleep.
