@@ -86,13 +86,7 @@ impl World {
     /// Bytes held by the grains, the neighbour list and the wall histories.
     pub fn memory_bytes(&self) -> usize {
         let v3 = std::mem::size_of::<DVec3>();
-        let g = &self.grains;
-        g.pos.capacity() * v3 * 5
-            + (g.roll.capacity()
-                + g.radius.capacity()
-                + g.inv_mass.capacity()
-                + g.inv_inertia.capacity())
-                * 8
+        self.grains.memory_bytes()
             + self.neighbours.memory_bytes()
             + self.walls.history.capacity() * v3
             + self.walls.live.capacity()

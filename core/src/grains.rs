@@ -120,6 +120,20 @@ impl GrainRecord {
 }
 
 impl Grains {
+    /// Bytes held by the grains' arrays (their capacities), every array counted.
+    pub fn memory_bytes(&self) -> usize {
+        let v3 = std::mem::size_of::<DVec3>();
+        let f = std::mem::size_of::<f64>();
+        [&self.pos, &self.vel, &self.omega, &self.force, &self.torque]
+            .iter()
+            .map(|a| a.capacity() * v3)
+            .sum::<usize>()
+            + [&self.roll, &self.radius, &self.inv_mass, &self.inv_inertia]
+                .iter()
+                .map(|a| a.capacity() * f)
+                .sum::<usize>()
+    }
+
     /// Grains of material `m` from records.
     pub fn from_records(records: &[GrainRecord], m: &Material) -> Self {
         let mut g = Grains::default();
