@@ -28,39 +28,146 @@ pub struct World {
     /// state carries the scenario beside it and puts it back (see
     /// [`World::with_scenario`]).
     #[serde(skip)]
-    pub scenario: Scenario,
+    pub(crate) scenario: Scenario,
     /// Simulated time (s).
-    pub time_s: f64,
+    pub(crate) time_s: f64,
     /// Steps taken.
-    pub steps: u64,
+    pub(crate) steps: u64,
     /// Time step (s).
-    pub dt: f64,
+    pub(crate) dt: f64,
     /// The step's checks.
-    pub step_choice: StepChoice,
+    pub(crate) step_choice: StepChoice,
     /// Gravity (m/s²); bed preparation changes it.
-    pub gravity: DVec3,
+    pub(crate) gravity: DVec3,
     /// Artificial viscous damping on grains (1/s); 0 except in bed preparation.
-    pub damping_per_s: f64,
+    pub(crate) damping_per_s: f64,
     /// The grains.
-    pub grains: Grains,
+    pub(crate) grains: Grains,
     /// Floor and side walls.
-    pub walls: Walls,
+    pub(crate) walls: Walls,
     /// Verlet list and grain–grain histories.
-    pub neighbours: NeighbourList,
+    pub(crate) neighbours: NeighbourList,
     /// Contact constants.
-    pub constants: ContactConstants,
+    pub(crate) constants: ContactConstants,
     /// Contact statistics of the last step.
-    pub stats: ContactStats,
+    pub(crate) stats: ContactStats,
     /// The detectors a and b (empty when disabled).
-    pub detectors: Vec<RigidBody>,
+    pub(crate) detectors: Vec<RigidBody>,
     /// Their contact histories.
-    pub detector_history: Vec<DetectorHistory>,
+    pub(crate) detector_history: Vec<DetectorHistory>,
     /// History of the detector–detector contact (m).
-    pub detector_pair_xi: DVec3,
+    pub(crate) detector_pair_xi: DVec3,
     /// The tether, when present.
-    pub tether: Option<Tether>,
+    pub(crate) tether: Option<Tether>,
     /// Which grains sleep (see [`crate::sleep`]).
-    pub sleep: Sleep,
+    pub(crate) sleep: Sleep,
+}
+
+/// What callers outside the solver read and set: the world's state is its own, and
+/// the stages are the only code that changes it during a step.
+impl World {
+    /// The scenario the world was built from.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+    /// Simulated time (s).
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// The step's checks.
+    pub fn step_choice(&self) -> &StepChoice {
+        &self.step_choice
+    }
+    /// Gravity (m/s²).
+    pub fn gravity(&self) -> DVec3 {
+        self.gravity
+    }
+    /// Sets gravity (m/s²), as bed preparation ramps it.
+    pub fn set_gravity(&mut self, g: DVec3) {
+        self.gravity = g;
+    }
+    /// Artificial viscous damping on grains (1/s).
+    pub fn damping_per_s(&self) -> f64 {
+        self.damping_per_s
+    }
+    /// Sets the artificial damping on grains (1/s), as bed preparation does.
+    pub fn set_damping_per_s(&mut self, d: f64) {
+        self.damping_per_s = d;
+    }
+    /// The grains.
+    pub fn grains(&self) -> &Grains {
+        &self.grains
+    }
+    /// The grains, to set up a test or a bed (positions, velocities); the
+    /// neighbour list notices moves at the next step.
+    pub fn grains_mut(&mut self) -> &mut Grains {
+        &mut self.grains
+    }
+    /// Floor and side walls.
+    pub fn walls(&self) -> &Walls {
+        &self.walls
+    }
+    /// The walls, to set up a test with other planes.
+    pub fn walls_mut(&mut self) -> &mut Walls {
+        &mut self.walls
+    }
+    /// Verlet list and grain–grain histories.
+    pub fn neighbours(&self) -> &NeighbourList {
+        &self.neighbours
+    }
+    /// Contact constants.
+    pub fn constants(&self) -> &ContactConstants {
+        &self.constants
+    }
+    /// Contact statistics of the last step.
+    pub fn stats(&self) -> &ContactStats {
+        &self.stats
+    }
+    /// The detectors a and b (empty when disabled).
+    pub fn detectors(&self) -> &[RigidBody] {
+        &self.detectors
+    }
+    /// The detectors, to set up a test (their poses and momenta).
+    pub fn detectors_mut(&mut self) -> &mut [RigidBody] {
+        &mut self.detectors
+    }
+    /// The detectors' contact histories.
+    pub fn detector_history(&self) -> &[DetectorHistory] {
+        &self.detector_history
+    }
+    /// Forgets the detector–detector contact's history, as for detectors placed anew.
+    pub fn clear_detector_pair_history(&mut self) {
+        self.detector_pair_xi = DVec3::ZERO;
+    }
+    /// The tether, when present.
+    pub fn tether(&self) -> Option<&Tether> {
+        self.tether.as_ref()
+    }
+    /// Puts tether `t` into the world as it is, its substeps unchanged (for tests of
+    /// the tether alone; [`World::set_tether`] chooses them for the world).
+    pub fn insert_tether(&mut self, t: Tether) {
+        self.tether = Some(t);
+    }
+    /// Removes the tether.
+    pub fn remove_tether(&mut self) {
+        self.tether = None;
+    }
+    /// Which grains sleep.
+    pub fn sleep(&self) -> &Sleep {
+        &self.sleep
+    }
+    /// The sleep state, to set up a test or a bed.
+    pub fn sleep_mut(&mut self) -> &mut Sleep {
+        &mut self.sleep
+    }
 }
 
 impl World {

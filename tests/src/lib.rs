@@ -82,9 +82,9 @@ pub fn lattice(n: usize, spacing: f64, r: f64, v: f64, w: f64, rng: &mut Lcg) ->
 
 /// Total linear momentum of grains, detectors and free tether nodes (kg·m/s).
 pub fn total_momentum(w: &World) -> DVec3 {
-    let g = &w.grains;
+    let g = w.grains();
     let grains: DVec3 = (0..g.len()).map(|i| g.vel[i] / g.inv_mass[i]).sum();
-    let nodes: DVec3 = w.tether.as_ref().map_or(DVec3::ZERO, |t| {
+    let nodes: DVec3 = w.tether().map_or(DVec3::ZERO, |t| {
         t.vel
             .iter()
             .zip(&t.inv_mass)
@@ -92,5 +92,5 @@ pub fn total_momentum(w: &World) -> DVec3 {
             .map(|(v, m)| *v / *m)
             .sum()
     });
-    grains + nodes + w.detectors.iter().map(|d| d.momentum).sum::<DVec3>()
+    grains + nodes + w.detectors().iter().map(|d| d.momentum).sum::<DVec3>()
 }

@@ -56,11 +56,11 @@ fn largest_move_in_20_s(s: &Scenario, bed: &PreparedBed) -> f64 {
     s.sleep.enabled = false;
     let mut w = World::new(&s, &bed.grains).expect("valid");
     w.restore_contacts(&bed.contacts).expect("contacts");
-    let start = w.grains.pos.clone();
-    while w.time_s < 20.0 {
+    let start = w.grains().pos.clone();
+    while w.time_s() < 20.0 {
         w.step().expect("stable");
     }
-    w.grains
+    w.grains()
         .pos
         .iter()
         .zip(&start)
@@ -143,12 +143,12 @@ fn poured_bed_packs_and_stays_at_rest() {
         "surface at {top} m for a 0.12 m bed"
     );
     let mut w = World::new(&s, &bed.grains).expect("valid");
-    let start: Vec<DVec3> = w.grains.pos.clone();
-    for _ in 0..(1.0 / w.dt).ceil() as u64 {
+    let start: Vec<DVec3> = w.grains().pos.clone();
+    for _ in 0..(1.0 / w.dt()).ceil() as u64 {
         w.step().expect("stable");
     }
     let moves: Vec<f64> = w
-        .grains
+        .grains()
         .pos
         .iter()
         .zip(&start)
@@ -156,8 +156,8 @@ fn poured_bed_packs_and_stays_at_rest() {
         .collect();
     let moved = moves.iter().copied().fold(0.0, f64::max);
     let mean_move = moves.iter().sum::<f64>() / moves.len() as f64;
-    let top1 = surface_height(&w.grains.records());
-    let speed = w.grains.mean_speed();
+    let top1 = surface_height(&w.grains().records());
+    let speed = w.grains().mean_speed();
     println!("after 1 s at 0.01 m/s²: mean move {mean_move:.3e} m, largest {moved:.3e} m, surface {top1:.4} m, mean speed {speed:.3e} m/s");
     assert!(mean_move < 5e-5, "grains moved {mean_move} m on average");
     assert!(moved < 0.1 * s.grains.diameter_m, "a grain moved {moved} m");
@@ -192,15 +192,15 @@ fn poured_pile_angle_of_repose() {
     // just above the apex.
     let target = 800;
     let per_batch = 5;
-    let every = (0.02 / w.dt).round() as u64;
+    let every = (0.02 / w.dt()).round() as u64;
     let near_axis =
         |p: &DVec3| (p.x - centre.x).powi(2) + (p.z - centre.z).powi(2) < (6.0 * r).powi(2);
     let mut polls = 0;
-    while w.grains.len() < target && polls < 5000 {
+    while w.grains().len() < target && polls < 5000 {
         polls += 1;
         // Release just above the apex of the grains resting near the axis, once the
         // grains released before have fallen clear of the funnel.
-        let g = &w.grains;
+        let g = w.grains();
         let apex = (0..g.len())
             .filter(|&i| g.vel[i].length() < 0.05 && near_axis(&g.pos[i]))
             .map(|i| g.pos[i].y)
@@ -231,13 +231,13 @@ fn poured_pile_angle_of_repose() {
             w.step().expect("stable");
         }
     }
-    for _ in 0..(1.0 / w.dt) as u64 {
+    for _ in 0..(1.0 / w.dt()) as u64 {
         w.step().expect("stable");
     }
     // Surface height per radial bin of one diameter, then a least-squares line over
     // the flank: the bins between 20% and 80% of the apex height (not the toe, where
     // single grains roll out, nor the rounded apex).
-    let recs = w.grains.records();
+    let recs = w.grains().records();
     let rad = |p: DVec3| ((p.x - centre.x).powi(2) + (p.z - centre.z).powi(2)).sqrt();
     let profile: Vec<(f64, f64)> = (0..25)
         .map(|b| {

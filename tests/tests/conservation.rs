@@ -9,13 +9,13 @@ use tetherdem_tests::{bare_scenario, lattice, Lcg};
 
 /// Kinetic plus elastic (grain–grain and grain–wall Hertz) energy (J).
 fn total_energy(w: &World) -> f64 {
-    let mut u =
-        w.kinetic_energy() + grain_grain_energy(&w.grains, &w.neighbours, &w.constants.grain_grain);
-    for (i, p) in w.grains.pos.iter().enumerate() {
-        for pl in &w.walls.planes {
-            let d = w.grains.radius[i] - pl.distance(*p);
+    let mut u = w.kinetic_energy()
+        + grain_grain_energy(w.grains(), w.neighbours(), &w.constants().grain_grain);
+    for (i, p) in w.grains().pos.iter().enumerate() {
+        for pl in &w.walls().planes {
+            let d = w.grains().radius[i] - pl.distance(*p);
             if d > 0.0 {
-                u += hertz_energy(&w.constants.grain_wall, d, w.grains.radius[i]);
+                u += hertz_energy(&w.constants().grain_wall, d, w.grains().radius[i]);
             }
         }
     }
@@ -38,11 +38,12 @@ fn elastic_box(dt: f64) -> (f64, f64, usize) {
     // A ceiling keeps the box closed: a sixth plane at y = 0.2.
     let grains = lattice(6, 0.03, 0.01, 0.3, 0.0, &mut rng);
     let mut w = World::new(&s, &grains).expect("valid");
-    w.walls.planes.push(tetherdem::walls::Plane {
+    w.walls_mut().planes.push(tetherdem::walls::Plane {
         normal: -DVec3::Y,
         offset: -0.2,
     });
-    w.walls.reset_history(w.grains.len());
+    let n = w.grains().len();
+    w.walls_mut().reset_history(n);
     let e0 = total_energy(&w);
     let mut worst = 0.0f64;
     let steps = (0.5 / dt) as u64;
@@ -50,7 +51,7 @@ fn elastic_box(dt: f64) -> (f64, f64, usize) {
     for _ in 0..steps {
         w.step().expect("stable");
         worst = worst.max((total_energy(&w) - e0).abs() / e0);
-        contacts += w.stats.count;
+        contacts += w.stats().count;
     }
     (worst, e0, contacts)
 }
@@ -84,7 +85,7 @@ fn frictional_contacts_conserve_momentum() {
     let grains = lattice(5, 0.0205, 0.01, 0.2, 20.0, &mut rng);
     let mut w = World::new(&s, &grains).expect("valid");
     let momenta = |w: &World| {
-        let g = &w.grains;
+        let g = w.grains();
         let (mut p, mut l) = (DVec3::ZERO, DVec3::ZERO);
         for i in 0..g.len() {
             let m = g.mass(i);
@@ -95,13 +96,13 @@ fn frictional_contacts_conserve_momentum() {
     };
     let (p0, l0) = momenta(&w);
     let (scale_p, scale_l) = (
-        w.grains.len() as f64 * w.grains.mass(0) * 0.2,
-        w.grains.len() as f64 * w.grains.mass(0) * 0.2 * 0.1,
+        w.grains().len() as f64 * w.grains().mass(0) * 0.2,
+        w.grains().len() as f64 * w.grains().mass(0) * 0.2 * 0.1,
     );
     let mut contacts = 0;
     for _ in 0..3000 {
         w.step().expect("stable");
-        contacts += w.stats.count;
+        contacts += w.stats().count;
     }
     let (p1, l1) = momenta(&w);
     let (dp, dl) = ((p1 - p0).length() / scale_p, (l1 - l0).length() / scale_l);

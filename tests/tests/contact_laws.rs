@@ -45,17 +45,17 @@ fn head_on_impact_matches_rk4_and_restitution() {
         b.vel.x = -0.5 * v0;
         let mut w = World::new(&s, &[a, b]).expect("valid scenario");
         let (mut peak, mut touching_steps) = (0.0f64, 0u64);
-        let limit = ((4.0 * gap / v0 + 3.0 * tc_ref) / w.dt) as u64;
+        let limit = ((4.0 * gap / v0 + 3.0 * tc_ref) / w.dt()) as u64;
         for _ in 0..limit {
             w.step().expect("stable");
-            let overlap = 2.0 * r - (w.grains.pos[1] - w.grains.pos[0]).length();
+            let overlap = 2.0 * r - (w.grains().pos[1] - w.grains().pos[0]).length();
             if overlap > 0.0 {
                 touching_steps += 1;
                 peak = peak.max(overlap);
             }
         }
-        let e = (w.grains.vel[1].x - w.grains.vel[0].x) / v0;
-        let tc = touching_steps as f64 * w.dt;
+        let e = (w.grains().vel[1].x - w.grains().vel[0].x) / v0;
+        let tc = touching_steps as f64 * w.dt();
         println!("v0 = {v0} m/s: e = {e:.5} (RK4 {e_ref:.5}), peak = {peak:.4e} m (RK4 {peak_ref:.4e}), tc = {tc:.4e} s (RK4 {tc_ref:.4e})");
         assert!(
             (e - e_ref).abs() < 0.005,
@@ -98,16 +98,16 @@ fn oblique_wall_impact_slides_and_sticks() {
         let mut g = grain(DVec3::new(5.0, r + 1e-5, 5.0), r);
         g.vel = DVec3::new(vt, -vn, 0.0);
         let mut w = World::new(&s, &[g]).expect("valid");
-        let m = w.grains.mass(0);
+        let m = w.grains().mass(0);
         let inertia = 0.4 * m * r * r;
         // L about the contact point on the floor below the centre, z component.
-        let l_contact = |w: &World| inertia * w.grains.omega[0].z - m * r * w.grains.vel[0].x;
+        let l_contact = |w: &World| inertia * w.grains().omega[0].z - m * r * w.grains().vel[0].x;
         let l0 = l_contact(&w);
         for _ in 0..3000 {
             w.step().expect("stable");
         }
-        let v = w.grains.vel[0];
-        let omega = w.grains.omega[0].z;
+        let v = w.grains().vel[0];
+        let omega = w.grains().omega[0].z;
         let l1 = l_contact(&w);
         let e_meas = v.y / vn;
         println!("vt = {vt}: v' = {v}, ω' = {omega}, e = {e_meas}, L_P {l0:.6e} → {l1:.6e}");
@@ -169,27 +169,27 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
     let mut w = World::new(&s, &[gr]).expect("valid");
     // Let the static overlap settle, then time the deceleration.
     let a_ref = 5.0 / 7.0 * mu_r * g;
-    let settle = (0.01 / w.dt) as u64;
+    let settle = (0.01 / w.dt()) as u64;
     for _ in 0..settle {
         w.step().expect("stable");
     }
-    let (t0, v_a) = (w.time_s, w.grains.vel[0].x);
-    let span = (0.5 * v0 / a_ref / w.dt) as u64;
+    let (t0, v_a) = (w.time_s(), w.grains().vel[0].x);
+    let span = (0.5 * v0 / a_ref / w.dt()) as u64;
     for _ in 0..span {
         w.step().expect("stable");
     }
-    let (t1, v_b) = (w.time_s, w.grains.vel[0].x);
+    let (t1, v_b) = (w.time_s(), w.grains().vel[0].x);
     let a = (v_a - v_b) / (t1 - t0);
     println!("rolling deceleration {a:.5} m/s² vs (5/7) μr g = {a_ref:.5} m/s²");
     assert!(
         (a / a_ref - 1.0).abs() < 0.02,
         "deceleration {a} vs {a_ref}"
     );
-    for _ in 0..(2.0 * v0 / a_ref / w.dt) as u64 {
+    for _ in 0..(2.0 * v0 / a_ref / w.dt()) as u64 {
         w.step().expect("stable");
     }
-    let v = w.grains.vel[0].length();
-    let omega = w.grains.omega[0].length();
+    let v = w.grains().vel[0].length();
+    let omega = w.grains().omega[0].length();
     assert!(
         v < 1e-4 && omega < 1e-2,
         "after stopping: |v| = {v} m/s, |ω| = {omega} rad/s"
@@ -219,16 +219,16 @@ fn grain_on_incline(theta: f64) -> World {
 fn sphere_on_gentle_incline_stays_at_rest() {
     let theta = 0.2f64.atan();
     let mut w = grain_on_incline(theta);
-    for _ in 0..(1.0 / w.dt) as u64 {
+    for _ in 0..(1.0 / w.dt()) as u64 {
         w.step().expect("stable");
     }
-    let x0 = w.grains.pos[0].x;
+    let x0 = w.grains().pos[0].x;
     let mut v_max: f64 = 0.0;
-    for _ in 0..(0.5 / w.dt) as u64 {
+    for _ in 0..(0.5 / w.dt()) as u64 {
         w.step().expect("stable");
-        v_max = v_max.max(w.grains.vel[0].length());
+        v_max = v_max.max(w.grains().vel[0].length());
     }
-    let creep = w.grains.pos[0].x - x0;
+    let creep = w.grains().pos[0].x - x0;
     println!("gentle incline: largest speed {v_max:.3e} m/s, creep {creep:.3e} m in 0.5 s");
     assert!(v_max < 1e-9, "speed {v_max} m/s on tan θ = 0.2 < μr");
     assert!(creep.abs() < 1e-9, "crept {creep} m");
@@ -241,15 +241,15 @@ fn sphere_on_gentle_incline_stays_at_rest() {
 fn sphere_on_steep_incline_rolls_at_textbook_acceleration() {
     let theta = 0.4f64.atan();
     let mut w = grain_on_incline(theta);
-    let mu_r = w.scenario.pairs.grain_wall.rolling_friction;
-    for _ in 0..(0.02 / w.dt) as u64 {
+    let mu_r = w.scenario().pairs.grain_wall.rolling_friction;
+    for _ in 0..(0.02 / w.dt()) as u64 {
         w.step().expect("stable");
     }
-    let (t0, v0) = (w.time_s, w.grains.vel[0].x);
-    for _ in 0..(0.1 / w.dt) as u64 {
+    let (t0, v0) = (w.time_s(), w.grains().vel[0].x);
+    for _ in 0..(0.1 / w.dt()) as u64 {
         w.step().expect("stable");
     }
-    let a = (w.grains.vel[0].x - v0) / (w.time_s - t0);
+    let a = (w.grains().vel[0].x - v0) / (w.time_s() - t0);
     let g = 9.81;
     let a_ref = 5.0 / 7.0 * g * (theta.sin() - mu_r * theta.cos());
     println!("steep incline: a = {a:.5} m/s², (5/7) g (sin θ − μr cos θ) = {a_ref:.5} m/s²");
@@ -281,15 +281,15 @@ fn detector_on_incline_rests_or_rolls() {
         let mut w = World::new(&s, &[]).unwrap_or_else(|e| panic!("{e}"));
         // Let it settle onto the floor first (it starts touching, without overlap).
         let settle = if rolls { 0.05 } else { 3.0 };
-        for _ in 0..(settle / w.dt) as u64 {
+        for _ in 0..(settle / w.dt()) as u64 {
             w.step().expect("stable");
         }
-        let (t0, v0) = (w.time_s, w.detectors[0].velocity().x);
-        for _ in 0..(0.1 / w.dt) as u64 {
+        let (t0, v0) = (w.time_s(), w.detectors()[0].velocity().x);
+        for _ in 0..(0.1 / w.dt()) as u64 {
             w.step().expect("stable");
         }
-        let v1 = w.detectors[0].velocity().x;
-        let a = (v1 - v0) / (w.time_s - t0);
+        let v1 = w.detectors()[0].velocity().x;
+        let a = (v1 - v0) / (w.time_s() - t0);
         if rolls {
             let a_ref = 5.0 / 7.0 * g * (theta.sin() - mu_r * theta.cos());
             println!("detector, tan θ = {tan}: a = {a:.5} m/s² vs {a_ref:.5}");
@@ -316,21 +316,21 @@ fn head_on_detector_impact_gives_the_pair_restitution() {
     s.detectors.b.velocity_m_s = Some([0.0, 0.0, -0.5]);
     s.detectors.a.angular_velocity_rad_s = Some([0.0, 0.0, 2.0]);
     let mut w = World::new(&s, &[]).expect("valid scenario");
-    let spin = w.detectors[0].angular_velocity();
+    let spin = w.detectors()[0].angular_velocity();
     assert!(
         (spin - DVec3::new(0.0, 0.0, 2.0)).length() < 1e-12
-            && w.detectors[1].angular_velocity() == DVec3::ZERO,
+            && w.detectors()[1].angular_velocity() == DVec3::ZERO,
         "initial spins {spin} and {}",
-        w.detectors[1].angular_velocity()
+        w.detectors()[1].angular_velocity()
     );
-    let rel = |w: &World| w.detectors[1].velocity().z - w.detectors[0].velocity().z;
-    let momentum = |w: &World| w.detectors[0].momentum + w.detectors[1].momentum;
+    let rel = |w: &World| w.detectors()[1].velocity().z - w.detectors()[0].velocity().z;
+    let momentum = |w: &World| w.detectors()[0].momentum + w.detectors()[1].momentum;
     let (v0, p0) = (rel(&w), momentum(&w));
     let r = s.detectors.radius_m;
     let gap =
-        |w: &World| (w.detectors[1].position() - w.detectors[0].position()).length() - 2.0 * r;
+        |w: &World| (w.detectors()[1].position() - w.detectors()[0].position()).length() - 2.0 * r;
     let mut touched = false;
-    while w.time_s < 3.0 {
+    while w.time_s() < 3.0 {
         w.step().expect("stable");
         if gap(&w) < 0.0 {
             touched = true;
@@ -412,10 +412,10 @@ fn detector_on_a_rigid_wall_follows_hertz() {
         let s = setup(wall, 0.0, 9.81);
         let mut w = World::new(&s, &[]).expect("valid scenario");
         // Long enough for the soft (grain-material) contact's oscillation to die.
-        for _ in 0..(3.0 / w.dt) as u64 {
+        for _ in 0..(3.0 / w.dt()) as u64 {
             w.step().expect("stable");
         }
-        let sunk = r - w.detectors[0].position().y;
+        let sunk = r - w.detectors()[0].position().y;
         let want = (3.0 * m * 9.81 / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
         println!("{wall:?}: static overlap {sunk:.6e} m, closed form {want:.6e} m");
         assert!(
@@ -427,16 +427,16 @@ fn detector_on_a_rigid_wall_follows_hertz() {
     let s = setup(WallMaterial::Named(WallKind::Rigid), v0, 0.0);
     let mut w = World::new(&s, &[]).expect("valid scenario");
     let mut touched = false;
-    while w.time_s < 1.0 {
+    while w.time_s() < 1.0 {
         w.step().expect("stable");
-        let overlap = r - w.detectors[0].position().y;
+        let overlap = r - w.detectors()[0].position().y;
         if overlap > 0.0 {
             touched = true;
         } else if touched {
             break;
         }
     }
-    let e = w.detectors[0].velocity().y / v0;
+    let e = w.detectors()[0].velocity().y / v0;
     let e_star = dm.youngs_modulus_pa / (1.0 - dm.poisson_ratio.powi(2));
     let (e_rk4, _, _) = rk4_impact(e_star, r, m, 0.8, v0);
     println!("detector on a rigid floor at {v0} m/s: e = {e:.5} (pair 0.8, RK4 {e_rk4:.5})");
@@ -464,10 +464,10 @@ fn walls_switch_off_one_by_one() {
         let mut g = grain(DVec3::new(0.15, r, 0.1), r);
         g.vel.x = 0.1;
         let mut w = World::new(&s, &[g]).expect("valid scenario");
-        for _ in 0..(0.8 / w.dt) as u64 {
+        for _ in 0..(0.8 / w.dt()) as u64 {
             w.step().expect("stable");
         }
-        (w.grains.pos[0], w.grains.vel[0])
+        (w.grains().pos[0], w.grains().vel[0])
     };
     let (p_closed, v_closed) = run(vec![]);
     let (p_open, _) = run(vec![WallName::Front]);
@@ -535,15 +535,15 @@ fn grain_on_a_fixed_grain_follows_hertz() {
         let top = grain(DVec3::new(0.0, 2.0 * r, 0.0), r);
         let mut w = World::new(&s, &[base, top]).expect("valid scenario");
         w.fix_grains(&[0]);
-        for _ in 0..(1.0 / w.dt) as u64 {
+        for _ in 0..(1.0 / w.dt()) as u64 {
             w.step().expect("stable");
         }
-        let overlap = 2.0 * r - (w.grains.pos[1] - w.grains.pos[0]).length();
-        println!("sleeping {sleeping}: overlap {overlap:.6e} m, closed form {want:.6e} m; fixed grain at {}", w.grains.pos[0]);
+        let overlap = 2.0 * r - (w.grains().pos[1] - w.grains().pos[0]).length();
+        println!("sleeping {sleeping}: overlap {overlap:.6e} m, closed form {want:.6e} m; fixed grain at {}", w.grains().pos[0]);
         assert!(
-            w.grains.pos[0] == DVec3::ZERO,
+            w.grains().pos[0] == DVec3::ZERO,
             "the fixed grain moved to {}",
-            w.grains.pos[0]
+            w.grains().pos[0]
         );
         assert!(
             (overlap - want).abs() < 1e-3 * want,

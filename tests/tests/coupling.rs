@@ -38,14 +38,14 @@ fn detectors_striking_loose_grains_conserve_momentum() {
     let mut w = World::new(&s, &grains).expect("valid");
     let p0 = total_momentum(&w);
     let (mut det_contacts, mut rod_contacts) = (0, 0);
-    for _ in 0..(0.6 / w.dt) as u64 {
+    for _ in 0..(0.6 / w.dt()) as u64 {
         w.step().expect("stable");
         det_contacts += w
-            .detector_history
+            .detector_history()
             .iter()
             .map(|h| h.grains.len())
             .sum::<usize>();
-        rod_contacts += w.tether.as_ref().map_or(0, |t| t.touching);
+        rod_contacts += w.tether().map_or(0, |t| t.touching);
     }
     let dp = (total_momentum(&w) - p0).length() / p0.length();
     println!("relative momentum drift {dp:.3e}; detector contact-steps {det_contacts}, rod contact-steps {rod_contacts}");
@@ -83,22 +83,22 @@ fn detector_collision_rebounds_with_the_restitution_coefficient() {
         let centre = DVec3::new(1.0, 1.0, 1.0);
         // Just out of contact, approaching at `speed` each.
         let gap = DVec3::new(0.0, 0.0, r + 0.001);
-        w.detectors[0] = RigidBody::new(m, inertia, r, centre - gap, DVec3::Z * speed);
-        w.detectors[1] = RigidBody::new(m, inertia, r, centre + gap, -DVec3::Z * speed);
-        w.detector_pair_xi = DVec3::ZERO;
-        let p0 = w.detectors[0].momentum + w.detectors[1].momentum;
+        w.detectors_mut()[0] = RigidBody::new(m, inertia, r, centre - gap, DVec3::Z * speed);
+        w.detectors_mut()[1] = RigidBody::new(m, inertia, r, centre + gap, -DVec3::Z * speed);
+        w.clear_detector_pair_history();
+        let p0 = w.detectors()[0].momentum + w.detectors()[1].momentum;
         let mut touched = false;
         for _ in 0..20_000 {
             w.step().expect("stable");
-            let d = (w.detectors[1].position() - w.detectors[0].position()).length();
+            let d = (w.detectors()[1].position() - w.detectors()[0].position()).length();
             touched |= d < 2.0 * r;
             if touched && d > 2.0 * r + 0.001 {
                 break;
             }
         }
-        let v_sep = (w.detectors[1].velocity() - w.detectors[0].velocity()).z;
+        let v_sep = (w.detectors()[1].velocity() - w.detectors()[0].velocity()).z;
         let e_measured = v_sep / (2.0 * speed);
-        let dp = (w.detectors[0].momentum + w.detectors[1].momentum - p0).length();
+        let dp = (w.detectors()[0].momentum + w.detectors()[1].momentum - p0).length();
         println!(
             "approach {speed} m/s each: e = {e_measured:.4} (want {e}), |Δp| = {dp:.2e} kg·m/s"
         );
@@ -155,10 +155,10 @@ fn a_twisting_detector_slows_at_the_rolling_torque_of_its_lever() {
             twisting_on_a_fixed_grain(|s| s.conventions.detector_rolling_lever = lever);
         let r = 0.5 * s.grains.diameter_m;
         let spin_at = |w: &mut World, t: f64| {
-            while w.time_s < t {
+            while w.time_s() < t {
                 w.step().expect("stable");
             }
-            (w.time_s, w.detectors[0].angular_velocity().y)
+            (w.time_s(), w.detectors()[0].angular_velocity().y)
         };
         // It settles onto the grain within a few tenths of a second.
         let (t1, w1) = spin_at(&mut w, 0.5);
@@ -166,7 +166,7 @@ fn a_twisting_detector_slows_at_the_rolling_torque_of_its_lever() {
         let measured = (w1 - w2) / (t2 - t1);
         let d = &s.detectors;
         let fn_ = d.mass_kg * 0.01;
-        let overlap = d.radius_m + r - (w.detectors[0].position() - w.grains.pos[0]).length();
+        let overlap = d.radius_m + r - (w.detectors()[0].position() - w.grains().pos[0]).length();
         let arm = match lever {
             RollingLever::OwnRadius => d.radius_m - 0.5 * overlap,
             RollingLever::EffectiveRadius => d.radius_m * r / (d.radius_m + r),
@@ -191,14 +191,14 @@ fn relative_rolling_friction_leaves_a_twist_about_the_normal_alone() {
     let (s, mut w) = twisting_on_a_fixed_grain(|s| {
         s.conventions.rolling_model = tetherdem::params::RollingModel::Relative
     });
-    while w.time_s < 0.5 {
+    while w.time_s() < 0.5 {
         w.step().expect("stable");
     }
-    let w1 = w.detectors[0].angular_velocity().y;
-    while w.time_s < 1.5 {
+    let w1 = w.detectors()[0].angular_velocity().y;
+    while w.time_s() < 1.5 {
         w.step().expect("stable");
     }
-    let w2 = w.detectors[0].angular_velocity().y;
+    let w2 = w.detectors()[0].angular_velocity().y;
     let own_rate =
         s.pairs.grain_detector.rolling_friction * s.detectors.mass_kg * 0.01 * s.detectors.radius_m
             / s.detectors.inertia_kg_m2[1][1];

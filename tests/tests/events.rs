@@ -64,7 +64,7 @@ fn impacts_and_wall_contacts_match_impact_theory() {
     );
     // The recorded duration is a whole number of steps.
     assert!(
-        (duration - theory.duration_s).abs() < 0.02 * theory.duration_s + run.world.dt,
+        (duration - theory.duration_s).abs() < 0.02 * theory.duration_s + run.world.dt(),
         "duration {duration} against {}",
         theory.duration_s
     );

@@ -107,16 +107,16 @@ fn detectors_in_the_world_follow_the_same_law() {
     s.detectors.velocity_m_s = [0.1, 0.0, 0.0];
     s.time_step.dt_s = Some(1e-4);
     let mut w = World::new(&s, &[]).expect("valid");
-    let x0 = w.detectors[0].position();
+    let x0 = w.detectors()[0].position();
     for _ in 0..10_000 {
         w.step().expect("stable");
     }
-    let t = w.time_s;
+    let t = w.time_s();
     let expect = x0 + DVec3::new(0.1, 0.0, 0.0) * t + 0.5 * DVec3::new(0.0, 0.0, 0.1) * t * t;
-    let err = (w.detectors[0].position() - expect).length();
+    let err = (w.detectors()[0].position() - expect).length();
     assert!(
         err < 1e-4,
         "detector a at {} vs {expect}",
-        w.detectors[0].position()
+        w.detectors()[0].position()
     );
 }

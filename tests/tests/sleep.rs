@@ -20,34 +20,34 @@ fn sleeping_bed_does_not_drift() {
     assert!(bed.settled, "bed did not come to rest");
     let mut w = World::new(&s, &bed.grains).expect("valid");
     w.restore_contacts(&bed.contacts).expect("contacts");
-    let start = w.grains.pos.clone();
+    let start = w.grains().pos.clone();
     let mut first_step_awake = None;
-    while w.time_s < 10.0 && !(w.steps > 0 && w.sleep.awake_list.is_empty()) {
+    while w.time_s() < 10.0 && !(w.steps() > 0 && w.sleep().awake_list.is_empty()) {
         w.step().expect("stable");
         first_step_awake.get_or_insert(w.awake_fraction());
     }
-    let asleep_at = w.time_s;
+    let asleep_at = w.time_s();
     let largest = |a: &[DVec3], b: &[DVec3]| {
         a.iter()
             .zip(b)
             .map(|(p, q)| (*p - *q).length())
             .fold(0.0, f64::max)
     };
-    let settling = largest(&w.grains.pos, &start);
-    let (pos, contacts) = (w.grains.pos.clone(), w.contact_records());
+    let settling = largest(&w.grains().pos, &start);
+    let (pos, contacts) = (w.grains().pos.clone(), w.contact_records());
     let end = asleep_at + 20.0;
-    while w.time_s < end {
+    while w.time_s() < end {
         w.step().expect("stable");
     }
-    let moved = largest(&w.grains.pos, &pos);
+    let moved = largest(&w.grains().pos, &pos);
     println!(
         "{} grains: awake after step 1 {:.3}, all asleep at t = {asleep_at:.3} s after moving at most {settling:.3e} m; then 20 s: largest move {moved:.3e} m",
-        w.grains.len(),
+        w.grains().len(),
         first_step_awake.unwrap_or(1.0)
     );
     assert!(asleep_at < 10.0, "grains still awake at {asleep_at} s");
     assert!(moved < 1e-6, "a grain moved {moved} m");
-    assert!(w.grains.pos == pos, "a sleeping grain moved");
+    assert!(w.grains().pos == pos, "a sleeping grain moved");
     assert!(
         w.contact_records() == contacts,
         "a sleeping contact changed"
@@ -81,12 +81,12 @@ fn pile() -> World {
         }
     }
     let mut w = World::new(&s, &grains).expect("valid");
-    w.damping_per_s = 5.0;
-    for _ in 0..(1.5 / w.dt) as u64 {
+    w.set_damping_per_s(5.0);
+    for _ in 0..(1.5 / w.dt()) as u64 {
         w.step().expect("stable");
     }
-    w.damping_per_s = 0.0;
-    for _ in 0..(0.5 / w.dt) as u64 {
+    w.set_damping_per_s(0.0);
+    for _ in 0..(0.5 / w.dt()) as u64 {
         w.step().expect("stable");
     }
     w
@@ -107,12 +107,12 @@ fn pile_collapses_when_its_wall_goes_as_without_sleeping() {
         w.set_sleeping(sleeping);
         // The supporting wall at x = 0.126 m is removed: the pile spreads in +X.
         w.remove_wall(2);
-        for _ in 0..(1.5 / w.dt) as u64 {
+        for _ in 0..(1.5 / w.dt()) as u64 {
             w.step().expect("stable");
         }
-        let n = w.grains.len() as f64;
-        let com = w.grains.pos.iter().fold(DVec3::ZERO, |a, p| a + *p) / n;
-        let runout = w.grains.pos.iter().map(|p| p.x).fold(0.0, f64::max);
+        let n = w.grains().len() as f64;
+        let com = w.grains().pos.iter().fold(DVec3::ZERO, |a, p| a + *p) / n;
+        let runout = w.grains().pos.iter().map(|p| p.x).fold(0.0, f64::max);
         out.push((com, runout));
     }
     let (c0, r0) = out[0];

@@ -24,7 +24,7 @@ fn world_with(t: Tether, g: f64) -> World {
     s.gravity_m_s2 = [0.0, -g, 0.0];
     s.time_step.dt_s = Some(1e-4);
     let mut w = World::new(&s, &[]).expect("valid");
-    w.tether = Some(t);
+    w.insert_tether(t);
     w
 }
 
@@ -45,7 +45,7 @@ fn hanging_tether_has_the_static_tension_profile() {
     for _ in 0..5000 {
         w.step().expect("stable");
     }
-    let t = w.tether.as_ref().expect("tether");
+    let t = w.tether().expect("tether");
     let l0 = l / 10.0;
     for (k, &tension) in t.tension.iter().enumerate() {
         let s_mid = (k as f64 + 0.5) * l0;
@@ -83,7 +83,7 @@ fn pulled_tether_stretches_f_l_over_ea() {
     for _ in 0..3000 {
         w.step().expect("stable");
     }
-    let t = w.tether.as_ref().expect("tether");
+    let t = w.tether().expect("tether");
     let ea = 200e9 * std::f64::consts::PI * 0.002 * 0.002;
     let expect = f * l / ea;
     let stretch = t.length() - l;
@@ -106,24 +106,24 @@ fn drifting_detectors_keep_the_tether_length_and_gain_no_energy() {
     s.time_step.dt_s = Some(2e-4);
     s.time_step.max_speed_m_s = Some(0.1);
     let mut w = World::new(&s, &[]).expect("valid");
-    w.detectors[0].momentum = DVec3::new(0.0, 0.01, -0.5);
-    w.detectors[1].momentum = DVec3::new(0.0, 0.0, 0.5);
+    w.detectors_mut()[0].momentum = DVec3::new(0.0, 0.01, -0.5);
+    w.detectors_mut()[1].momentum = DVec3::new(0.0, 0.0, 0.5);
     let e0 = w.kinetic_energy();
     let p0 = total_momentum(&w);
     let (mut worst_len, mut worst_e) = (0.0f64, f64::NEG_INFINITY);
     for _ in 0..20_000 {
         w.step().expect("stable");
-        let t = w.tether.as_ref().expect("tether");
+        let t = w.tether().expect("tether");
         worst_len = worst_len.max((t.length() - 0.5).abs());
         worst_e = worst_e.max(w.kinetic_energy() + t.elastic_energy() - e0);
     }
     let dp = (total_momentum(&w) - p0).length();
-    let za = w.detectors[0].position().z;
+    let za = w.detectors()[0].position().z;
     println!("max |length − L| = {worst_len:.3e} m, max energy gain {worst_e:.3e} J of {e0:.3e} J, momentum drift {dp:.2e}, z_a {za}");
     assert!(worst_len < 5e-4, "tether length off by {worst_len} m");
     assert!(worst_e <= 1e-9 * e0, "energy gained: {worst_e} J");
     assert!(dp < 1e-12, "momentum drift {dp}");
-    let gap = w.detectors[1].position().z - w.detectors[0].position().z;
+    let gap = w.detectors()[1].position().z - w.detectors()[0].position().z;
     assert!(
         gap <= 0.7 + 5e-4,
         "the detectors must not drift apart: centre gap {gap} m"
@@ -171,19 +171,19 @@ fn grain_on_free_rod(scale: tetherdem::Scale, v0: f64) -> (f64, f64, f64, f64) {
     let mut touched = false;
     for _ in 0..100_000 {
         w.step().expect("stable");
-        let t = w.tether.as_ref().expect("tether");
-        let d = w.grains.pos[0].y - 0.5 * (t.pos[0].y + t.pos[1].y);
+        let t = w.tether().expect("tether");
+        let d = w.grains().pos[0].y - 0.5 * (t.pos[0].y + t.pos[1].y);
         if d < r + rt {
             touched = true;
         } else if touched {
             break;
         }
     }
-    let t = w.tether.as_ref().expect("tether");
+    let t = w.tether().expect("tether");
     let v_rod = 0.5 * (t.vel[0].y + t.vel[1].y);
-    let vg = w.grains.vel[0].y;
+    let vg = w.grains().vel[0].y;
     let e = (vg - v_rod) / v0;
-    let ke1 = 0.5 * m_g * w.grains.vel[0].length_squared() + t.kinetic_energy();
+    let ke1 = 0.5 * m_g * w.grains().vel[0].length_squared() + t.kinetic_energy();
     let e_pair = s.pairs.grain_tether.restitution;
     let expected = (1.0 - e_pair * e_pair) * m_rod / (m_g + m_rod);
     (e, (ke0 - ke1) / ke0, e_pair, expected)

@@ -287,14 +287,14 @@ fn start_run(
 /// The detectors of `run` as [`DETECTOR_LAYOUT`] says.
 fn detector_values(run: &Run) -> Vec<f64> {
     let mut out = Vec::with_capacity(DETECTOR_LAYOUT.len);
-    for d in &run.world.detectors {
+    for d in run.world.detectors() {
         out.extend_from_slice(&d.position().to_array());
     }
-    for d in &run.world.detectors {
+    for d in run.world.detectors() {
         let q = d.pose.real;
         out.extend_from_slice(&[q.w, q.x, q.y, q.z]);
     }
-    for d in &run.world.detectors {
+    for d in run.world.detectors() {
         out.push(d.radius);
     }
     out
@@ -381,7 +381,7 @@ impl Demo {
 
     /// Steps taken.
     pub fn steps(&self) -> f64 {
-        self.run.world.steps as f64
+        self.run.world.steps() as f64
     }
 
     /// Steps of the study's duration (the preset's 20 s), as `tetherdem paper` takes
@@ -392,29 +392,29 @@ impl Demo {
 
     /// Simulated time (s).
     pub fn time_s(&self) -> f64 {
-        self.run.world.time_s
+        self.run.world.time_s()
     }
 
     /// Time step (s).
     pub fn dt_s(&self) -> f64 {
-        self.run.world.dt
+        self.run.world.dt()
     }
 
     /// Number of grains.
     pub fn grain_count(&self) -> usize {
-        self.run.world.grains.len()
+        self.run.world.grains().len()
     }
 
     /// Groove length along X, width along Z and bed depth (m).
     pub fn groove(&self) -> Vec<f64> {
-        let s = &self.run.world.scenario;
+        let s = &self.run.world.scenario();
         vec![s.groove.length_x_m, s.groove.width_z_m, s.bed.depth_m]
     }
 
     /// Rebuilds the grain frame buffer ([`FRAME_STRIDE`] floats per grain); returns
     /// its length in floats. Read it at [`Demo::frame_ptr`].
     pub fn update_frame(&mut self) -> usize {
-        let g = &self.run.world.grains;
+        let g = &self.run.world.grains();
         self.frame.clear();
         for i in 0..g.len() {
             let (p, v) = (g.pos[i], g.vel[i]);
@@ -442,7 +442,7 @@ impl Demo {
 
     /// Tether node positions, x, y, z per node (m); empty when untethered.
     pub fn tether(&self) -> Vec<f64> {
-        self.run.world.tether.as_ref().map_or_else(Vec::new, |t| {
+        self.run.world.tether().map_or_else(Vec::new, |t| {
             t.pos.iter().flat_map(|p| p.to_array()).collect()
         })
     }
@@ -543,7 +543,7 @@ pub fn bench_steps(
     for _ in 0..steps {
         w.step().map_err(js_err)?;
     }
-    Ok(w.grains.len())
+    Ok(w.grains().len())
 }
 
 /// The golden determinism hash (see `tetherdem::golden`), as 16 hex digits.

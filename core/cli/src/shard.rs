@@ -319,8 +319,8 @@ fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64
         build: build_id(),
         physics_revision: PHYSICS_REVISION,
         scenario_hash: scenario_hash.into(),
-        steps: run.world.steps,
-        time_s: run.world.time_s,
+        steps: run.world.steps(),
+        time_s: run.world.time_s(),
     };
     let head = serde_json::to_string(&header).map_err(|e| e.to_string())?;
     let pause = std::env::var(PAUSE_ENV).ok().and_then(|v| v.parse().ok());
@@ -481,7 +481,8 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         let r = read_checkpoint(dir, &m)?;
         eprintln!(
             "{label}: resuming from the checkpoint at t = {:.3} s (step {})",
-            r.world.time_s, r.world.steps
+            r.world.time_s(),
+            r.world.steps()
         );
         r
     } else {
@@ -506,9 +507,9 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     };
     m.total_steps = run.total_steps;
     let sync = |m: &mut Manifest, run: &Run| {
-        m.time_s = run.world.time_s;
-        m.steps = run.world.steps;
-        m.awake_share = run.world.sleep.enabled.then(|| run.awake_summary());
+        m.time_s = run.world.time_s();
+        m.steps = run.world.steps();
+        m.awake_share = run.world.sleep().enabled.then(|| run.awake_summary());
         m.events = Some([run.events.summary(0), run.events.summary(1)]);
     };
     sync(&mut m, &run);
@@ -516,7 +517,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
 
     let every = |t: Option<f64>| {
         t.filter(|t| *t > 0.0)
-            .map(|t| ((t / run.world.dt).round() as u64).max(1))
+            .map(|t| ((t / run.world.dt()).round() as u64).max(1))
     };
     let checkpoint_steps = every(Some(shard.options.checkpoint_every_s));
     let vtk_steps = every(
@@ -535,8 +536,8 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     let mut error = None;
     while !run.finished() {
         if let (Some(n), Some(vdir)) = (vtk_steps, &shard.vtk_dir) {
-            if run.world.steps % n == 0 {
-                let frame = (run.world.steps / n) as usize;
+            if run.world.steps() % n == 0 {
+                let frame = (run.world.steps() / n) as usize;
                 if let Err(e) =
                     vtk::write_frame(vdir, &format!("oc{}", shard.oc), frame, &run.world)
                 {
@@ -549,18 +550,18 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
             error = Some(e.to_string());
             break;
         }
-        if run.world.steps % 200 == 0 {
+        if run.world.steps() % 200 == 0 {
             let w = &run.world;
-            pb.set(w.time_s, w.sleep.enabled.then(|| w.awake_fraction()));
+            pb.set(w.time_s(), w.sleep().enabled.then(|| w.awake_fraction()));
         }
         let stop = signals::requested();
-        let due = checkpoint_steps.is_some_and(|n| run.world.steps % n == 0);
+        let due = checkpoint_steps.is_some_and(|n| run.world.steps() % n == 0);
         if (due || stop.is_some()) && !run.finished() {
             let t0 = Instant::now();
             let bytes = write_checkpoint(dir, &run, &m.scenario_hash)?;
             m.checkpoint = Some(CheckpointInfo {
-                time_s: run.world.time_s,
-                steps: run.world.steps,
+                time_s: run.world.time_s(),
+                steps: run.world.steps(),
                 bytes,
                 write_s: t0.elapsed().as_secs_f64(),
             });
@@ -577,7 +578,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
                 eprintln!(
                     "{label}: stopped by {} at t = {:.3} s; checkpoint and rows so far in {}; resume with: tetherdem paper --resume {}",
                     sig.name(),
-                    run.world.time_s,
+                    run.world.time_s(),
                     dir.display(),
                     dir.display()
                 );

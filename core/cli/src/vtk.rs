@@ -39,19 +39,19 @@ fn point_data(out: &mut String, radius: &[f64], vel: &[DVec3]) {
 /// and `{stem}_detectors_{frame}.vtk` into `dir`.
 pub fn write_frame(dir: &Path, stem: &str, frame: usize, w: &World) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    let mut g = header(&format!("grains t = {} s", w.time_s));
-    points(&mut g, &w.grains.pos);
-    point_data(&mut g, &w.grains.radius, &w.grains.vel);
+    let mut g = header(&format!("grains t = {} s", w.time_s()));
+    points(&mut g, &w.grains().pos);
+    point_data(&mut g, &w.grains().radius, &w.grains().vel);
     std::fs::write(dir.join(format!("{stem}_grains_{frame:05}.vtk")), g)?;
-    let mut d = header(&format!("detectors t = {} s", w.time_s));
-    let pos: Vec<DVec3> = w.detectors.iter().map(|b| b.position()).collect();
-    let radius: Vec<f64> = w.detectors.iter().map(|b| b.radius).collect();
-    let vel: Vec<DVec3> = w.detectors.iter().map(|b| b.velocity()).collect();
+    let mut d = header(&format!("detectors t = {} s", w.time_s()));
+    let pos: Vec<DVec3> = w.detectors().iter().map(|b| b.position()).collect();
+    let radius: Vec<f64> = w.detectors().iter().map(|b| b.radius).collect();
+    let vel: Vec<DVec3> = w.detectors().iter().map(|b| b.velocity()).collect();
     points(&mut d, &pos);
     point_data(&mut d, &radius, &vel);
     std::fs::write(dir.join(format!("{stem}_detectors_{frame:05}.vtk")), d)?;
-    if let Some(t) = &w.tether {
-        let mut s = header(&format!("tether t = {} s", w.time_s));
+    if let Some(t) = w.tether() {
+        let mut s = header(&format!("tether t = {} s", w.time_s()));
         points(&mut s, &t.pos);
         let n = t.pos.len();
         let _ = writeln!(s, "LINES 1 {}", n + 1);

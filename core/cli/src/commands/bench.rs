@@ -44,7 +44,7 @@ pub fn bench(a: BenchArgs) -> CliResult<()> {
         w.step().map_err(|e| e.to_string())?;
     }
     let cpu = cpu_seconds() - t0;
-    let n = w.grains.len();
+    let n = w.grains().len();
     println!(
         "natoms={n} steps={} cpu_s={cpu:.3} particle_steps_per_cpu_s={:.4e}",
         a.steps,
@@ -52,9 +52,9 @@ pub fn bench(a: BenchArgs) -> CliResult<()> {
     );
     eprintln!(
         "neighbour builds={} listed pairs={} contacts={} awake={:.3} state bytes/grain={} peak_rss_bytes={}",
-        w.neighbours.builds,
-        w.neighbours.pairs(),
-        w.stats.count,
+        w.neighbours().builds,
+        w.neighbours().pairs(),
+        w.stats().count,
         w.awake_fraction(),
         w.memory_bytes() / n.max(1),
         peak_rss_bytes().map_or("?".into(), |b| b.to_string())

@@ -115,18 +115,18 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         writeln!(
             ts,
             "{:.6},{:.9e},{},{:.6e},{:.6e}",
-            w.time_s,
+            w.time_s(),
             w.kinetic_energy(),
-            w.stats.count,
-            w.grains.mean_speed(),
-            w.stats.max_overlap_ratio
+            w.stats().count,
+            w.grains().mean_speed(),
+            w.stats().max_overlap_ratio
         )
     };
     row(&run.world, &mut ts).map_err(io)?;
     let mut pb = Progress::new(None, s.duration_s, "run");
-    let mut last_good = run.world.grains.records();
+    let mut last_good = run.world.grains().records();
     let mut last_good_t = 0.0;
-    let has_detectors = !run.world.detectors.is_empty();
+    let has_detectors = !run.world.detectors().is_empty();
     // With detectors, their track in the columns of `paper`'s oc files, and their
     // bounce and wall events.
     let write_detectors = |run: &Run| -> CliResult<()> {
@@ -158,25 +158,25 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         }
         if run.samples.len() > rows {
             row(&run.world, &mut ts).map_err(io)?;
-            last_good = run.world.grains.records();
-            last_good_t = run.world.time_s;
+            last_good = run.world.grains().records();
+            last_good_t = run.world.time_s();
             let w = &run.world;
-            pb.set(w.time_s, w.sleep.enabled.then(|| w.awake_fraction()));
+            pb.set(w.time_s(), w.sleep().enabled.then(|| w.awake_fraction()));
         }
     }
     pb.finish();
     ts.flush().map_err(io)?;
     let w = &run.world;
-    let steps = w.steps;
+    let steps = w.steps();
     let gf = a.out.join("grains_final.csv");
-    write_bed_with_fixed(&gf, &w.grains.records(), &fixed).map_err(|e| e.to_string())?;
+    write_bed_with_fixed(&gf, &w.grains().records(), &fixed).map_err(|e| e.to_string())?;
     write_contacts(&contacts_path(&gf), &w.contact_records()).map_err(|e| e.to_string())?;
     write_detectors(&run)?;
     println!(
         "ran {} grains for {:.3} s in {steps} steps of {:.3e} s\n  {}\n  {}",
-        w.grains.len(),
-        w.time_s,
-        w.dt,
+        w.grains().len(),
+        w.time_s(),
+        w.dt(),
         gf.display(),
         ts_path.display()
     );

@@ -125,11 +125,11 @@ fn wall_impact(s: &Scenario, vn: f64, vt: f64, dt: f64) -> Result<[f64; 5], Stri
     let mut c = ContactTimer::default();
     for _ in 0..2_000_000 {
         w.step().map_err(|e| e.to_string())?;
-        if c.sample(w.time_s, R - w.grains.pos[0].y) {
+        if c.sample(w.time_s(), R - w.grains().pos[0].y) {
             break;
         }
     }
-    let (v, om) = (w.grains.vel[0], w.grains.omega[0]);
+    let (v, om) = (w.grains().vel[0], w.grains().omega[0]);
     Ok([v.y / vn, c.duration(), c.peak, v.x, om.length()])
 }
 
@@ -156,12 +156,12 @@ fn pair_impact(s: &Scenario, v0: f64, dt: f64) -> Result<[f64; 3], String> {
     let mut c = ContactTimer::default();
     for _ in 0..2_000_000 {
         w.step().map_err(|e| e.to_string())?;
-        let overlap = 2.0 * R - (w.grains.pos[1] - w.grains.pos[0]).length();
-        if c.sample(w.time_s, overlap) {
+        let overlap = 2.0 * R - (w.grains().pos[1] - w.grains().pos[0]).length();
+        if c.sample(w.time_s(), overlap) {
             break;
         }
     }
-    let rel = w.grains.vel[1].x - w.grains.vel[0].x;
+    let rel = w.grains().vel[1].x - w.grains().vel[0].x;
     Ok([rel / v0, c.duration(), c.peak])
 }
 
@@ -187,16 +187,16 @@ fn incline(
         R,
     );
     let mut w = World::new(&s, &[gr]).map_err(|e| e.to_string())?;
-    for _ in 0..(settle / w.dt) as u64 {
+    for _ in 0..(settle / w.dt()) as u64 {
         w.step().map_err(|e| e.to_string())?;
     }
-    let (t0, v_start) = (w.time_s, w.grains.vel[0].x);
+    let (t0, v_start) = (w.time_s(), w.grains().vel[0].x);
     let mut v_max: f64 = 0.0;
-    for _ in 0..(window / w.dt) as u64 {
+    for _ in 0..(window / w.dt()) as u64 {
         w.step().map_err(|e| e.to_string())?;
-        v_max = v_max.max(w.grains.vel[0].length());
+        v_max = v_max.max(w.grains().vel[0].length());
     }
-    Ok(((w.grains.vel[0].x - v_start) / (w.time_s - t0), v_max))
+    Ok(((w.grains().vel[0].x - v_start) / (w.time_s() - t0), v_max))
 }
 
 /// Adds the three cases of a normal impact: measured (restitution, contact duration
@@ -284,14 +284,14 @@ fn planar_measure(
     for _ in 0..2_000_000 {
         w.step().map_err(|e| e.to_string())?;
         let overlap = match rj {
-            None => ri - w.grains.pos[0].y,
-            Some(rj) => ri + rj - (w.grains.pos[0] - w.grains.pos[1]).length(),
+            None => ri - w.grains().pos[0].y,
+            Some(rj) => ri + rj - (w.grains().pos[0] - w.grains().pos[1]).length(),
         };
-        if c.sample(w.time_s, overlap) {
+        if c.sample(w.time_s(), overlap) {
             break;
         }
     }
-    let g = &w.grains;
+    let g = w.grains();
     let (vj, wj) = match rj {
         None => (DVec3::ZERO, 0.0),
         Some(_) => (g.vel[1], g.omega[1].z),
