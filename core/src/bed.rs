@@ -253,7 +253,7 @@ fn prepare_sequential(
         grains: w.grains.records(),
         contacts: w.contact_records(),
         settled,
-        awake: w.sleep.awake_list.len(),
+        awake: w.sleep.state.awake_list.len(),
     })
 }
 
@@ -289,8 +289,8 @@ fn settle(
     let report = report_every(w);
     w.gravity = s.gravity();
     w.set_sleeping(true);
-    w.sleep.speed_m_s = b.rest_speed_m_s;
-    w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2;
+    w.sleep.rule.speed_m_s = b.rest_speed_m_s;
+    w.sleep.rule.wake_acceleration_m_s2 = b.rest_acceleration_m_s2;
     let settle_steps = (b.max_settle_time_s / dt).ceil() as u64;
     let fade = match damping {
         Damping::WhileMostlyAwake(_) => 0,
@@ -313,7 +313,7 @@ fn settle(
         if k % report == 0 {
             progress(w.time_s);
         }
-        let all_asleep = k >= fade && w.sleep.awake_list.is_empty();
+        let all_asleep = k >= fade && w.sleep.state.awake_list.is_empty();
         if checking && all_asleep {
             settled = true;
             break;
@@ -376,15 +376,15 @@ fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepare
     // steadily at that speed is not at rest).
     w.set_sleeping(true);
     let g_ratio = if g_end > 0.0 { g_prep / g_end } else { 1.0 };
-    w.sleep.wake_acceleration_m_s2 = b.rest_acceleration_m_s2 * g_ratio;
-    w.sleep.speed_m_s = b.rest_speed_m_s;
+    w.sleep.rule.wake_acceleration_m_s2 = b.rest_acceleration_m_s2 * g_ratio;
+    w.sleep.rule.speed_m_s = b.rest_speed_m_s;
     let hold_steps = (b.deposit_time_s / dt).ceil() as u64;
     for k in 0..hold_steps {
         w.step()?;
         if k % report == 0 {
             progress(w.time_s);
         }
-        if w.sleep.awake_list.is_empty() {
+        if w.sleep.state.awake_list.is_empty() {
             break;
         }
     }
@@ -416,7 +416,7 @@ fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepare
         grains: w.grains.records(),
         contacts: w.contact_records(),
         settled,
-        awake: w.sleep.awake_list.len(),
+        awake: w.sleep.state.awake_list.len(),
     })
 }
 

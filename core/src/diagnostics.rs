@@ -60,10 +60,11 @@ impl World {
         h.vec(self.detector_pair_xi);
         for ((a, q), p) in self
             .sleep
+            .state
             .awake
             .iter()
-            .zip(&self.sleep.quiet)
-            .zip(&self.sleep.quiet_from)
+            .zip(&self.sleep.state.quiet)
+            .zip(&self.sleep.state.quiet_from)
         {
             h.f64(*a as f64);
             h.f64(*q as f64);
@@ -92,7 +93,7 @@ impl World {
             + self.walls.live.capacity()
             + self.walls.candidates.capacity() * 4
             + self.walls.near.capacity()
-            + self.sleep.awake.capacity() * 6
-            + self.sleep.awake_list.capacity() * 4
+            + self.sleep.state.awake.capacity() * 6
+            + self.sleep.state.awake_list.capacity() * 4
     }
 }

@@ -66,7 +66,7 @@ pub fn grain_grain_contacts(
     }
     let (v, acc) = g.split();
     let mut s = Stage {
-        any_asleep: sleep.awake_list.len() < n,
+        any_asleep: sleep.state.awake_list.len() < n,
         v,
         acc,
         c,
@@ -106,8 +106,8 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
         paired: !c.relative_rolling,
         ..Queue::default()
     };
-    for a in 0..s.sleep.awake_list.len() {
-        let i = s.sleep.awake_list[a] as usize;
+    for a in 0..s.sleep.state.awake_list.len() {
+        let i = s.sleep.state.awake_list[a] as usize;
         let (b, e) = (start[i] as usize, start[i + 1] as usize);
         // Row i: the pairs (i, j > i), whatever j's state.
         row_paired(s, &mut q, i, &partner[b..e], history, b);

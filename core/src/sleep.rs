@@ -50,13 +50,12 @@ use crate::params::SleepParams;
 use crate::rolling_friction::static_rolling;
 use glam::DVec3;
 
-/// Per-grain sleep state and the lists the step works from.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
-pub struct Sleep {
+/// When a grain falls asleep and when it wakes: the scenario's `[sleep]` settings
+/// turned into the step's numbers.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SleepRule {
     /// Whether sleeping is on (`sleep.enabled`).
     pub enabled: bool,
-    /// 1 for a fixed grain (see [`Sleep::fix`]): asleep for good, whatever pushes it.
-    pub fixed: Vec<u8>,
     /// Speed below which a grain is slow (m/s).
     pub speed_m_s: f64,
     /// Acceleration above which a sleeping grain wakes (m/s²); quiet grains stay
@@ -64,29 +63,129 @@ pub struct Sleep {
     pub wake_acceleration_m_s2: f64,
     /// Quiet steps in a row before a grain sleeps.
     pub steps_to_sleep: u32,
+    /// A grain that has moved farther than this over its quiet steps (m) is creeping
+    /// or rolling steadily, not at rest: `sleep.speed_m_s` × `sleep.time_s` / 4.
+    pub drift_m: f64,
+    /// The gravity the sleeping grains are balanced under (m/s²).
+    pub gravity: DVec3,
+}
+
+/// The per-grain sleep state carried from one step to the next.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SleepState {
+    /// 1 for a fixed grain (see [`Sleep::fix`]): asleep for good, whatever pushes it.
+    pub fixed: Vec<u8>,
     /// 1 while grain i is awake.
     pub awake: Vec<u8>,
     /// Quiet steps in a row of each grain.
     pub quiet: Vec<u32>,
     /// Where each grain was when its quiet steps began (m).
     pub quiet_from: Vec<DVec3>,
-    /// A grain that has moved farther than this over its quiet steps (m) is creeping
-    /// or rolling steadily, not at rest: `sleep.speed_m_s` × `sleep.time_s` / 4.
-    pub drift_m: f64,
     /// Awake grains, ascending.
     pub awake_list: Vec<u32>,
-    /// Sleeping grains that felt a force from an awake body this step.
+    /// Sleeping grains that felt a force from an awake body (or, after
+    /// [`Sleep::touch_all_sleeping`], every sleeping grain) to check.
     pub boundary: Vec<u32>,
     /// 1 while grain i is in `boundary`.
     flagged: Vec<u8>,
-    /// Grains woken this step (merged into `awake_list` before integration).
-    woken: Vec<u32>,
     /// Grains that fell asleep in the last step (their last move is checked against
     /// the neighbour skin at the next step).
     pub just_slept: Vec<u32>,
-    /// The gravity the sleeping grains are balanced under (m/s²).
-    pub gravity: DVec3,
+}
+
+/// Buffers of one step, empty (or stale) between steps: not part of the state.
+#[derive(Clone, Debug, Default)]
+struct SleepScratch {
+    /// Grains woken this step (merged into `awake_list` before integration).
+    woken: Vec<u32>,
+    /// The merge's output buffer.
     merged: Vec<u32>,
+}
+
+/// Which grains sleep: the rule, the per-grain state, and the step's scratch.
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[serde(from = "SleepRecord", into = "SleepRecord")]
+pub struct Sleep {
+    /// When grains fall asleep and wake.
+    pub rule: SleepRule,
+    /// Which grains sleep, and how long the others have been quiet.
+    pub state: SleepState,
+    scratch: SleepScratch,
+}
+
+/// How a [`Sleep`] is saved in a checkpoint: the fields in the order checkpoint
+/// format 2 has them, the scratch written empty and read back discarded, so that
+/// checkpoints of earlier builds resume and the scratch is not state.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SleepRecord {
+    enabled: bool,
+    fixed: Vec<u8>,
+    speed_m_s: f64,
+    wake_acceleration_m_s2: f64,
+    steps_to_sleep: u32,
+    awake: Vec<u8>,
+    quiet: Vec<u32>,
+    quiet_from: Vec<DVec3>,
+    drift_m: f64,
+    awake_list: Vec<u32>,
+    boundary: Vec<u32>,
+    flagged: Vec<u8>,
+    woken: Vec<u32>,
+    just_slept: Vec<u32>,
+    gravity: DVec3,
+    merged: Vec<u32>,
+}
+
+impl From<SleepRecord> for Sleep {
+    fn from(r: SleepRecord) -> Sleep {
+        Sleep {
+            rule: SleepRule {
+                enabled: r.enabled,
+                speed_m_s: r.speed_m_s,
+                wake_acceleration_m_s2: r.wake_acceleration_m_s2,
+                steps_to_sleep: r.steps_to_sleep,
+                drift_m: r.drift_m,
+                gravity: r.gravity,
+            },
+            state: SleepState {
+                fixed: r.fixed,
+                awake: r.awake,
+                quiet: r.quiet,
+                quiet_from: r.quiet_from,
+                awake_list: r.awake_list,
+                boundary: r.boundary,
+                flagged: r.flagged,
+                just_slept: r.just_slept,
+            },
+            // Grains woken in a step are merged before it ends: between steps the
+            // scratch holds nothing the next step reads.
+            scratch: SleepScratch::default(),
+        }
+    }
+}
+
+impl From<Sleep> for SleepRecord {
+    fn from(s: Sleep) -> SleepRecord {
+        let (r, st) = (s.rule, s.state);
+        SleepRecord {
+            enabled: r.enabled,
+            fixed: st.fixed,
+            speed_m_s: r.speed_m_s,
+            wake_acceleration_m_s2: r.wake_acceleration_m_s2,
+            steps_to_sleep: r.steps_to_sleep,
+            awake: st.awake,
+            quiet: st.quiet,
+            quiet_from: st.quiet_from,
+            drift_m: r.drift_m,
+            awake_list: st.awake_list,
+            boundary: st.boundary,
+            flagged: st.flagged,
+            woken: Vec::new(),
+            just_slept: st.just_slept,
+            gravity: r.gravity,
+            merged: Vec::new(),
+        }
+    }
 }
 
 impl Sleep {
@@ -96,22 +195,25 @@ impl Sleep {
     pub fn new(p: &SleepParams, n: usize, dt: f64, gravity: DVec3) -> Sleep {
         let steps = libm::ceil(p.time_s / dt).max(1.0) as u32;
         Sleep {
-            enabled: p.enabled,
-            fixed: vec![0; n],
-            speed_m_s: p.speed_m_s,
-            wake_acceleration_m_s2: p.wake_acceleration_m_s2,
-            steps_to_sleep: steps,
-            awake: vec![1; n],
-            quiet: vec![0; n],
-            quiet_from: vec![DVec3::ZERO; n],
-            drift_m: p.speed_m_s * p.time_s / 4.0,
-            awake_list: (0..n as u32).collect(),
-            boundary: Vec::new(),
-            flagged: vec![0; n],
-            woken: Vec::new(),
-            just_slept: Vec::new(),
-            gravity,
-            merged: Vec::new(),
+            rule: SleepRule {
+                enabled: p.enabled,
+                speed_m_s: p.speed_m_s,
+                wake_acceleration_m_s2: p.wake_acceleration_m_s2,
+                steps_to_sleep: steps,
+                drift_m: p.speed_m_s * p.time_s / 4.0,
+                gravity,
+            },
+            state: SleepState {
+                fixed: vec![0; n],
+                awake: vec![1; n],
+                quiet: vec![0; n],
+                quiet_from: vec![DVec3::ZERO; n],
+                awake_list: (0..n as u32).collect(),
+                boundary: Vec::new(),
+                flagged: vec![0; n],
+                just_slept: Vec::new(),
+            },
+            scratch: SleepScratch::default(),
         }
     }
 
@@ -124,39 +226,39 @@ impl Sleep {
         omega: &[DVec3],
         radius: &[f64],
     ) {
-        let v2 = self.speed_m_s * self.speed_m_s;
+        let v2 = self.rule.speed_m_s * self.rule.speed_m_s;
         for i in 0..vel.len() {
             let spin = omega[i].length_squared() * radius[i] * radius[i];
             if vel[i].length_squared() < v2 && spin < v2 {
-                self.quiet[i] = self.steps_to_sleep;
-                self.quiet_from[i] = pos[i];
+                self.state.quiet[i] = self.rule.steps_to_sleep;
+                self.state.quiet_from[i] = pos[i];
             }
         }
     }
 
     /// Number of grains.
     pub fn len(&self) -> usize {
-        self.awake.len()
+        self.state.awake.len()
     }
 
     /// True without grains.
     pub fn is_empty(&self) -> bool {
-        self.awake.is_empty()
+        self.state.awake.is_empty()
     }
 
     /// Whether grain `i` is awake.
     #[inline(always)]
     pub fn is_awake(&self, i: usize) -> bool {
-        self.awake[i] != 0
+        self.state.awake[i] != 0
     }
 
     /// Notes that grain `i` felt a force from an awake body this step; a sleeping
     /// grain becomes a boundary grain, to be checked.
     #[inline(always)]
     pub fn touch(&mut self, i: usize) {
-        if self.awake[i] == 0 && self.flagged[i] == 0 {
-            self.flagged[i] = 1;
-            self.boundary.push(i as u32);
+        if self.state.awake[i] == 0 && self.state.flagged[i] == 0 {
+            self.state.flagged[i] = 1;
+            self.state.boundary.push(i as u32);
         }
     }
 
@@ -164,31 +266,31 @@ impl Sleep {
     /// then checked against all their contacts as they are now (it was last checked
     /// when they or a neighbour last felt an awake body).
     pub fn touch_all_sleeping(&mut self) {
-        for i in 0..self.awake.len() {
+        for i in 0..self.state.awake.len() {
             self.touch(i);
         }
     }
 
     /// Takes the boundary list for checking (and clears the flags).
     pub fn take_boundary(&mut self) -> Vec<u32> {
-        for &i in &self.boundary {
-            self.flagged[i as usize] = 0;
+        for &i in &self.state.boundary {
+            self.state.flagged[i as usize] = 0;
         }
-        std::mem::take(&mut self.boundary)
+        std::mem::take(&mut self.state.boundary)
     }
 
     /// Gives back the (emptied) boundary buffer, to reuse its allocation.
     pub fn return_boundary(&mut self, mut b: Vec<u32>) {
         b.clear();
-        self.boundary = b;
+        self.state.boundary = b;
     }
 
     /// Wakes grain `i` (it is integrated from this step on).
     pub fn wake(&mut self, i: usize) {
-        if self.awake[i] == 0 && self.fixed[i] == 0 {
-            self.awake[i] = 1;
-            self.quiet[i] = 0;
-            self.woken.push(i as u32);
+        if self.state.awake[i] == 0 && self.state.fixed[i] == 0 {
+            self.state.awake[i] = 1;
+            self.state.quiet[i] = 0;
+            self.scratch.woken.push(i as u32);
         }
     }
 
@@ -196,15 +298,15 @@ impl Sleep {
     /// so it is neither integrated nor moved, while the grains around it still feel
     /// its contacts (a rough, glued ground), with sleeping on or off.
     pub fn fix(&mut self, i: usize) {
-        self.fixed[i] = 1;
-        self.awake[i] = 0;
-        self.quiet[i] = 0;
-        self.awake_list.retain(|&k| k as usize != i);
+        self.state.fixed[i] = 1;
+        self.state.awake[i] = 0;
+        self.state.quiet[i] = 0;
+        self.state.awake_list.retain(|&k| k as usize != i);
     }
 
     /// Wakes every grain (but the fixed ones).
     pub fn wake_all(&mut self) {
-        for i in 0..self.awake.len() {
+        for i in 0..self.state.awake.len() {
             self.wake(i);
         }
         self.merge_woken();
@@ -225,10 +327,10 @@ impl Sleep {
         frozen: impl Fn(&Grains, &Sleep, usize) -> [(DVec3, DVec3, f64); 2],
     ) {
         let boundary = self.take_boundary();
-        let a2 = self.wake_acceleration_m_s2 * self.wake_acceleration_m_s2;
+        let a2 = self.rule.wake_acceleration_m_s2 * self.rule.wake_acceleration_m_s2;
         for &k in &boundary {
             let k = k as usize;
-            if self.fixed[k] != 0 {
+            if self.state.fixed[k] != 0 {
                 // Fixed grains never wake: drop what they gathered.
                 g.force[k] = DVec3::ZERO;
                 g.torque[k] = DVec3::ZERO;
@@ -260,43 +362,43 @@ impl Sleep {
 
     /// Merges the grains woken this step into the sorted awake list.
     pub fn merge_woken(&mut self) {
-        if self.woken.is_empty() {
+        if self.scratch.woken.is_empty() {
             return;
         }
-        self.woken.sort_unstable();
-        self.merged.clear();
-        let (a, b) = (&self.awake_list, &self.woken);
+        self.scratch.woken.sort_unstable();
+        self.scratch.merged.clear();
+        let (a, b) = (&self.state.awake_list, &self.scratch.woken);
         let (mut i, mut j) = (0, 0);
         while i < a.len() || j < b.len() {
             if j == b.len() || (i < a.len() && a[i] < b[j]) {
-                self.merged.push(a[i]);
+                self.scratch.merged.push(a[i]);
                 i += 1;
             } else {
-                self.merged.push(b[j]);
+                self.scratch.merged.push(b[j]);
                 j += 1;
             }
         }
-        std::mem::swap(&mut self.awake_list, &mut self.merged);
-        self.woken.clear();
+        std::mem::swap(&mut self.state.awake_list, &mut self.scratch.merged);
+        self.scratch.woken.clear();
     }
 
     /// Puts to sleep the awake grains that have been quiet long enough without
     /// drifting: their velocity and spin become zero. A grain that drifted starts its
     /// quiet count again. Returns how many fell asleep.
     pub fn fall_asleep(&mut self, pos: &[DVec3], vel: &mut [DVec3], omega: &mut [DVec3]) -> usize {
-        self.just_slept.clear();
-        if !self.enabled {
+        self.state.just_slept.clear();
+        if !self.rule.enabled {
             return 0;
         }
-        let need = self.steps_to_sleep;
-        let drift2 = self.drift_m * self.drift_m;
+        let need = self.rule.steps_to_sleep;
+        let drift2 = self.rule.drift_m * self.rule.drift_m;
         let (awake, quiet, from, slept) = (
-            &mut self.awake,
-            &mut self.quiet,
-            &self.quiet_from,
-            &mut self.just_slept,
+            &mut self.state.awake,
+            &mut self.state.quiet,
+            &self.state.quiet_from,
+            &mut self.state.just_slept,
         );
-        self.awake_list.retain(|&i| {
+        self.state.awake_list.retain(|&i| {
             let k = i as usize;
             if quiet[k] >= need && (pos[k] - from[k]).length_squared() >= drift2 {
                 quiet[k] = 0;
@@ -312,24 +414,24 @@ impl Sleep {
                 true
             }
         });
-        self.just_slept.len()
+        self.state.just_slept.len()
     }
 
     /// Share of grains awake (0–1; 1 without grains).
     pub fn awake_fraction(&self) -> f64 {
-        if self.awake.is_empty() {
+        if self.state.awake.is_empty() {
             1.0
         } else {
-            self.awake_list.len() as f64 / self.awake.len() as f64
+            self.state.awake_list.len() as f64 / self.state.awake.len() as f64
         }
     }
 
     /// The limits of a quiet step, for the integrator.
     pub fn quiet_limits(&self, dt: f64) -> Option<QuietLimits> {
-        self.enabled.then(|| {
-            let a = 0.5 * self.wake_acceleration_m_s2 * dt;
+        self.rule.enabled.then(|| {
+            let a = 0.5 * self.rule.wake_acceleration_m_s2 * dt;
             QuietLimits {
-                speed2: self.speed_m_s * self.speed_m_s,
+                speed2: self.rule.speed_m_s * self.rule.speed_m_s,
                 dv2: a * a,
             }
         })
@@ -344,4 +446,45 @@ pub struct QuietLimits {
     /// Squared limit on the velocity change over one step, |Δv| ((m/s)²): half the
     /// wake acceleration times the step, squared.
     pub dv2: f64,
+}
+
+#[cfg(test)]
+mod record_tests {
+    use super::*;
+
+    /// A saved sleep state keeps the rule and the per-grain state, in checkpoint
+    /// format 2's field order, and writes the step's scratch empty.
+    #[test]
+    fn a_saved_sleep_keeps_its_state_and_drops_its_scratch() {
+        let p = SleepParams::default();
+        let mut s = Sleep::new(&p, 6, 1e-4, DVec3::new(0.0, -0.01, 0.0));
+        for i in [1, 3, 4] {
+            s.state.awake[i] = 0;
+        }
+        s.state.awake_list = vec![0, 2, 5];
+        s.wake(3);
+        s.merge_woken(); // leaves the old list in the merge buffer
+        assert!(
+            !s.scratch.merged.is_empty(),
+            "the merge left nothing to drop"
+        );
+        let text = serde_json::to_string(&s).expect("serialises");
+        let keys: Vec<&str> = text
+            .split('"')
+            .skip(1)
+            .step_by(2)
+            .filter(|k| k.chars().all(|c| c.is_ascii_lowercase() || c == '_'))
+            .collect();
+        assert_eq!(
+            &keys[..3],
+            ["enabled", "fixed", "speed_m_s"],
+            "field order {keys:?}"
+        );
+        assert!(
+            text.contains("\"merged\":[]") && text.contains("\"woken\":[]"),
+            "{text}"
+        );
+        let back: Sleep = serde_json::from_str(&text).expect("reads back");
+        assert_eq!((back.rule, back.state), (s.rule, s.state));
+    }
 }

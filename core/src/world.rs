@@ -278,9 +278,9 @@ impl World {
     /// Stage 0, sleeping: a change of gravity wakes every sleeping grain (they were
     /// balanced under the old one).
     fn wake_on_gravity_change(&mut self) {
-        if self.gravity != self.sleep.gravity {
-            self.sleep.gravity = self.gravity;
-            if self.sleep.enabled {
+        if self.gravity != self.sleep.rule.gravity {
+            self.sleep.rule.gravity = self.gravity;
+            if self.sleep.rule.enabled {
                 self.sleep.wake_all();
             }
         }
@@ -294,7 +294,12 @@ impl World {
         let far = match self.neighbours.take_moved() {
             Some(far) => far,
             None => {
-                let moved = self.sleep.awake_list.iter().chain(&self.sleep.just_slept);
+                let moved = self
+                    .sleep
+                    .state
+                    .awake_list
+                    .iter()
+                    .chain(&self.sleep.state.just_slept);
                 self.neighbours.moved_too_far(pos, moved.copied())
             }
         };
@@ -452,13 +457,13 @@ impl World {
         let sl = &mut self.sleep;
         let quiet = sl.quiet_limits(self.dt).map(|limits| Quiet {
             limits,
-            steps: &mut sl.quiet,
-            from: &mut sl.quiet_from,
+            steps: &mut sl.state.quiet,
+            from: &mut sl.state.quiet_from,
         });
         let n = self.grains.len();
         let (bad, mut far) = integrate_grains(
             &mut self.grains,
-            &sl.awake_list,
+            &sl.state.awake_list,
             self.gravity,
             self.damping_per_s,
             self.dt,
@@ -538,7 +543,7 @@ impl World {
 
     fn reset_sleep(&mut self) {
         let mut p = self.scenario.sleep.clone();
-        p.enabled = self.sleep.enabled;
+        p.enabled = self.sleep.rule.enabled;
         self.sleep = Sleep::new(&p, self.grains.len(), self.dt, self.gravity);
     }
 
@@ -547,7 +552,7 @@ impl World {
         if !on {
             self.sleep.wake_all();
         }
-        self.sleep.enabled = on;
+        self.sleep.rule.enabled = on;
     }
 
     /// Removes wall `w` (an index into `walls.planes`); the grains that touched it

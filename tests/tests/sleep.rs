@@ -22,7 +22,7 @@ fn sleeping_bed_does_not_drift() {
     w.restore_contacts(&bed.contacts).expect("contacts");
     let start = w.grains().pos.clone();
     let mut first_step_awake = None;
-    while w.time_s() < 10.0 && !(w.steps() > 0 && w.sleep().awake_list.is_empty()) {
+    while w.time_s() < 10.0 && !(w.steps() > 0 && w.sleep().state.awake_list.is_empty()) {
         w.step().expect("stable");
         first_step_awake.get_or_insert(w.awake_fraction());
     }

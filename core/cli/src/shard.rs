@@ -509,7 +509,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     let sync = |m: &mut Manifest, run: &Run| {
         m.time_s = run.world.time_s();
         m.steps = run.world.steps();
-        m.awake_share = run.world.sleep().enabled.then(|| run.awake_summary());
+        m.awake_share = run.world.sleep().rule.enabled.then(|| run.awake_summary());
         m.events = Some([run.events.summary(0), run.events.summary(1)]);
     };
     sync(&mut m, &run);
@@ -552,7 +552,10 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         }
         if run.world.steps() % 200 == 0 {
             let w = &run.world;
-            pb.set(w.time_s(), w.sleep().enabled.then(|| w.awake_fraction()));
+            pb.set(
+                w.time_s(),
+                w.sleep().rule.enabled.then(|| w.awake_fraction()),
+            );
         }
         let stop = signals::requested();
         let due = checkpoint_steps.is_some_and(|n| run.world.steps() % n == 0);

@@ -161,7 +161,10 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             last_good = run.world.grains().records();
             last_good_t = run.world.time_s();
             let w = &run.world;
-            pb.set(w.time_s(), w.sleep().enabled.then(|| w.awake_fraction()));
+            pb.set(
+                w.time_s(),
+                w.sleep().rule.enabled.then(|| w.awake_fraction()),
+            );
         }
     }
     pb.finish();
