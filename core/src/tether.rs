@@ -36,6 +36,28 @@ use crate::rigid_body::RigidBody;
 use crate::sleep::Sleep;
 use glam::DVec3;
 
+/// What the tether steps among: the grains (their loads, the cell grid and its
+/// skin), the bodies it is anchored to, the grain–tether contact constants, and the
+/// world's gravity, contact counts and sleep state.
+pub struct Surroundings<'a> {
+    /// Gravity (m/s²).
+    pub gravity: DVec3,
+    /// The grains.
+    pub grains: &'a mut Grains,
+    /// The cell grid of the grains, for the rods' candidates.
+    pub grid: &'a CellGrid,
+    /// How far beyond touching a candidate is kept (m), the neighbour list's skin.
+    pub slack: f64,
+    /// The bodies the ends may be anchored to (the detectors).
+    pub bodies: &'a mut [RigidBody],
+    /// Grain–tether contact constants.
+    pub constants: &'a PairConstants,
+    /// The step's contact counts.
+    pub stats: &'a mut ContactStats,
+    /// Which grains sleep: a grain the tether touches is noted for its wake check.
+    pub sleep: &'a mut Sleep,
+}
+
 /// What holds an end of the tether.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Anchor {
@@ -311,24 +333,35 @@ impl Tether {
         std::mem::swap(&mut self.contacts, &mut self.scratch.candidates);
     }
 
-    /// Advances the tether over one world step `dt` (s) in `substeps` substeps; adds
-    /// the time-averaged grain–tether forces to the grains and the joint impulses to
-    /// the anchoring bodies.
-    #[allow(clippy::too_many_arguments)]
-    pub fn step(
-        &mut self,
-        dt: f64,
-        gravity: DVec3,
-        g: &mut Grains,
-        grid: &CellGrid,
-        slack: f64,
-        bodies: &mut [RigidBody],
-        c: &PairConstants,
-        stats: &mut ContactStats,
-        sleep: &mut Sleep,
-    ) {
+    /// Advances the tether over one world step `dt` (s) in `substeps` substeps, among
+    /// the grains and bodies of `env`: adds the time-averaged grain–tether forces to
+    /// the grains and the joint impulses to the anchoring bodies.
+    pub fn step(&mut self, dt: f64, env: &mut Surroundings) {
         let n = self.rods();
         self.scratch.fit(n);
+        self.attach_ends(env.bodies);
+        self.find_candidates(env.grains, env.grid, env.slack);
+        self.gather_touching_grains(env.grains, env.gravity);
+        let h = dt / self.substeps as f64;
+        let mut joint = [DVec3::ZERO; 2];
+        let gamma = 1.0 / (h * (self.stiffness * h + self.damping));
+        for _ in 0..self.substeps {
+            self.scratch
+                .node_acc
+                .iter_mut()
+                .for_each(|a| *a = DVec3::ZERO);
+            self.touching = self.grain_rod_contacts(h, h / dt, env);
+            self.move_touching_grains(h);
+            self.kick_nodes(h, env.gravity, env.bodies, &mut joint);
+            self.solve_rods(h, gamma, env.bodies, &mut joint);
+            self.drift_nodes(h);
+        }
+        self.connection_force = [joint[0] / dt, joint[1] / dt];
+    }
+
+    /// The anchored ends at their bodies' attachment points, with their velocities.
+    fn attach_ends(&mut self, bodies: &[RigidBody]) {
+        let n = self.rods();
         for e in 0..2 {
             if let Some((p, v)) = self.anchor_state(e, bodies) {
                 let node = if e == 0 { 0 } else { n };
@@ -338,7 +371,12 @@ impl Tether {
                 self.attach_vel[e] = v;
             }
         }
-        self.find_candidates(g, grid, slack);
+    }
+
+    /// A local copy of each grain the rods may touch this step, with its acceleration
+    /// from the other forces and `gravity` (m/s²), which the substeps move
+    /// kinematically; `local_of` maps each contact to its grain's copy.
+    fn gather_touching_grains(&mut self, g: &Grains, gravity: DVec3) {
         self.scratch.local.clear();
         self.scratch.local_of.clear();
         for pc in &self.contacts {
@@ -366,117 +404,130 @@ impl Tether {
             };
             self.scratch.local_of.push(k as u32);
         }
-        let h = dt / self.substeps as f64;
-        let share = h / dt;
-        let mut joint = [DVec3::ZERO; 2];
-        let (k, cdamp) = (self.stiffness, self.damping);
-        let gamma = 1.0 / (h * (k * h + cdamp));
-        for _ in 0..self.substeps {
-            self.scratch
-                .node_acc
-                .iter_mut()
-                .for_each(|a| *a = DVec3::ZERO);
-            // Grain–rod contacts, grains moving kinematically within the step.
-            let mut touching = 0;
-            let end_w = [
-                self.anchor_inv_mass(0, bodies),
-                self.anchor_inv_mass(n, bodies),
-            ];
-            let node_w = |w: f64, j: usize| {
-                if w > 0.0 {
-                    w
-                } else if j == 0 {
-                    end_w[0]
-                } else {
-                    end_w[1]
-                }
+    }
+
+    /// The grain–rod contacts of one substep `h` (s): each grain's load goes to its
+    /// local copy (for the substeps) and, times `share` (h over the world step), to
+    /// the grain; the rod's share to its two end nodes. Returns the contacts touching.
+    fn grain_rod_contacts(&mut self, h: f64, share: f64, env: &mut Surroundings) -> usize {
+        let n = self.rods();
+        let g = &mut *env.grains;
+        let mut touching = 0;
+        let end_w = [
+            self.anchor_inv_mass(0, env.bodies),
+            self.anchor_inv_mass(n, env.bodies),
+        ];
+        let node_w = |w: f64, j: usize| {
+            if w > 0.0 {
+                w
+            } else if j == 0 {
+                end_w[0]
+            } else {
+                end_w[1]
+            }
+        };
+        for (pc, &k) in self.contacts.iter_mut().zip(&self.scratch.local_of) {
+            let (i, r) = (pc.grain as usize, pc.rod as usize);
+            let lg = &mut self.scratch.local[k as usize];
+            let p = lg.pos;
+            let (sig, q) = closest_on_segment(self.pos[r], self.pos[r + 1], p);
+            let d = p - q;
+            let ri = g.radius[i];
+            let d2 = d.length_squared();
+            let reach = ri + self.radius;
+            if d2 >= reach * reach || d2 == 0.0 {
+                pc.xi = DVec3::ZERO;
+                continue;
+            }
+            touching += 1;
+            let dist = d2.sqrt();
+            let nrm = d * (1.0 / dist);
+            let overlap = reach - dist;
+            let v_q = (1.0 - sig) * self.vel[r] + sig * self.vel[r + 1];
+            let (wa, wb) = (
+                node_w(self.inv_mass[r], r),
+                node_w(self.inv_mass[r + 1], r + 1),
+            );
+            let inv_mq = (1.0 - sig) * (1.0 - sig) * wa + sig * sig * wb;
+            // The grain as it moves within the substeps, against the rod's
+            // contact point (a flat of the rod's interpolated mass).
+            let grain = Side {
+                vel: lg.vel,
+                omega: lg.omega,
+                ..grain_side(g, i)
             };
-            for (pc, &k) in self.contacts.iter_mut().zip(&self.scratch.local_of) {
-                let (i, r) = (pc.grain as usize, pc.rod as usize);
-                let lg = &mut self.scratch.local[k as usize];
-                let p = lg.pos;
-                let (sig, q) = closest_on_segment(self.pos[r], self.pos[r + 1], p);
-                let d = p - q;
-                let ri = g.radius[i];
-                let d2 = d.length_squared();
-                let reach = ri + self.radius;
-                if d2 >= reach * reach || d2 == 0.0 {
-                    pc.xi = DVec3::ZERO;
-                    continue;
-                }
-                touching += 1;
-                let dist = d2.sqrt();
-                let nrm = d * (1.0 / dist);
-                let overlap = reach - dist;
-                let v_q = (1.0 - sig) * self.vel[r] + sig * self.vel[r + 1];
-                let (wa, wb) = (
-                    node_w(self.inv_mass[r], r),
-                    node_w(self.inv_mass[r + 1], r + 1),
-                );
-                let inv_mq = (1.0 - sig) * (1.0 - sig) * wa + sig * sig * wb;
-                // The grain as it moves within the substeps, against the rod's
-                // contact point (a flat of the rod's interpolated mass).
-                let grain = Side {
-                    vel: lg.vel,
-                    omega: lg.omega,
-                    ..grain_side(g, i)
-                };
-                let l = contact_site(
-                    c,
-                    &grain,
-                    &Side::flat(v_q, inv_mq),
-                    nrm,
-                    overlap,
-                    &mut pc.xi,
-                    h,
-                );
-                lg.touched = true;
-                lg.dv += h * g.inv_mass[i] * l.force;
-                lg.dw += h * g.inv_inertia[i] * l.torque_a;
-                g.force[i] += share * l.force;
-                g.torque[i] += share * l.torque_a;
-                g.roll[i] += share * l.roll_a;
-                self.scratch.node_acc[r] -= (1.0 - sig) * l.force;
-                self.scratch.node_acc[r + 1] -= sig * l.force;
-                stats.record(overlap, ri, i);
-                sleep.touch(i);
-            }
-            self.touching = touching;
-            // The touching grains: kick by the other forces and this substep's
-            // contacts, then drift.
-            for lg in &mut self.scratch.local {
-                lg.vel += h * lg.acc + lg.dv;
-                lg.omega += lg.dw;
-                lg.pos += h * lg.vel;
-                lg.dv = DVec3::ZERO;
-                lg.dw = DVec3::ZERO;
-            }
-            // Free nodes: v* = v + h (g + f/m). Anchored ends pass contact forces on.
-            for j in 0..=n {
-                let f = self.scratch.node_acc[j] + self.node_force[j];
-                if self.inv_mass[j] > 0.0 {
-                    self.vel[j] += h * (gravity + f * self.inv_mass[j]);
-                } else {
-                    let e = if j == 0 { 0 } else { 1 };
-                    joint[e] += f * h;
-                    if let Anchor::Body(b, _) = self.anchors[e] {
-                        bodies[b].apply_impulse(f * h, self.attach[e]);
-                        self.vel[j] = bodies[b].point_velocity(self.attach[e]);
-                    }
-                }
-            }
-            self.solve_rods(h, gamma, bodies, &mut joint);
-            // Drift: free nodes with their velocity, anchored ends with their body.
-            for j in 0..=n {
-                self.pos[j] += h * self.vel[j];
-            }
-            for e in 0..2 {
-                if self.anchors[e] != Anchor::Free {
-                    self.attach[e] = self.pos[if e == 0 { 0 } else { n }];
+            let l = contact_site(
+                env.constants,
+                &grain,
+                &Side::flat(v_q, inv_mq),
+                nrm,
+                overlap,
+                &mut pc.xi,
+                h,
+            );
+            lg.touched = true;
+            lg.dv += h * g.inv_mass[i] * l.force;
+            lg.dw += h * g.inv_inertia[i] * l.torque_a;
+            g.force[i] += share * l.force;
+            g.torque[i] += share * l.torque_a;
+            g.roll[i] += share * l.roll_a;
+            self.scratch.node_acc[r] -= (1.0 - sig) * l.force;
+            self.scratch.node_acc[r + 1] -= sig * l.force;
+            env.stats.record(overlap, ri, i);
+            env.sleep.touch(i);
+        }
+        touching
+    }
+
+    /// The touching grains' local copies over substep `h` (s): kicked by the other
+    /// forces and this substep's contacts, then drifted.
+    fn move_touching_grains(&mut self, h: f64) {
+        for lg in &mut self.scratch.local {
+            lg.vel += h * lg.acc + lg.dv;
+            lg.omega += lg.dw;
+            lg.pos += h * lg.vel;
+            lg.dv = DVec3::ZERO;
+            lg.dw = DVec3::ZERO;
+        }
+    }
+
+    /// Free nodes: v* = v + h (g + f/m). Anchored ends pass the contact forces on to
+    /// their bodies as impulses (summed into `joint`, N·s) and move with them.
+    fn kick_nodes(
+        &mut self,
+        h: f64,
+        gravity: DVec3,
+        bodies: &mut [RigidBody],
+        joint: &mut [DVec3; 2],
+    ) {
+        let n = self.rods();
+        for j in 0..=n {
+            let f = self.scratch.node_acc[j] + self.node_force[j];
+            if self.inv_mass[j] > 0.0 {
+                self.vel[j] += h * (gravity + f * self.inv_mass[j]);
+            } else {
+                let e = if j == 0 { 0 } else { 1 };
+                joint[e] += f * h;
+                if let Anchor::Body(b, _) = self.anchors[e] {
+                    bodies[b].apply_impulse(f * h, self.attach[e]);
+                    self.vel[j] = bodies[b].point_velocity(self.attach[e]);
                 }
             }
         }
-        self.connection_force = [joint[0] / dt, joint[1] / dt];
+    }
+
+    /// Drift over substep `h` (s): free nodes with their velocity, anchored ends with
+    /// their body.
+    fn drift_nodes(&mut self, h: f64) {
+        let n = self.rods();
+        for j in 0..=n {
+            self.pos[j] += h * self.vel[j];
+        }
+        for e in 0..2 {
+            if self.anchors[e] != Anchor::Free {
+                self.attach[e] = self.pos[if e == 0 { 0 } else { n }];
+            }
+        }
     }
 
     /// Moves each awake grain that touched the tether in the last step to where the

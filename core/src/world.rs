@@ -12,7 +12,7 @@ use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario, WallName};
 use crate::rigid_body::RigidBody;
 use crate::sleep::Sleep;
-use crate::tether::Tether;
+use crate::tether::{Surroundings, Tether};
 use crate::time_step::{self, StepChoice};
 use crate::walls::{frozen_wall_load, grain_wall_contacts, groove_planes, Walls};
 use glam::DVec3;
@@ -382,14 +382,16 @@ impl World {
             let slack = self.neighbours.skin;
             t.step(
                 self.dt,
-                self.gravity,
-                &mut self.grains,
-                &self.neighbours.grid,
-                slack,
-                &mut self.detectors,
-                &self.constants.grain_tether,
-                stats,
-                &mut self.sleep,
+                &mut Surroundings {
+                    gravity: self.gravity,
+                    grains: &mut self.grains,
+                    grid: &self.neighbours.grid,
+                    slack,
+                    bodies: &mut self.detectors,
+                    constants: &self.constants.grain_tether,
+                    stats,
+                    sleep: &mut self.sleep,
+                },
             );
         }
     }
