@@ -203,7 +203,19 @@ impl Scenario {
     /// Checks every field; the first one out of range is returned.
     pub fn validate(&self) -> Result<(), InvalidField> {
         let mut v = Table::default();
-        let (t, gr, g, b) = (&self.time_step, &self.groove, &self.grains, &self.bed);
+        self.check_run(&mut v);
+        self.check_groove_and_grains(&mut v);
+        self.check_bed(&mut v);
+        self.check_pairs(&mut v);
+        self.check_detectors(&mut v);
+        self.check_tether(&mut v);
+        self.check_sleep(&mut v);
+        v.done()
+    }
+
+    /// Gravity, duration, output interval and the time step's settings.
+    fn check_run(&self, v: &mut Table) {
+        let t = &self.time_step;
         v.vector(
             "gravity_m_s2",
             &self.gravity_m_s2,
@@ -243,6 +255,13 @@ impl Scenario {
                 t.max_overlap_ratio,
                 Bound::above(0.0, 0.5, ""),
             ),
+        ]);
+    }
+
+    /// The groove's size and walls, and the grains.
+    fn check_groove_and_grains(&self, v: &mut Table) {
+        let (gr, g) = (&self.groove, &self.grains);
+        v.rows(&[
             ("groove.length_x_m", gr.length_x_m, LENGTH_100),
             ("groove.width_z_m", gr.width_z_m, LENGTH_100),
         ]);
@@ -262,6 +281,12 @@ impl Scenario {
             ),
         ]);
         v.material("grains.material", &g.material);
+    }
+
+    /// The bed: its size against the grains' and the groove's (for a prepared bed),
+    /// and its preparation's settings.
+    fn check_bed(&self, v: &mut Table) {
+        let (gr, g, b) = (&self.groove, &self.grains, &self.bed);
         if b.file.is_none() {
             // A bed of at least one grain, in a groove at least three grains across.
             let three = Bound::within(3.0 * g.diameter_m, 100.0, "m")
@@ -325,6 +350,10 @@ impl Scenario {
                 Bound::within(0.0, b.depth_m, "m").named(None, Some("bed.depth_m")),
             ),
         ]);
+    }
+
+    /// Every pair's contact properties.
+    fn check_pairs(&self, v: &mut Table) {
         let p = &self.pairs;
         for (name, pp) in [
             ("pairs.grain_grain", &p.grain_grain),
@@ -336,6 +365,11 @@ impl Scenario {
         ] {
             v.pair(name, pp);
         }
+    }
+
+    /// The detectors, their own settings, their start, and that they fit the groove.
+    fn check_detectors(&self, v: &mut Table) {
+        let gr = &self.groove;
         let d = &self.detectors;
         if d.enabled {
             v.rows(&[
@@ -403,6 +437,11 @@ impl Scenario {
                 );
             }
         }
+    }
+
+    /// The tether, which needs the detectors.
+    fn check_tether(&self, v: &mut Table) {
+        let d = &self.detectors;
         let te = &self.tether;
         if te.enabled {
             if !d.enabled {
@@ -432,6 +471,10 @@ impl Scenario {
                 Bound::within(0.0, 1.0, "s"),
             )]);
         }
+    }
+
+    /// Sleeping grains.
+    fn check_sleep(&self, v: &mut Table) {
         let sl = &self.sleep;
         v.rows(&[
             (
@@ -446,7 +489,6 @@ impl Scenario {
                 Bound::above(0.0, 1e3, "m/s²"),
             ),
         ]);
-        v.done()
     }
 }
 
