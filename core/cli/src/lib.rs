@@ -10,6 +10,7 @@ pub mod common;
 pub mod files;
 pub mod locks;
 pub mod merge;
+pub mod overrides;
 pub mod plots;
 pub mod pool;
 pub mod shard;

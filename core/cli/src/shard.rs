@@ -99,41 +99,11 @@ impl StudyOptions {
         if self.no_sleep {
             s.sleep.enabled = false;
         }
-        s = with_overrides(&s, &self.overrides)?;
+        s = crate::overrides::with_overrides(&s, &self.overrides)?;
         s.bed.seed = seed;
         s.apply_condition(&OperatingCondition::get(oc).map_err(|e| e.to_string())?);
         Ok(s)
     }
-}
-
-/// Scenario `s` with each dotted key of `overrides` set to its value; a key that is
-/// not a scenario key, or a value of the wrong kind, is refused naming it.
-pub fn with_overrides(
-    s: &Scenario,
-    overrides: &[(String, serde_json::Value)],
-) -> CliResult<Scenario> {
-    if overrides.is_empty() {
-        return Ok(s.clone());
-    }
-    let mut v = serde_json::to_value(s).map_err(|e| e.to_string())?;
-    for (key, value) in overrides {
-        let mut at = &mut v;
-        for part in key.split('.') {
-            at = match at {
-                serde_json::Value::Object(m) if m.contains_key(part) => &mut m[part],
-                _ => {
-                    return Err(format!(
-                        "--set {key}: `{part}` is not a scenario key there (keys are dotted paths of the scenario file, e.g. tether.diameter_m, grains.material.youngs_modulus_pa)"
-                    ))
-                }
-            };
-        }
-        *at = value.clone();
-        // Checked key by key, so that the message names the one that does not fit.
-        serde_json::from_value::<Scenario>(v.clone())
-            .map_err(|e| format!("--set {key}={value}: {e}"))?;
-    }
-    serde_json::from_value(v).map_err(|e| format!("--set: {e}"))
 }
 
 /// How far a shard got.

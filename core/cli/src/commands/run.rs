@@ -4,12 +4,13 @@ use crate::common::{check_settled, load_scenario, CliResult, Progress};
 use crate::files::{
     contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
 };
+use crate::overrides::{parse_sets, with_overrides};
 use clap::Args;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
 use tetherdem::run::Run;
-use tetherdem::World;
+use tetherdem::{ContactRecord, GrainRecord, Scenario, World};
 
 /// Arguments of `tetherdem run`.
 #[derive(Args)]
@@ -45,17 +46,74 @@ pub struct RunArgs {
 
 /// Runs the scenario.
 pub fn run(a: RunArgs) -> CliResult<()> {
-    let mut s = load_scenario(a.scenario.as_deref())?;
-    let overrides = a
-        .sets
-        .iter()
-        .map(|spec| {
-            spec.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), crate::commands::sweep::parse_value(v)))
-                .ok_or_else(|| format!("invalid --set `{spec}`: allowed: KEY=VALUE"))
-        })
-        .collect::<CliResult<Vec<_>>>()?;
-    s = crate::shard::with_overrides(&s, &overrides)?;
+    let s = scenario_of(&a)?;
+    let (grains, contacts, fixed) = starting_bed(&s)?;
+    // Through `Run`, so detectors.csv and events.csv mean what `paper`'s outputs
+    // mean (the peak force is the peak since the last row).
+    let mut run = Run::with_contacts(&s, &grains, &contacts).map_err(|e| e.to_string())?;
+    run.world.fix_grains(&fixed);
+    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
+    let mut ts = TimeSeries::create(&a.out)?;
+    ts.row(&run.world)?;
+    let mut pb = Progress::new(None, s.duration_s, "run");
+    let mut last_good = run.world.grains().records();
+    let mut last_good_t = 0.0;
+    while !run.finished() {
+        let rows = run.samples.len();
+        if let Err(e) = run.step() {
+            pb.abandon();
+            ts.flush()?;
+            let p = a.out.join("grains_last_good.csv");
+            write_bed_with_fixed(&p, &last_good, &fixed).map_err(|e| e.to_string())?;
+            write_detectors(&a.out, &run)?;
+            return Err(format!(
+                "{e}\n  time series up to t = {last_good_t:.4} s kept in {}; grains at that time in {}",
+                ts.path.display(),
+                p.display()
+            ));
+        }
+        if run.samples.len() > rows {
+            ts.row(&run.world)?;
+            last_good = run.world.grains().records();
+            last_good_t = run.world.time_s();
+            let w = &run.world;
+            pb.set(
+                w.time_s(),
+                w.sleep().rule.enabled.then(|| w.awake_fraction()),
+            );
+        }
+    }
+    pb.finish();
+    ts.flush()?;
+    let w = &run.world;
+    let gf = a.out.join("grains_final.csv");
+    write_bed_with_fixed(&gf, &w.grains().records(), &fixed).map_err(|e| e.to_string())?;
+    write_contacts(&contacts_path(&gf), &w.contact_records()).map_err(|e| e.to_string())?;
+    let with_detectors = write_detectors(&a.out, &run)?;
+    println!(
+        "ran {} grains for {:.3} s in {} steps of {:.3e} s\n  {}\n  {}",
+        w.grains().len(),
+        w.time_s(),
+        w.steps(),
+        w.dt(),
+        gf.display(),
+        ts.path.display()
+    );
+    if with_detectors {
+        println!(
+            "  {}\n  {}",
+            a.out.join("detectors.csv").display(),
+            a.out.join("events.csv").display()
+        );
+    }
+    Ok(())
+}
+
+/// The scenario of `a`: its file (or the reduced preset), the `--set` keys, then
+/// the options, validated.
+fn scenario_of(a: &RunArgs) -> CliResult<Scenario> {
+    let s = load_scenario(a.scenario.as_deref())?;
+    let mut s = with_overrides(&s, &parse_sets(&a.sets)?)?;
     if let Some(g) = &a.grains {
         s.bed.file = Some(g.display().to_string());
     }
@@ -75,45 +133,78 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         s.sleep.enabled = false;
     }
     s.validate().map_err(|e| e.to_string())?;
-    let (grains, contacts, fixed) = match &s.bed.file {
+    Ok(s)
+}
+
+/// The grains the run starts from, their saved contact histories and the fixed
+/// grains: the scenario's bed file, or a bed prepared now.
+fn starting_bed(s: &Scenario) -> CliResult<(Vec<GrainRecord>, Vec<ContactRecord>, Vec<u32>)> {
+    match &s.bed.file {
         Some(f) => {
             let p = std::path::Path::new(f);
             let (g, fixed) = read_bed_with_fixed(p).map_err(|e| e.to_string())?;
-            check_grains(&s, &g).map_err(|e| format!("{f}: {e}"))?;
-            (
-                g,
-                read_contacts(p)
-                    .map_err(|e| e.to_string())?
-                    .unwrap_or_default(),
-                fixed,
-            )
+            check_grains(s, &g).map_err(|e| format!("{f}: {e}"))?;
+            let contacts = read_contacts(p)
+                .map_err(|e| e.to_string())?
+                .unwrap_or_default();
+            Ok((g, contacts, fixed))
         }
         None => {
-            let mut pb = Progress::new(None, prep_time_bound(&s), "bed");
-            let b = prepare_bed(&s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
+            let mut pb = Progress::new(None, prep_time_bound(s), "bed");
+            let b = prepare_bed(s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
             pb.finish();
-            check_settled(&b, &s, "run");
-            (b.grains, b.contacts, Vec::new())
+            check_settled(&b, s, "run");
+            Ok((b.grains, b.contacts, Vec::new()))
         }
-    };
-    // Through `Run`, so detectors.csv and events.csv mean what `paper`'s outputs
-    // mean (the peak force is the peak since the last row).
-    let mut run = Run::with_contacts(&s, &grains, &contacts).map_err(|e| e.to_string())?;
-    run.world.fix_grains(&fixed);
-    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
-    let ts_path = a.out.join("timeseries.csv");
-    let file =
-        std::fs::File::create(&ts_path).map_err(|e| format!("{}: {e}", ts_path.display()))?;
-    let mut ts = std::io::BufWriter::new(file);
-    let io = |e: std::io::Error| format!("{}: {e}", ts_path.display());
-    writeln!(
-        ts,
-        "t_s,kinetic_energy_j,contacts,mean_speed_m_s,max_overlap_ratio"
-    )
-    .map_err(io)?;
-    let row = |w: &World, ts: &mut std::io::BufWriter<std::fs::File>| {
+    }
+}
+
+/// With detectors, their track in the columns of `paper`'s oc files and their bounce
+/// and wall events, in `out`; whether there were detectors.
+fn write_detectors(out: &Path, run: &Run) -> CliResult<bool> {
+    if run.world.detectors().is_empty() {
+        return Ok(false);
+    }
+    for (name, text) in [
+        ("detectors.csv", run.csv()),
+        ("events.csv", run.events.csv()),
+    ] {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
+    }
+    Ok(true)
+}
+
+/// `timeseries.csv`: the whole bed's state at each output time.
+struct TimeSeries {
+    path: PathBuf,
+    out: std::io::BufWriter<std::fs::File>,
+}
+
+impl TimeSeries {
+    /// Its columns, with units.
+    const HEADER: &str = "t_s,kinetic_energy_j,contacts,mean_speed_m_s,max_overlap_ratio";
+
+    /// `timeseries.csv` in `dir`, with its header.
+    fn create(dir: &Path) -> CliResult<TimeSeries> {
+        let path = dir.join("timeseries.csv");
+        let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut ts = TimeSeries {
+            path,
+            out: std::io::BufWriter::new(file),
+        };
+        writeln!(ts.out, "{}", Self::HEADER).map_err(|e| ts.err(e))?;
+        Ok(ts)
+    }
+
+    fn err(&self, e: std::io::Error) -> String {
+        format!("{}: {e}", self.path.display())
+    }
+
+    /// The row of world `w` now.
+    fn row(&mut self, w: &World) -> CliResult<()> {
         writeln!(
-            ts,
+            self.out,
             "{:.6},{:.9e},{},{:.6e},{:.6e}",
             w.time_s(),
             w.kinetic_energy(),
@@ -121,74 +212,12 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             w.grains().mean_speed(),
             w.stats().max_overlap_ratio
         )
-    };
-    row(&run.world, &mut ts).map_err(io)?;
-    let mut pb = Progress::new(None, s.duration_s, "run");
-    let mut last_good = run.world.grains().records();
-    let mut last_good_t = 0.0;
-    let has_detectors = !run.world.detectors().is_empty();
-    // With detectors, their track in the columns of `paper`'s oc files, and their
-    // bounce and wall events.
-    let write_detectors = |run: &Run| -> CliResult<()> {
-        if !has_detectors {
-            return Ok(());
-        }
-        for (name, text) in [
-            ("detectors.csv", run.csv()),
-            ("events.csv", run.events.csv()),
-        ] {
-            let p = a.out.join(name);
-            std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
-        }
-        Ok(())
-    };
-    while !run.finished() {
-        let rows = run.samples.len();
-        if let Err(e) = run.step() {
-            pb.abandon();
-            ts.flush().map_err(io)?;
-            let p = a.out.join("grains_last_good.csv");
-            write_bed_with_fixed(&p, &last_good, &fixed).map_err(|e| e.to_string())?;
-            write_detectors(&run)?;
-            return Err(format!(
-                "{e}\n  time series up to t = {last_good_t:.4} s kept in {}; grains at that time in {}",
-                ts_path.display(),
-                p.display()
-            ));
-        }
-        if run.samples.len() > rows {
-            row(&run.world, &mut ts).map_err(io)?;
-            last_good = run.world.grains().records();
-            last_good_t = run.world.time_s();
-            let w = &run.world;
-            pb.set(
-                w.time_s(),
-                w.sleep().rule.enabled.then(|| w.awake_fraction()),
-            );
-        }
+        .map_err(|e| self.err(e))
     }
-    pb.finish();
-    ts.flush().map_err(io)?;
-    let w = &run.world;
-    let steps = w.steps();
-    let gf = a.out.join("grains_final.csv");
-    write_bed_with_fixed(&gf, &w.grains().records(), &fixed).map_err(|e| e.to_string())?;
-    write_contacts(&contacts_path(&gf), &w.contact_records()).map_err(|e| e.to_string())?;
-    write_detectors(&run)?;
-    println!(
-        "ran {} grains for {:.3} s in {steps} steps of {:.3e} s\n  {}\n  {}",
-        w.grains().len(),
-        w.time_s(),
-        w.dt(),
-        gf.display(),
-        ts_path.display()
-    );
-    if has_detectors {
-        println!(
-            "  {}\n  {}",
-            a.out.join("detectors.csv").display(),
-            a.out.join("events.csv").display()
-        );
+
+    fn flush(&mut self) -> CliResult<()> {
+        self.out
+            .flush()
+            .map_err(|e| format!("{}: {e}", self.path.display()))
     }
-    Ok(())
 }

@@ -5,6 +5,7 @@
 
 use crate::common::CliResult;
 use crate::merge::{get_metrics, Variant};
+use crate::overrides::parse_value;
 use crate::shard::StudyOptions;
 use crate::study::{check_seeds, parse_ocs, run_study, write_study, Study, StudyFlags};
 use clap::Args;
@@ -40,16 +41,6 @@ pub struct SweepArgs {
 struct Axis {
     key: String,
     values: Vec<Value>,
-}
-
-/// A value as typed: a number, true/false, or else text.
-/// A `--set` value: a JSON number, boolean or array (`[0.3,-0.1,0]`), else a string.
-pub fn parse_value(text: &str) -> Value {
-    let t = text.trim();
-    serde_json::from_str::<Value>(t)
-        .ok()
-        .filter(|v| v.is_number() || v.is_boolean() || v.is_array())
-        .unwrap_or_else(|| Value::String(t.to_string()))
 }
 
 fn parse_set(spec: &str) -> CliResult<Axis> {

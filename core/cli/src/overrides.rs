@@ -1,0 +1,58 @@
+//! `--set KEY=VALUE`: scenario keys given on the command line, as dotted paths of
+//! the scenario file, read as JSON values and put into a scenario (`run`, `paper`'s
+//! shards and `sweep`'s grid points share them).
+
+use crate::common::CliResult;
+use serde_json::Value;
+use tetherdem::Scenario;
+
+/// A `--set` value: a JSON number, boolean or array (`[0.3,-0.1,0]`), else a string.
+pub fn parse_value(text: &str) -> Value {
+    let t = text.trim();
+    serde_json::from_str::<Value>(t)
+        .ok()
+        .filter(|v| v.is_number() || v.is_boolean() || v.is_array())
+        .unwrap_or_else(|| Value::String(t.to_string()))
+}
+
+/// The `--set KEY=VALUE` specs `specs`, parsed; a spec without `=` is refused.
+pub fn parse_sets(specs: &[String]) -> CliResult<Vec<(String, Value)>> {
+    specs
+        .iter()
+        .map(|spec| {
+            spec.split_once('=')
+                .map(|(k, v)| (k.trim().to_string(), parse_value(v)))
+                .ok_or_else(|| format!("invalid --set `{spec}`: allowed: KEY=VALUE"))
+        })
+        .collect()
+}
+
+/// Scenario `s` with each dotted key of `overrides` set to its value; a key that is
+/// not a scenario key, or a value of the wrong kind, is refused naming it.
+pub fn with_overrides(
+    s: &Scenario,
+    overrides: &[(String, serde_json::Value)],
+) -> CliResult<Scenario> {
+    if overrides.is_empty() {
+        return Ok(s.clone());
+    }
+    let mut v = serde_json::to_value(s).map_err(|e| e.to_string())?;
+    for (key, value) in overrides {
+        let mut at = &mut v;
+        for part in key.split('.') {
+            at = match at {
+                serde_json::Value::Object(m) if m.contains_key(part) => &mut m[part],
+                _ => {
+                    return Err(format!(
+                        "--set {key}: `{part}` is not a scenario key there (keys are dotted paths of the scenario file, e.g. tether.diameter_m, grains.material.youngs_modulus_pa)"
+                    ))
+                }
+            };
+        }
+        *at = value.clone();
+        // Checked key by key, so that the message names the one that does not fit.
+        serde_json::from_value::<Scenario>(v.clone())
+            .map_err(|e| format!("--set {key}={value}: {e}"))?;
+    }
+    serde_json::from_value(v).map_err(|e| format!("--set: {e}"))
+}
