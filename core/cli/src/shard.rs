@@ -395,96 +395,167 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     // Held until the shard ends; the kernel drops it if this job dies.
     let _lock = FileLock::job(dir)?;
-    let label = shard.label();
     let s = shard.options.scenario(shard.oc, shard.seed)?;
-    let previous = if resume {
-        Manifest::read(dir).ok()
-    } else {
-        None
+    let mut m = Manifest::start(shard, &s);
+    if resume {
+        if let Ok(p) = Manifest::read(dir) {
+            if m.carry_on_from(&p, dir)? {
+                eprintln!("{}: already done in {}", shard.label(), dir.display());
+                return Ok(Ended::Done);
+            }
+        }
+    }
+    let clock = WallClock::new(m.wall_s);
+    let mut run = match start_run(shard, &s, &mut m, resume, mp)? {
+        Ok(run) => run,
+        Err(e) => {
+            m.status = Status::Failed;
+            m.error = Some(e.clone());
+            m.wall_s = clock.total();
+            m.write(dir)?;
+            return Ok(Ended::Failed(e));
+        }
     };
-    let mut m = Manifest {
-        format: FORMAT,
-        tetherdem_version: env!("CARGO_PKG_VERSION").into(),
-        git_revision: git_revision(),
-        physics_revision: PHYSICS_REVISION,
-        oc: shard.oc,
-        seed: shard.seed,
-        scale: shard.options.scale,
-        duration_s: s.duration_s,
-        status: Status::Running,
-        time_s: 0.0,
-        steps: 0,
-        total_steps: 0,
-        wall_s: 0.0,
-        error: None,
-        awake_share: None,
-        state_hash: None,
-        events: None,
-        checkpoint: None,
-        scenario_hash: scenario_hash(&s),
-        study_hash: study_hash(&s),
-        options: shard.options.clone(),
-        vtk_dir: shard.vtk_dir.clone(),
-        scenario: s.clone(),
-    };
-    if let Some(p) = &previous {
-        if p.scenario_hash != m.scenario_hash {
+    m.total_steps = run.total_steps;
+    m.sync(&run);
+    m.write(dir)?;
+    match step_to_the_end(shard, &s, &mut m, &mut run, &clock, mp)? {
+        Some(ended) => Ok(ended),
+        None => finish(dir, &mut m, &run, &clock, None),
+    }
+}
+
+/// Wall time of a shard over its sittings (s).
+struct WallClock {
+    before: f64,
+    started: Instant,
+}
+
+impl WallClock {
+    /// A clock that has `before` seconds from earlier sittings.
+    fn new(before: f64) -> WallClock {
+        WallClock {
+            before,
+            started: Instant::now(),
+        }
+    }
+
+    /// The wall time so far, all sittings (s).
+    fn total(&self) -> f64 {
+        self.before + self.started.elapsed().as_secs_f64()
+    }
+}
+
+impl Manifest {
+    /// The manifest of `shard`'s run of scenario `s` as it starts.
+    fn start(shard: &Shard, s: &Scenario) -> Manifest {
+        Manifest {
+            format: FORMAT,
+            tetherdem_version: env!("CARGO_PKG_VERSION").into(),
+            git_revision: git_revision(),
+            physics_revision: PHYSICS_REVISION,
+            oc: shard.oc,
+            seed: shard.seed,
+            scale: shard.options.scale,
+            duration_s: s.duration_s,
+            status: Status::Running,
+            time_s: 0.0,
+            steps: 0,
+            total_steps: 0,
+            wall_s: 0.0,
+            error: None,
+            awake_share: None,
+            state_hash: None,
+            events: None,
+            checkpoint: None,
+            scenario_hash: scenario_hash(s),
+            study_hash: study_hash(s),
+            options: shard.options.clone(),
+            vtk_dir: shard.vtk_dir.clone(),
+            scenario: s.clone(),
+        }
+    }
+
+    /// Takes over what the manifest `p` found in `dir` says of the sittings before
+    /// (their wall time and checkpoint); whether that shard is done already. A shard
+    /// of another scenario there is refused.
+    fn carry_on_from(&mut self, p: &Manifest, dir: &Path) -> CliResult<bool> {
+        if p.scenario_hash != self.scenario_hash {
             return Err(format!(
                 "{}: the shard there is for another scenario (hash {}, this one {}): run it without --resume, or in another folder",
                 dir.display(),
                 p.scenario_hash,
-                m.scenario_hash
+                self.scenario_hash
             ));
         }
-        if p.status == Status::Done && dir.join(m.csv_name()).exists() {
-            eprintln!("{label}: already done in {}", dir.display());
-            return Ok(Ended::Done);
+        if p.status == Status::Done && dir.join(self.csv_name()).exists() {
+            return Ok(true);
         }
-        m.wall_s = p.wall_s;
-        m.checkpoint = p.checkpoint.clone();
+        self.wall_s = p.wall_s;
+        self.checkpoint = p.checkpoint.clone();
+        Ok(false)
     }
-    let started = Instant::now();
-    let wall_before = m.wall_s;
-    let wall = || wall_before + started.elapsed().as_secs_f64();
+
+    /// How far `run` got: time, steps, awake share, events.
+    fn sync(&mut self, run: &Run) {
+        self.time_s = run.world.time_s();
+        self.steps = run.world.steps();
+        self.awake_share = run.world.sleep().rule.enabled.then(|| run.awake_summary());
+        self.events = Some([run.events.summary(0), run.events.summary(1)]);
+    }
+}
+
+/// The shard's run: from its checkpoint when resuming and there is one, else fresh
+/// on its bed (from the cache, or prepared); Err with the reason when the scenario
+/// cannot start on that bed.
+fn start_run(
+    shard: &Shard,
+    s: &Scenario,
+    m: &mut Manifest,
+    resume: bool,
+    mp: Option<&MultiProgress>,
+) -> CliResult<Result<Run, String>> {
+    let dir = &shard.dir;
     let checkpoint_path = dir.join(CHECKPOINT);
-    let mut run = if resume && checkpoint_path.exists() {
-        let r = read_checkpoint(dir, &m)?;
+    if resume && checkpoint_path.exists() {
+        let r = read_checkpoint(dir, m)?;
         eprintln!(
-            "{label}: resuming from the checkpoint at t = {:.3} s (step {})",
+            "{}: resuming from the checkpoint at t = {:.3} s (step {})",
+            shard.label(),
             r.world.time_s(),
             r.world.steps()
         );
-        r
-    } else {
-        let _ = std::fs::remove_file(&checkpoint_path);
-        m.checkpoint = None;
-        let (grains, contacts) = load_or_prepare(
-            &shard.options.cache,
-            &s,
-            mp,
-            &format!("bed seed {}", shard.seed),
-        )?;
-        match Run::with_contacts(&s, &grains, &contacts) {
-            Ok(r) => r,
-            Err(e) => {
-                m.status = Status::Failed;
-                m.error = Some(e.to_string());
-                m.wall_s = wall();
-                m.write(dir)?;
-                return Ok(Ended::Failed(e.to_string()));
-            }
-        }
-    };
-    m.total_steps = run.total_steps;
-    let sync = |m: &mut Manifest, run: &Run| {
-        m.time_s = run.world.time_s();
-        m.steps = run.world.steps();
-        m.awake_share = run.world.sleep().rule.enabled.then(|| run.awake_summary());
-        m.events = Some([run.events.summary(0), run.events.summary(1)]);
-    };
-    sync(&mut m, &run);
-    m.write(dir)?;
+        return Ok(Ok(r));
+    }
+    let _ = std::fs::remove_file(&checkpoint_path);
+    m.checkpoint = None;
+    let (grains, contacts) = load_or_prepare(
+        &shard.options.cache,
+        s,
+        mp,
+        &format!("bed seed {}", shard.seed),
+    )?;
+    Ok(Run::with_contacts(s, &grains, &contacts).map_err(|e| e.to_string()))
+}
 
+/// The shard's rows and events so far, each file replaced whole.
+fn write_rows(dir: &Path, m: &Manifest, run: &Run) -> CliResult<()> {
+    write_atomically(&dir.join(m.csv_name()), run.csv().as_bytes(), None)?;
+    write_atomically(&dir.join(EVENTS), run.events.csv().as_bytes(), None)
+}
+
+/// Steps `run` to its end, with ParaView frames and checkpoints when due; a signal
+/// stops it after a checkpoint (Some(Interrupted)), an error that the step or a
+/// frame meets ends it as failed (Some(Failed), its rows kept), the end gives None.
+fn step_to_the_end(
+    shard: &Shard,
+    s: &Scenario,
+    m: &mut Manifest,
+    run: &mut Run,
+    clock: &WallClock,
+    mp: Option<&MultiProgress>,
+) -> CliResult<Option<Ended>> {
+    let (dir, label) = (&shard.dir, shard.label());
     let every = |t: Option<f64>| {
         t.filter(|t| *t > 0.0)
             .map(|t| ((t / run.world.dt()).round() as u64).max(1))
@@ -497,13 +568,6 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
             .filter(|_| shard.vtk_dir.is_some()),
     );
     let mut pb = Progress::new(mp, s.duration_s, &label);
-    let csv_path = dir.join(m.csv_name());
-    let events_path = dir.join(EVENTS);
-    let write_csv = |run: &Run| {
-        write_atomically(&csv_path, run.csv().as_bytes(), None)?;
-        write_atomically(&events_path, run.events.csv().as_bytes(), None)
-    };
-    let mut error = None;
     while !run.finished() {
         if let (Some(n), Some(vdir)) = (vtk_steps, &shard.vtk_dir) {
             if run.world.steps() % n == 0 {
@@ -511,14 +575,15 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
                 if let Err(e) =
                     vtk::write_frame(vdir, &format!("oc{}", shard.oc), frame, &run.world)
                 {
-                    error = Some(format!("{}: {e}", vdir.display()));
-                    break;
+                    pb.finish();
+                    return finish(dir, m, run, clock, Some(format!("{}: {e}", vdir.display())))
+                        .map(Some);
                 }
             }
         }
         if let Err(e) = run.step() {
-            error = Some(e.to_string());
-            break;
+            pb.finish();
+            return finish(dir, m, run, clock, Some(e.to_string())).map(Some);
         }
         if run.world.steps() % 200 == 0 {
             let w = &run.world;
@@ -530,18 +595,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         let stop = signals::requested();
         let due = checkpoint_steps.is_some_and(|n| run.world.steps() % n == 0);
         if (due || stop.is_some()) && !run.finished() {
-            let t0 = Instant::now();
-            let bytes = write_checkpoint(dir, &run, &m.scenario_hash)?;
-            m.checkpoint = Some(CheckpointInfo {
-                time_s: run.world.time_s(),
-                steps: run.world.steps(),
-                bytes,
-                write_s: t0.elapsed().as_secs_f64(),
-            });
-            write_csv(&run)?;
-            sync(&mut m, &run);
-            m.wall_s = wall();
-            m.write(dir)?;
+            save_checkpoint(dir, m, run, clock)?;
         }
         if let Some(sig) = stop {
             if !run.finished() {
@@ -555,14 +609,42 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
                     dir.display(),
                     dir.display()
                 );
-                return Ok(Ended::Interrupted(sig));
+                return Ok(Some(Ended::Interrupted(sig)));
             }
         }
     }
     pb.finish();
-    write_csv(&run)?;
-    sync(&mut m, &run);
-    m.wall_s = wall();
+    Ok(None)
+}
+
+/// A checkpoint of `run` now, with its rows and the manifest that points at it.
+fn save_checkpoint(dir: &Path, m: &mut Manifest, run: &Run, clock: &WallClock) -> CliResult<()> {
+    let t0 = Instant::now();
+    let bytes = write_checkpoint(dir, run, &m.scenario_hash)?;
+    m.checkpoint = Some(CheckpointInfo {
+        time_s: run.world.time_s(),
+        steps: run.world.steps(),
+        bytes,
+        write_s: t0.elapsed().as_secs_f64(),
+    });
+    write_rows(dir, m, run)?;
+    m.sync(run);
+    m.wall_s = clock.total();
+    m.write(dir)
+}
+
+/// The end of the shard: its rows, and its manifest done (with the state hash; the
+/// checkpoint goes) or failed with `error` (its rows up to the last good output kept).
+fn finish(
+    dir: &Path,
+    m: &mut Manifest,
+    run: &Run,
+    clock: &WallClock,
+    error: Option<String>,
+) -> CliResult<Ended> {
+    write_rows(dir, m, run)?;
+    m.sync(run);
+    m.wall_s = clock.total();
     match error {
         Some(e) => {
             m.status = Status::Failed;
@@ -574,7 +656,7 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
             m.status = Status::Done;
             m.state_hash = Some(format!("{:016x}", run.world.state_hash()));
             m.write(dir)?;
-            let _ = std::fs::remove_file(&checkpoint_path);
+            let _ = std::fs::remove_file(dir.join(CHECKPOINT));
             Ok(Ended::Done)
         }
     }
