@@ -1,7 +1,7 @@
 //! The bookkeeping around the contact law, once for every contact site (grain–grain,
 //! grain–wall, grain–detector, grain–tether, detector–wall, detector–detector): the
 //! effective radius and mass, the contact points' relative velocity, the law
-//! ([`contact_force`]), both torques and both rolling-friction amounts.
+//! ([`contact_force`]), both torques and both rolling limits.
 
 use crate::grains::Grains;
 use crate::hertz_mindlin::{contact_force, Contact};
@@ -88,7 +88,7 @@ pub struct SiteLoad {
     pub torque_a: DVec3,
     /// Torque on b about its centre (N·m); zero for a flat b.
     pub torque_b: DVec3,
-    /// Rolling-friction amount μr |Fn| × lever added to a's budget (N·m).
+    /// Rolling limit μr |Fn| × lever added to a's (N·m).
     pub roll_a: f64,
     /// The same for b (N·m); zero for a flat b.
     pub roll_b: f64,
@@ -110,7 +110,7 @@ pub fn reduced(ra: f64, inv_a: f64, rb: f64, inv_b: f64) -> (f64, f64) {
 ///
 /// The contact point lies at c = r − δ/2 from each centre: the torques take that
 /// lever, and so does the contact velocity unless `c.full_radius_velocity`. Rolling
-/// friction is the own-spin budget μr |Fn| c (or R* for an `effective_lever` side),
+/// friction is the own-spin rolling limit μr |Fn| c (or R* for an `effective_lever` side),
 /// or, under `c.relative_rolling` between two round bodies, a torque against their
 /// relative spin ([`relative_torque`]) added to the torques.
 #[inline(always)]
@@ -155,12 +155,12 @@ pub fn contact_site(
     let arm = n.cross(f.tangential);
     let mut torque_a = -(ca * arm);
     let mut torque_b = if flat { DVec3::ZERO } else { -(cb * arm) };
-    let amount = c.rolling_friction * f.normal_elastic;
+    let limit = c.rolling_friction * f.normal_elastic;
     if c.relative_rolling && !flat {
         let tr = relative_torque(
             a.omega - b.omega,
             n,
-            amount * r_eff,
+            limit * r_eff,
             |rolling| a.inv_inertia.about(rolling) + b.inv_inertia.about(rolling),
             dt,
         );
@@ -179,8 +179,8 @@ pub fn contact_site(
         force: f.force,
         torque_a,
         torque_b,
-        roll_a: amount * lever(a, ca),
-        roll_b: if flat { 0.0 } else { amount * lever(b, cb) },
+        roll_a: limit * lever(a, ca),
+        roll_b: if flat { 0.0 } else { limit * lever(b, cb) },
     }
 }
 

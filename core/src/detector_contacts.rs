@@ -192,7 +192,7 @@ pub fn detector_detector_contact(
     let t_c = c.hertz_contact_duration(r_eff, m_eff, speed);
     let substeps = libm::ceil(SUBSTEPS_PER_IMPACT * dt / t_c).clamp(1.0, 10_000.0) as usize;
     let h = dt / substeps as f64;
-    // Under relative rolling the pair's rolling amount (lever R*) is gathered over
+    // Under relative rolling the pair's rolling limit (lever R*) is gathered over
     // the substeps and applied once, against ωa − ωb (spins are held fixed).
     let own_spin = PairConstants {
         relative_rolling: false,
@@ -243,7 +243,7 @@ pub fn detector_detector_contact(
     a.torque += ang_a * inv_dt;
     b.torque += ang_b * inv_dt;
     if relative {
-        // The pair's rolling amount averaged over the step, against ωa − ωb.
+        // The pair's rolling limit averaged over the step, against ωa − ωb.
         let tr = relative_torque(
             sa.omega - sb.omega,
             n_last,

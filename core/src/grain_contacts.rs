@@ -45,7 +45,7 @@ pub fn pair_load(
 }
 
 /// Grain–grain contacts of one material pair: adds forces, torques and rolling
-/// budgets to both grains of each touching pair with at least one awake grain, and
+/// limits to both grains of each touching pair with at least one awake grain, and
 /// clears the history of such listed pairs that do not touch. Sleeping grains that
 /// feel a force are noted in `sleep` for their wake check.
 ///
@@ -303,7 +303,7 @@ fn row_paired(
 }
 
 /// The load on sleeping grain `i` from its contacts with other sleeping grains,
-/// evaluated without changing their histories: (force N, torque N·m, rolling budget
+/// evaluated without changing their histories: (force N, torque N·m, rolling limit
 /// N·m).
 pub fn frozen_grain_load(
     g: &Grains,
@@ -386,9 +386,9 @@ mod tests {
     }
 
     /// Rolling friction between two grains. Own spin (EDEM type A, core/docs/model.md): each
-    /// grain gets the budget μr |Fn| (r − δ/2). Relative (LIGGGHTS cdt): the torque
+    /// grain gets the rolling limit μr |Fn| (r − δ/2). Relative (LIGGGHTS cdt): the torque
     /// μr |Fn| R* against ωi − ωj, equal and opposite, with |Fn| = 4/3 E* √R* δ^{3/2}
-    /// (closed-form Hertz) and no budget.
+    /// (closed-form Hertz) and no rolling limit.
     #[test]
     fn rolling_friction_of_a_grain_pair_under_both_models() {
         let g = pair();
@@ -408,14 +408,18 @@ mod tests {
             .expect("touching")
             .0;
         let lever = 0.01 - 0.5 * delta;
-        let want_budget = base.rolling_friction * fn_hertz * lever;
+        let want_limit = base.rolling_friction * fn_hertz * lever;
         for b in own.roll {
             assert!(
-                (b - want_budget).abs() < 1e-6 * want_budget,
-                "own-spin budget {b} against μr Fn (r − δ/2) = {want_budget}"
+                (b - want_limit).abs() < 1e-6 * want_limit,
+                "own-spin rolling limit {b} against μr Fn (r − δ/2) = {want_limit}"
             );
         }
-        assert_eq!(rel.roll, [0.0, 0.0], "the relative model keeps no budget");
+        assert_eq!(
+            rel.roll,
+            [0.0, 0.0],
+            "the relative model keeps no rolling limit"
+        );
         // The tangential forces are the same in both: the difference is the torque.
         let (ti, tj) = (rel.torque_i - own.torque_i, rel.torque_j - own.torque_j);
         let want = DVec3::new(0.0, 0.0, -base.rolling_friction * fn_hertz * r_eff);

@@ -46,7 +46,7 @@ pub struct PairLoad {
     pub torque_i: DVec3,
     /// Torque on j (N·m).
     pub torque_j: DVec3,
-    /// Rolling-friction amounts μr |Fn| × lever added to i's and j's budgets (N·m).
+    /// Rolling limits μr |Fn| × lever added to i's and j's (N·m).
     pub roll: [f64; 2],
 }
 
@@ -83,10 +83,10 @@ pub fn grain_pair_load(
     let arm = n.cross(f.tangential);
     let torque_i = -(ca * arm);
     let torque_j = -(cb * arm);
-    let amount = c.rolling_friction * f.normal_elastic;
+    let limit = c.rolling_friction * f.normal_elastic;
     if c.relative_rolling {
         let inv_i = a.inv_inertia + b.inv_inertia;
-        let tr = relative_torque(a.omega - b.omega, n, amount * r_eff, |_| inv_i, dt);
+        let tr = relative_torque(a.omega - b.omega, n, limit * r_eff, |_| inv_i, dt);
         return PairLoad {
             force: f.force,
             torque_i: torque_i + tr,
@@ -98,7 +98,7 @@ pub fn grain_pair_load(
         force: f.force,
         torque_i,
         torque_j,
-        roll: [amount * ca, amount * cb],
+        roll: [limit * ca, limit * cb],
     }
 }
 
@@ -123,9 +123,9 @@ pub struct Loads2 {
     pub torque_a: V2,
     /// Torque on b (N·m).
     pub torque_b: V2,
-    /// Rolling amount of a (N·m).
+    /// Rolling limit of a (N·m).
     pub roll_a: F2,
-    /// Rolling amount of b (N·m).
+    /// Rolling limit of b (N·m).
     pub roll_b: F2,
     /// The new tangential history (m).
     pub xi: V2,
@@ -272,13 +272,13 @@ pub fn grain_pair_load2(
     };
 
     let arm = n.cross(ft);
-    let amount = s(c.rolling_friction) * fn_elastic;
+    let limit = s(c.rolling_friction) * fn_elastic;
     Loads2 {
         force: normal + ft,
         torque_a: -arm.scale(ca),
         torque_b: -arm.scale(cb),
-        roll_a: amount * ca,
-        roll_b: amount * cb,
+        roll_a: limit * ca,
+        roll_b: limit * cb,
         xi,
     }
 }
@@ -322,7 +322,7 @@ mod tests {
     }
 
     /// The specialised kernel against the general contact site, pair by pair: the
-    /// same force, torques, rolling amounts and history, bit for bit, over random
+    /// same force, torques, rolling limits and history, bit for bit, over random
     /// pairs (polydisperse, fixed grains, sticking and sliding, all conventions).
     #[test]
     fn grain_pair_kernel_equals_the_general_contact_site_bit_for_bit() {

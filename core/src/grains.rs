@@ -53,7 +53,8 @@ pub struct GrainLoads<'a> {
     pub force: &'a mut [DVec3],
     /// Torque (N·m).
     pub torque: &'a mut [DVec3],
-    /// Rolling budget (N·m).
+    /// Rolling limit μr |Fn| × lever gathered this step (N·m), the `roll` of every
+    /// contact load.
     pub roll: &'a mut [f64],
 }
 

@@ -35,7 +35,7 @@ pub struct RigidBody {
     pub force: DVec3,
     /// Torque about the centre accumulated this step (N·m), world frame.
     pub torque: DVec3,
-    /// Rolling-friction budget accumulated this step (N·m).
+    /// Rolling limit μr |Fn| × lever gathered this step (N·m).
     pub roll: f64,
     /// Constant control force (N), world frame.
     pub control_force: DVec3,

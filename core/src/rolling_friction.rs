@@ -7,8 +7,8 @@
 //! The alternative `conventions.rolling_model = "relative"` ([`relative_torque`])
 //! opposes the relative spin of the two bodies instead, as LIGGGHTS's `cdt` does.
 //!
-//! Contacts add μr |Fn| ri to a body's rolling budget (N·m); the integrator then
-//! applies the budget: against the body's own angular velocity at the start of the
+//! Contacts add μr |Fn| ri to a body's rolling limit (N·m); the integrator then
+//! applies the limit: against the body's own angular velocity at the start of the
 //! step when it spins ([`rolling_decrement`]), or against the spin the step's other
 //! torques would give it when it starts from rest ([`static_rolling`]).
 
@@ -34,48 +34,48 @@ pub fn static_rolling(spin_up: DVec3, capacity: f64) -> DVec3 {
 }
 
 /// The rolling impulse (N·m·s) to remove along ω̂ (the unit angular velocity at the
-/// start of the step) for a budget `budget_nm` over `dt`, capped so that the new
+/// start of the step) for a rolling limit `limit_nm` over `dt`, capped so that the new
 /// angular velocity keeps a non-negative component along ω̂.
 ///
 /// `along` is ω_pre·ω̂, the component along ω̂ after all other torques are applied
 /// (rad/s); `inv_inertia_along` is ω̂·I⁻¹ω̂ (1/(kg·m²)).
 #[inline(always)]
-pub fn rolling_decrement(budget_nm: f64, dt: f64, along: f64, inv_inertia_along: f64) -> f64 {
-    let wanted = budget_nm * dt;
+pub fn rolling_decrement(limit_nm: f64, dt: f64, along: f64, inv_inertia_along: f64) -> f64 {
+    let wanted = limit_nm * dt;
     let cap = along.max(0.0) / inv_inertia_along;
     wanted.min(cap)
 }
 
-/// Applies a rolling budget to a sphere (scalar inverse inertia): returns the new ω.
+/// Applies a rolling limit to a sphere (scalar inverse inertia): returns the new ω.
 /// In angular-velocity units the decrement is min(Δt T I⁻¹, ω_pre·ω̂), so no division
 /// by the inertia is needed.
 #[inline(always)]
 pub fn apply_to_sphere(
     omega_start: DVec3,
     omega_pre: DVec3,
-    budget_nm: f64,
+    limit_nm: f64,
     inv_inertia: f64,
     dt: f64,
 ) -> DVec3 {
     let w2 = omega_start.length_squared();
-    if budget_nm <= 0.0 {
+    if limit_nm <= 0.0 {
         return omega_pre;
     }
     if w2 <= OMEGA_EPS * OMEGA_EPS {
         // At rest: the resistance is static, up to the same torque.
-        return omega_start + static_rolling(omega_pre - omega_start, budget_nm * dt * inv_inertia);
+        return omega_start + static_rolling(omega_pre - omega_start, limit_nm * dt * inv_inertia);
     }
     let dir = omega_start * (1.0 / w2.sqrt());
-    let dw = (budget_nm * dt * inv_inertia).min(omega_pre.dot(dir).max(0.0));
+    let dw = (limit_nm * dt * inv_inertia).min(omega_pre.dot(dir).max(0.0));
     omega_pre - dw * dir
 }
 
 /// Relative rolling friction (LIGGGHTS's `cdt`, `conventions.rolling_model =
 /// "relative"`): the torque (N·m) on body i of a contact with unit normal `n`, for
-/// relative angular velocity `w_rel` = ωi − ωj (rad/s) and rolling amount
-/// `budget_nm` = μr |Fn| R* (N·m); body j feels its opposite.
+/// relative angular velocity `w_rel` = ωi − ωj (rad/s) and rolling limit
+/// `limit_nm` = μr |Fn| R* (N·m); body j feels its opposite.
 ///
-/// As in LIGGGHTS, the torque is −budget ŵrel with its component along the normal
+/// As in LIGGGHTS, the torque is −limit ŵrel with its component along the normal
 /// (the twist) removed. Unlike LIGGGHTS, it is capped so that it alone cannot
 /// reverse the rolling part of ωi − ωj within the step `dt` (s):
 /// `inv_inertia_sum` gives the sum of the two bodies' inverse moments of inertia
@@ -85,12 +85,12 @@ pub fn apply_to_sphere(
 pub fn relative_torque(
     w_rel: DVec3,
     n: DVec3,
-    budget_nm: f64,
+    limit_nm: f64,
     inv_inertia_sum: impl FnOnce(DVec3) -> f64,
     dt: f64,
 ) -> DVec3 {
     let w2 = w_rel.length_squared();
-    if budget_nm <= 0.0 || w2 <= OMEGA_EPS * OMEGA_EPS {
+    if limit_nm <= 0.0 || w2 <= OMEGA_EPS * OMEGA_EPS {
         return DVec3::ZERO;
     }
     let rolling = w_rel - w_rel.dot(n) * n;
@@ -98,7 +98,7 @@ pub fn relative_torque(
     if len <= OMEGA_EPS {
         return DVec3::ZERO;
     }
-    let wanted = budget_nm * len / w2.sqrt();
+    let wanted = limit_nm * len / w2.sqrt();
     let cap = len / (dt * inv_inertia_sum(rolling));
     rolling * (-wanted.min(cap) / len)
 }
@@ -108,8 +108,8 @@ mod tests {
     use super::*;
 
     /// Relative rolling (LIGGGHTS cdt): rolling about a tangent axis gets the full
-    /// budget against the relative spin; a pure twist about the normal gets none; a
-    /// mix gets budget × |rolling part| / |ω|.
+    /// limit against the relative spin; a pure twist about the normal gets none; a
+    /// mix gets limit × |rolling part| / |ω|.
     #[test]
     fn relative_torque_opposes_the_rolling_part_of_the_relative_spin() {
         let n = DVec3::Y;
@@ -148,16 +148,16 @@ mod tests {
         assert!(out.length() < 1e-15, "ω = {out}");
     }
 
-    /// Static rolling resistance: a torque below the budget starts no spin.
+    /// Static rolling resistance: a torque below the rolling limit starts no spin.
     #[test]
-    fn static_below_budget_holds() {
+    fn static_below_limit_holds() {
         let out = apply_to_sphere(DVec3::ZERO, DVec3::X * 0.5, 1.0, 1.0, 1.0);
         assert_eq!(out, DVec3::ZERO);
     }
 
-    /// Above the budget, the spin that starts is reduced by the budget.
+    /// Above the rolling limit, the spin that starts is reduced by it.
     #[test]
-    fn static_above_budget_reduces() {
+    fn static_above_limit_reduces() {
         let out = apply_to_sphere(DVec3::ZERO, DVec3::X * 3.0, 1.0, 1.0, 1.0);
         assert!((out.x - 2.0).abs() < 1e-15, "ω = {out}");
     }

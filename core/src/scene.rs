@@ -11,103 +11,104 @@ use crate::time_step;
 use crate::world::World;
 use glam::DVec3;
 
-impl World {
-    /// Detectors just above the bed, `start_from_rear_wall_m` from x = 0, symmetric in
-    /// Z about the groove's centre line with the tether straight between them.
-    pub(crate) fn build_detectors(
-        s: &Scenario,
-        g: &Grains,
-        c: &ContactConstants,
-        dt: f64,
-    ) -> (Vec<RigidBody>, Option<Tether>) {
-        let d = &s.detectors;
-        if !d.enabled {
-            return (Vec::new(), None);
-        }
-        let half = 0.5 * s.detector_centre_distance();
-        let zc = 0.5 * s.groove.width_z_m;
-        let inertia = glam::DMat3::from_cols_array_2d(&d.inertia_kg_m2);
-        let x = d.start_from_rear_wall_m;
-        // The lowest centre height at which the sphere clears every grain below it,
-        // plus the gap.
-        let clear_height = |z: f64| {
-            (0..g.len())
-                .filter_map(|i| {
-                    let reach = d.radius_m + g.radius[i];
-                    let dh2 = (g.pos[i].x - x).powi(2) + (g.pos[i].z - z).powi(2);
-                    (dh2 < reach * reach).then(|| g.pos[i].y + (reach * reach - dh2).sqrt())
-                })
-                .fold(d.radius_m, f64::max)
-        };
-        let bodies: Vec<RigidBody> = [zc - half, zc + half]
-            .iter()
-            .enumerate()
-            .map(|(k, &z)| {
-                let mut b = RigidBody::new(
-                    d.mass_kg,
-                    inertia,
-                    d.radius_m,
-                    DVec3::new(x, clear_height(z) + d.start_gap_m, z),
-                    DVec3::from_array(d.velocity(k)),
-                );
-                // The pose starts unrotated, so body and world frames agree.
-                b.set_body_angular_velocity(DVec3::from_array(d.angular_velocity(k)));
-                b.control_force = DVec3::from_array(d.control_force(k));
-                b
+/// Detectors just above the bed, `start_from_rear_wall_m` from x = 0, symmetric in
+/// Z about the groove's centre line with the tether straight between them.
+pub(crate) fn build_detectors(
+    s: &Scenario,
+    g: &Grains,
+    c: &ContactConstants,
+    dt: f64,
+) -> (Vec<RigidBody>, Option<Tether>) {
+    let d = &s.detectors;
+    if !d.enabled {
+        return (Vec::new(), None);
+    }
+    let half = 0.5 * s.detector_centre_distance();
+    let zc = 0.5 * s.groove.width_z_m;
+    let inertia = glam::DMat3::from_cols_array_2d(&d.inertia_kg_m2);
+    let x = d.start_from_rear_wall_m;
+    // The lowest centre height at which the sphere clears every grain below it,
+    // plus the gap.
+    let clear_height = |z: f64| {
+        (0..g.len())
+            .filter_map(|i| {
+                let reach = d.radius_m + g.radius[i];
+                let dh2 = (g.pos[i].x - x).powi(2) + (g.pos[i].z - z).powi(2);
+                (dh2 < reach * reach).then(|| g.pos[i].y + (reach * reach - dh2).sqrt())
             })
-            .collect();
-        let t = &s.tether;
-        let tether = t.enabled.then(|| {
-            let (pa, pb) = (
-                DVec3::new(0.0, 0.0, d.radius_m),
-                DVec3::new(0.0, 0.0, -d.radius_m),
+            .fold(d.radius_m, f64::max)
+    };
+    let bodies: Vec<RigidBody> = [zc - half, zc + half]
+        .iter()
+        .enumerate()
+        .map(|(k, &z)| {
+            let mut b = RigidBody::new(
+                d.mass_kg,
+                inertia,
+                d.radius_m,
+                DVec3::new(x, clear_height(z) + d.start_gap_m, z),
+                DVec3::from_array(d.velocity(k)),
             );
-            let (va, vb) = (
-                bodies[0].point_velocity(bodies[0].position() + pa),
-                bodies[1].point_velocity(bodies[1].position() + pb),
-            );
-            let mut te = Tether::straight(
-                bodies[0].position() + pa,
-                bodies[1].position() + pb,
-                t.segments,
-                t.diameter_m,
-                t.material.youngs_modulus_pa,
-                t.material.density_kg_m3,
-                t.damping_s,
-                va,
-                [Anchor::Body(0, pa), Anchor::Body(1, pb)],
-            );
-            // Each node starts with the velocity interpolated along the tether
-            // between its two attachment points (the same everywhere when the
-            // detectors share their initial state).
-            let last = (te.vel.len() - 1).max(1) as f64;
-            for (k, v) in te.vel.iter_mut().enumerate() {
-                *v = va + (vb - va) * (k as f64 / last);
-            }
-            te.substeps = Self::tether_substeps(s, g, c, &te, dt);
-            te
-        });
-        (bodies, tether)
-    }
+            // The pose starts unrotated, so body and world frames agree.
+            b.set_body_angular_velocity(DVec3::from_array(d.angular_velocity(k)));
+            b.control_force = DVec3::from_array(d.control_force(k));
+            b
+        })
+        .collect();
+    let t = &s.tether;
+    let tether = t.enabled.then(|| {
+        let (pa, pb) = (
+            DVec3::new(0.0, 0.0, d.radius_m),
+            DVec3::new(0.0, 0.0, -d.radius_m),
+        );
+        let (va, vb) = (
+            bodies[0].point_velocity(bodies[0].position() + pa),
+            bodies[1].point_velocity(bodies[1].position() + pb),
+        );
+        let mut te = Tether::straight(
+            bodies[0].position() + pa,
+            bodies[1].position() + pb,
+            t.segments,
+            t.diameter_m,
+            t.material.youngs_modulus_pa,
+            t.material.density_kg_m3,
+            t.damping_s,
+            va,
+            [Anchor::Body(0, pa), Anchor::Body(1, pb)],
+        );
+        // Each node starts with the velocity interpolated along the tether
+        // between its two attachment points (the same everywhere when the
+        // detectors share their initial state).
+        let last = (te.vel.len() - 1).max(1) as f64;
+        for (k, v) in te.vel.iter_mut().enumerate() {
+            *v = va + (vb - va) * (k as f64 / last);
+        }
+        te.substeps = tether_substeps(s, g, c, &te, dt);
+        te
+    });
+    (bodies, tether)
+}
 
-    /// Substeps per world step so that a grain–rod contact at the largest speed spans
-    /// `min_steps_per_contact` substeps (the rod node's mass against the grain's).
-    pub(crate) fn tether_substeps(
-        s: &Scenario,
-        g: &Grains,
-        c: &ContactConstants,
-        t: &Tether,
-        dt: f64,
-    ) -> usize {
-        let (r, m) = time_step::smallest_grain(s, g);
-        let m_eff = 1.0 / (1.0 / m + 1.0 / t.rod_mass());
-        let tc = c
-            .grain_tether
-            .hertz_contact_duration(r, m_eff, time_step::max_speed(s, g));
-        let h = tc / s.time_step.min_steps_per_contact;
-        ((dt / h).ceil() as usize).clamp(1, 1000)
-    }
+/// Substeps per world step so that a grain–rod contact at the largest speed spans
+/// `min_steps_per_contact` substeps (the rod node's mass against the grain's).
+pub(crate) fn tether_substeps(
+    s: &Scenario,
+    g: &Grains,
+    c: &ContactConstants,
+    t: &Tether,
+    dt: f64,
+) -> usize {
+    let (r, m) = time_step::smallest_grain(s, g);
+    let m_eff = 1.0 / (1.0 / m + 1.0 / t.rod_mass());
+    let tc = c
+        .grain_tether
+        .hertz_contact_duration(r, m_eff, time_step::max_speed(s, g));
+    let h = tc / s.time_step.min_steps_per_contact;
+    ((dt / h).ceil() as usize).clamp(1, 1000)
+}
 
+/// A bed's saved contact histories, read out of a world and put back into one.
+impl World {
     /// The tangential histories of every live grain–grain and grain–wall contact.
     pub fn contact_records(&self) -> Vec<ContactRecord> {
         let mut out = Vec::new();

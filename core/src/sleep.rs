@@ -30,7 +30,7 @@
 //! only, and the net force on it (with gravity) gives the acceleration it would
 //! have, and the net torque the spin it would start beyond its static rolling
 //! resistance. Above `sleep.wake_acceleration_m_s2` it wakes and is integrated in the
-//! same step, with its full force, torque and rolling budget. So a grain wakes when
+//! same step, with its full force, torque and rolling limit. So a grain wakes when
 //! it is pushed, when its support changes (a neighbour or a wall goes away) or when
 //! the vibration reaching it is large enough, and not when its awake neighbours only
 //! tremble. A change of gravity, or a wall removed,
@@ -314,7 +314,7 @@ impl Sleep {
 
     /// The wake rule, for each sleeping grain that felt a force from an awake body
     /// this step: its frozen contacts are evaluated (read only) by `frozen` (its
-    /// grain–grain and its wall loads: force N, torque N·m, rolling amount N·m, added
+    /// grain–grain and its wall loads: force N, torque N·m, rolling limit N·m, added
     /// in that order); it wakes, keeping the load, when the net force with `gravity`
     /// (m/s²) would accelerate it by more than `wake_acceleration_m_s2`, or the torque
     /// spin it up past the same at its surface over step `dt` (s). The others, and

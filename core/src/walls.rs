@@ -191,7 +191,7 @@ impl Walls {
 }
 
 /// Hertz–Mindlin between grain `i` and `plane`, overlapping by `overlap` (m), with
-/// the pair's history `xi`: (force N, torque N·m, rolling budget N·m) on the grain.
+/// the pair's history `xi`: (force N, torque N·m, rolling limit N·m) on the grain.
 #[inline(always)]
 fn wall_load(
     g: &Grains,
@@ -215,7 +215,7 @@ fn wall_load(
 }
 
 /// Grain–wall Hertz–Mindlin contacts of the awake grains: adds forces, torques and
-/// rolling budgets (a sleeping grain's wall contacts are frozen with it).
+/// rolling limits (a sleeping grain's wall contacts are frozen with it).
 pub fn grain_wall_contacts(
     g: &mut Grains,
     walls: &mut Walls,
@@ -256,7 +256,7 @@ pub fn grain_wall_contacts(
 }
 
 /// The load on sleeping grain `i` from its walls, evaluated without changing the
-/// histories: (force N, torque N·m, rolling budget N·m).
+/// histories: (force N, torque N·m, rolling limit N·m).
 pub fn frozen_wall_load(
     g: &Grains,
     walls: &Walls,

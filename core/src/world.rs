@@ -11,6 +11,7 @@ use crate::integrate::{integrate_grains, Quiet};
 use crate::neighbour_grid::NeighbourList;
 use crate::params::{InvalidField, Scenario, WallName};
 use crate::rigid_body::RigidBody;
+use crate::scene;
 use crate::sleep::Sleep;
 use crate::tether::{Surroundings, Tether};
 use crate::time_step::{self, StepChoice};
@@ -175,7 +176,7 @@ impl World {
     /// [`World::new`] chooses them for this world's grains and step.
     pub fn set_tether(&mut self, mut t: Tether) {
         t.substeps =
-            Self::tether_substeps(&self.scenario, &self.grains, &self.constants, &t, self.dt);
+            scene::tether_substeps(&self.scenario, &self.grains, &self.constants, &t, self.dt);
         self.tether = Some(t);
     }
 
@@ -212,7 +213,7 @@ impl World {
             grains.min_radius()
         };
         let (detectors, tether) =
-            Self::build_detectors(scenario, &grains, &constants, step_choice.dt);
+            scene::build_detectors(scenario, &grains, &constants, step_choice.dt);
         let mut sleep = Sleep::new(
             &scenario.sleep,
             grains.len(),
