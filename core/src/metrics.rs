@@ -178,6 +178,18 @@ impl Metrics {
         ),
     ];
 
+    /// Headings of the values of [`Metrics::flat`] in reports (`comparison.md`).
+    pub const HEADINGS: [&'static str; 8] = [
+        "max ΔX (mm)",
+        "max ΔY (mm)",
+        "max ΔZ (mm)",
+        "final ΔX a (%)",
+        "final ΔX b (%)",
+        "Z spread a",
+        "Z spread b",
+        "peak connection force (N)",
+    ];
+
     /// Rebuilds metrics from values in the order of [`Metrics::flat`].
     pub fn from_flat(v: &[f64; 8]) -> Metrics {
         Metrics {

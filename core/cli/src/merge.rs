@@ -736,15 +736,16 @@ fn write_markdown(
     } else {
         format!("\nNot compared:\n\n- {}\n", study.problems.join("\n- "))
     };
+    let headings = Metrics::HEADINGS.join(" | ");
     let md = format!(
         "# tetherdem comparison ({} scale, {} seed{}, {duration} s)\n\n\
          Metrics as in the model (core/docs/model.md); with several seeds, mean ± standard deviation over beds.\n\n\
-         | comparison | conditions | Vx (mm/s) | Vy (mm/s) | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) | wall contact before T |\n\
+         | comparison | conditions | Vx (mm/s) | Vy (mm/s) | {headings} | wall contact before T |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|\n{table}\n\
          ⚠: a detector of the pair touched a side, front or rear wall before the end \
          (when, or in how many seeds); the metrics then compare positions after a wall \
          bounce. The same metrics up to the first wall contact of either run:\n\n\
-         | comparison | conditions | max ΔX (mm) | max ΔY (mm) | max ΔZ (mm) | final ΔX a (%) | final ΔX b (%) | Z spread a | Z spread b | peak connection force (N) |\n\
+         | comparison | conditions | {headings} |\n\
          |---|---|---|---|---|---|---|---|---|---|\n{before_table}\n\
          n/m: not meaningful: the ratio divides by the untethered detector's final \
          displacement along that axis, which is under one grain diameter (the detector \
