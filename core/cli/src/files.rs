@@ -40,7 +40,7 @@ pub fn read_bed(path: &Path) -> Result<Vec<GrainRecord>, BedFileError> {
 
 /// Reads a bed CSV as [`read_bed`] does, and also its optional 11th column `fixed`
 /// (0 or 1): returns the grains and the rows of the fixed ones (see
-/// [`crate::World::fix_grains`]).
+/// [`tetherdem::World::fix_grains`]).
 pub fn read_bed_with_fixed(path: &Path) -> Result<(Vec<GrainRecord>, Vec<u32>), BedFileError> {
     let (p, text) = read_text(path)?;
     parse_bed(&text).map_err(|e| format_error(p, e))

@@ -1,7 +1,7 @@
 //! Scenario parameters: one serde struct per subsystem with its defaults. The
-//! presets and the six operating conditions are in [`presets`](self::presets), the
+//! presets and the six operating conditions are in `presets.rs`, the
 //! validation, which names the field, the value and the allowed range, in
-//! [`validate`](self::validate).
+//! `validate.rs`.
 //!
 //! Keys carry their unit in their name (`duration_s`, `gravity_m_s2`); every field's
 //! doc states its unit and default. All values are SI.
