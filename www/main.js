@@ -313,8 +313,8 @@ function runWords() {
 }
 
 /** Writes the run in words, and the plots' accessible names, with their values now. */
-function describeRun(now) {
-  if (now - wordsAt < 500) return;
+function describeRun(now, force) {
+  if (!force && now - wordsAt < 500) return;
   wordsAt = now;
   const text = runWords();
   $('run-text').textContent = text;
@@ -560,7 +560,7 @@ function tick(now) {
     if (plotted) {
       showTimeline();
       narrate();
-      describeRun(forced ? Infinity : now);
+      describeRun(now, forced);
       const s = view.samples;
       const last = s[s.length - 1];
       $('force').textContent = view.tethered && last ? `${last[F.force_a_n].toFixed(3)} / ${last[F.force_b_n].toFixed(3)} N` : 'no tether';

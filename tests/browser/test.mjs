@@ -478,9 +478,13 @@ async function main() {
       // The metrics at 3 s: no wall yet.
       const flag = await p3.locator('#wall-flag').innerText();
       assert(/No wall contact/.test(flag), `wall flag at 3 s "${flag}"`);
-      // And back to the end with the keyboard ('.' steps on).
+      // The run in words follows the scrubbed time, and follows it again.
+      const words = () => p3.locator('#run-text').textContent();
+      assert(/t = 3\.00 of 20 s \(scrubbed\)/.test(await words()), `run in words "${(await words()).slice(0, 120)}"`);
       await p3.locator('#timeline').fill('20');
       await waitForState(p3, (x) => Math.abs(x.shown_time_s - end.time_s) < 0.051, 3_000, 'shown at the end');
+      await p3.waitForFunction(() => /t = 20\.00 of 20 s/.test(document.querySelector('#run-text').textContent), null, { timeout: 3_000 })
+        .catch(async () => { throw new Error(`run in words still "${(await words()).slice(0, 120)}"`); });
     });
 
     // g2d. Resizing while held at the end redraws at the new size (no stretched image).
