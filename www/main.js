@@ -117,9 +117,21 @@ function runParams() {
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
 const who = (k) => 'ab'[k];
 
+/** The main run's frame last drawn (or, before the first round, its latest), or null. */
+function currentFrame() {
+  return main && main.current() ? main.shown || main.latest : null;
+}
+
+/** Detector `k`'s displacement along axis 0–2 from its start to the last of `samples` (mm). */
+function movedMm(samples, k, axis) {
+  if (!samples.length) return 0;
+  const j = F.pos(k, axis);
+  return 1000 * (samples[samples.length - 1][j] - samples[0][j]);
+}
+
 /** The time shown (s): the scrubbed one, or the run's latest. */
 function shownTime() {
-  const f = main && main.current() ? main.shown || main.latest : null;
+  const f = currentFrame();
   const t = f ? f.time : 0;
   return scrub === null ? t : Math.min(scrub, t);
 }
@@ -164,8 +176,7 @@ function metricCells(info, mm, f, untetheredSamples) {
   const axis = info.key === 'final_dx_pct' ? 0 : 2;
   const cells = [0, 1].map((k) => {
     if (flags[who(k)]) return { text: info.key === 'final_dx_pct' ? fmt(v[who(k)]) : fmt(v[who(k)], 2) };
-    const s = untetheredSamples;
-    const moved = s.length ? 1000 * Math.abs(s[s.length - 1][F.pos(k, axis)] - s[0][F.pos(k, axis)]) : 0;
+    const moved = Math.abs(movedMm(untetheredSamples, k, axis));
     return {
       text: 'n/m', nm: true,
       reason: `not meaningful: the untethered ${who(k)} moved ${moved.toFixed(1)} mm ${axis ? 'sideways (Z)' : 'forward (X)'}, `
@@ -185,6 +196,7 @@ function fillMetricsTable(table, c, wall, untetheredSamples, short) {
   if (wall && c.before_wall) cols.push(`to wall (${wall.t.toFixed(2)} s)`);
   for (const h of cols) { const th = document.createElement('th'); th.scope = 'col'; th.textContent = h; head.append(th); }
   const rows = [head];
+  const cut = wall ? upTo(untetheredSamples, wall.t, (x) => x[F.t_s]) : untetheredSamples;
   for (const info of contract.metric_info) {
     const tr = document.createElement('tr');
     const label = document.createElement('td');
@@ -195,7 +207,6 @@ function fillMetricsTable(table, c, wall, untetheredSamples, short) {
     tr.append(label);
     const sets = [[c.whole, c.findings]];
     if (wall && c.before_wall) sets.push([c.before_wall, c.findings_before_wall]);
-    const cut = wall ? upTo(untetheredSamples, wall.t, (x) => x[F.t_s]) : untetheredSamples;
     sets.forEach(([mm, f], j) => {
       const td = document.createElement('td');
       for (const cell of metricCells(info, mm, f, j ? cut : untetheredSamples)) {
@@ -288,8 +299,7 @@ function runWords() {
       const down = mine.find((m) => m.kind === 'touchdown');
       const tops = mine.filter((m) => m.kind === 'hop_top');
       const wall = mine.find((m) => m.kind === 'wall');
-      const last = s[s.length - 1];
-      const moved = last ? ['x', 'y', 'z'].map((a, i) => 1000 * (last[F.pos(k, i)] - s[0][F.pos(k, i)])) : [0, 0, 0];
+      const moved = [0, 1, 2].map((i) => movedMm(s, k, i));
       let w = `${label}${who(k)}: `;
       w += down ? `touched down at ${down.t_s.toFixed(2)} s` : 'has not touched down';
       if (tops.length) w += `, ${tops.length} hop${tops.length > 1 ? 's' : ''} (highest ${Math.max(...tops.map((m) => m.value * 1000)).toFixed(0)} mm)`;
@@ -321,7 +331,7 @@ function describeRun(now, force) {
   const s = shownSamples(main);
   const last = s[s.length - 1];
   if (last) {
-    const d = (k) => ['x', 'y', 'z'].map((a, i) => `${a.toUpperCase()} ${(1000 * (last[F.pos(k, i)] - s[0][F.pos(k, i)])).toFixed(0)}`).join(', ');
+    const d = (k) => ['X', 'Y', 'Z'].map((a, i) => `${a} ${movedMm(s, k, i).toFixed(0)}`).join(', ');
     $('plot-disp').setAttribute('aria-label', `Displacement from the start at ${last[F.t_s].toFixed(2)} s: a ${d(0)} mm; b ${d(1)} mm`);
     $('plot-force').setAttribute('aria-label', `Tether connection force at ${last[F.t_s].toFixed(2)} s: a ${last[F.force_a_n].toFixed(3)} N, b ${last[F.force_b_n].toFixed(3)} N`);
   }
@@ -329,7 +339,7 @@ function describeRun(now, force) {
 
 /** The timeline: the time shown over the study's, and how far the run has computed. */
 function showTimeline() {
-  const f = main.current() ? main.shown || main.latest : null;
+  const f = currentFrame();
   const computed = f ? f.time : 0;
   const end = Math.max(contract.study_duration_s, computed);
   const tl = $('timeline');
@@ -346,7 +356,7 @@ function showTimeline() {
 /** Shows the run at time `t` (s), pausing it first; past the run's latest, the latest. */
 function scrubTo(t) {
   if (running) togglePlay();
-  const f = main.current() ? main.shown || main.latest : null;
+  const f = currentFrame();
   if (!f) return;
   scrub = Math.max(0, Math.min(t, f.time));
   forceRedraw = true;
@@ -873,7 +883,7 @@ window.tetherdem = {
   busy: () => [main, twin].map((s) => (s.latest ? s.latest.busyMs : 0)),
   state: () => {
     // The pair last drawn (both at the same step).
-    const latest = main && main.current() ? main.shown || main.latest : null;
+    const latest = currentFrame();
     const pair = runCompare && twin && twin.current() ? twin.shown || twin.latest : null;
     return {
       vx_mm_s: settings ? settings.vx : NaN,
