@@ -188,15 +188,6 @@ pub fn marks(events: &Events, samples: &[Sample]) -> Vec<Mark> {
     out
 }
 
-/// When a detector first touched a side wall, in any of `runs` (s).
-pub fn first_wall_s(runs: &[&[Mark]]) -> Option<f64> {
-    runs.iter()
-        .flat_map(|m| m.iter())
-        .filter(|m| m.kind == MarkKind::Wall)
-        .map(|m| m.t_s)
-        .min_by(f64::total_cmp)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -333,7 +324,6 @@ mod tests {
                 (9.0, Some(WallName::Front))
             ]
         );
-        assert_eq!(first_wall_s(&[&m, &[]]), Some(5.0));
         assert_eq!(
             m.iter().find(|m| m.t_s == 5.0).unwrap().pos_m,
             [0.3, 0.2, 0.9]

@@ -83,21 +83,9 @@ impl World {
     pub fn dt(&self) -> f64 {
         self.dt
     }
-    /// The step's checks.
-    pub fn step_choice(&self) -> &StepChoice {
-        &self.step_choice
-    }
     /// Gravity (m/s²).
     pub fn gravity(&self) -> DVec3 {
         self.gravity
-    }
-    /// Sets gravity (m/s²), as bed preparation ramps it.
-    pub fn set_gravity(&mut self, g: DVec3) {
-        self.gravity = g;
-    }
-    /// Artificial viscous damping on grains (1/s).
-    pub fn damping_per_s(&self) -> f64 {
-        self.damping_per_s
     }
     /// Sets the artificial damping on grains (1/s), as bed preparation does.
     pub fn set_damping_per_s(&mut self, d: f64) {
@@ -106,11 +94,6 @@ impl World {
     /// The grains.
     pub fn grains(&self) -> &Grains {
         &self.grains
-    }
-    /// The grains, to set up a test or a bed (positions, velocities); the
-    /// neighbour list notices moves at the next step.
-    pub fn grains_mut(&mut self) -> &mut Grains {
-        &mut self.grains
     }
     /// Floor and side walls.
     pub fn walls(&self) -> &Walls {
@@ -157,17 +140,9 @@ impl World {
     pub fn insert_tether(&mut self, t: Tether) {
         self.tether = Some(t);
     }
-    /// Removes the tether.
-    pub fn remove_tether(&mut self) {
-        self.tether = None;
-    }
     /// Which grains sleep.
     pub fn sleep(&self) -> &Sleep {
         &self.sleep
-    }
-    /// The sleep state, to set up a test or a bed.
-    pub fn sleep_mut(&mut self) -> &mut Sleep {
-        &mut self.sleep
     }
 }
 
