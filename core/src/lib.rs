@@ -33,6 +33,7 @@ pub mod metrics;
 pub mod neighbour_grid;
 pub mod params;
 pub mod reference;
+pub mod replay;
 pub mod rigid_body;
 pub mod rolling_friction;
 pub mod run;

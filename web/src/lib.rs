@@ -286,18 +286,7 @@ fn start_run(
 
 /// The detectors of `run` as [`DETECTOR_LAYOUT`] says.
 fn detector_values(run: &Run) -> Vec<f64> {
-    let mut out = Vec::with_capacity(DETECTOR_LAYOUT.len);
-    for d in run.world.detectors() {
-        out.extend_from_slice(&d.position().to_array());
-    }
-    for d in run.world.detectors() {
-        let q = d.pose.real;
-        out.extend_from_slice(&[q.w, q.x, q.y, q.z]);
-    }
-    for d in run.world.detectors() {
-        out.push(d.radius);
-    }
-    out
+    tetherdem::replay::detector_values(&run.world)
 }
 
 /// The samples of `run` from `from` on, [`PAGE_FIELDS`] each.

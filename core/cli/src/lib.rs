@@ -13,6 +13,7 @@ pub mod merge;
 pub mod overrides;
 pub mod plots;
 pub mod pool;
+pub mod recording;
 pub mod shard;
 pub mod signals;
 pub mod study;

@@ -273,6 +273,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     let falls = peak_falls(&compared);
     write_json(out, &study, &compared, &falls)?;
     write_markdown(out, &study, &compared, &falls)?;
+    for p in crate::recording::pack_replays(&shards, out)? {
+        eprintln!("replay: {}", p.display());
+    }
     Ok(MergeReport {
         done: study
             .runs

@@ -6,6 +6,7 @@
 use crate::bed_cache::load_or_prepare;
 use crate::common::{CliResult, Progress};
 use crate::locks::FileLock;
+use crate::recording;
 use crate::signals::{self, Signal};
 use crate::vtk;
 use indicatif::MultiProgress;
@@ -16,6 +17,7 @@ use std::time::Instant;
 use tetherdem::events::DetectorEvents;
 use tetherdem::golden::PHYSICS_REVISION;
 use tetherdem::hash::StateHasher;
+use tetherdem::replay::Recorder;
 use tetherdem::run::Run;
 use tetherdem::{OperatingCondition, Scale, Scenario};
 
@@ -83,6 +85,10 @@ pub struct StudyOptions {
     pub vtk_every_s: Option<f64>,
     /// Folder of prepared beds.
     pub cache: PathBuf,
+    /// Whether each run records frames for the page's study replay (`paper
+    /// --record`; see [`crate::recording`]).
+    #[serde(default)]
+    pub record: bool,
     /// Scenario keys set on top of the preset (a sweep's grid point): dotted paths
     /// such as `tether.diameter_m`, with their values.
     #[serde(default)]
@@ -236,7 +242,7 @@ impl Manifest {
 /// Writes `bytes` to a temporary file beside `path`, syncs it, waits `pause` (for
 /// tests), renames it into place and syncs the folder: a crash at any moment leaves
 /// either the old file or the new one, whole.
-fn write_atomically(path: &Path, bytes: &[u8], pause: Option<u64>) -> CliResult<()> {
+pub fn write_atomically(path: &Path, bytes: &[u8], pause: Option<u64>) -> CliResult<()> {
     write_atomically_with(path, pause, |w| w.write_all(bytes))
 }
 
@@ -419,7 +425,17 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     m.total_steps = run.total_steps;
     m.sync(&run);
     m.write(dir)?;
-    match step_to_the_end(shard, &s, &mut m, &mut run, &clock, mp)? {
+    let mut rec = match shard.options.record {
+        true => Some(recording::recorder_for(dir, &run, resume)?),
+        false => None,
+    };
+    let ended = step_to_the_end(shard, &s, &mut m, &mut run, &mut rec, &clock, mp)?;
+    match (&mut rec, &ended) {
+        (Some(r), None) => recording::finish(dir, r, &run)?,
+        (Some(r), Some(Ended::Failed(_))) => recording::save(dir, r)?,
+        _ => {}
+    }
+    match ended {
         Some(ended) => Ok(ended),
         None => finish(dir, &mut m, &run, &clock, None),
     }
@@ -552,6 +568,7 @@ fn step_to_the_end(
     s: &Scenario,
     m: &mut Manifest,
     run: &mut Run,
+    rec: &mut Option<Recorder>,
     clock: &WallClock,
     mp: Option<&MultiProgress>,
 ) -> CliResult<Option<Ended>> {
@@ -585,6 +602,9 @@ fn step_to_the_end(
             pb.finish();
             return finish(dir, m, run, clock, Some(e.to_string())).map(Some);
         }
+        if let Some(r) = rec.as_mut().filter(|r| r.due(&run.world)) {
+            r.record(&run.world);
+        }
         if run.world.steps() % 200 == 0 {
             let w = &run.world;
             pb.set(
@@ -595,6 +615,11 @@ fn step_to_the_end(
         let stop = signals::requested();
         let due = checkpoint_steps.is_some_and(|n| run.world.steps() % n == 0);
         if (due || stop.is_some()) && !run.finished() {
+            // The recording first: one ahead of the checkpoint is cut back to it on
+            // resuming, one behind it could not record on.
+            if let Some(r) = rec {
+                recording::save(dir, r)?;
+            }
             save_checkpoint(dir, m, run, clock)?;
         }
         if let Some(sig) = stop {

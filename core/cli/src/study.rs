@@ -101,6 +101,7 @@ impl StudyFlags {
             checkpoint_every_s: checkpoint_every(scale, self.checkpoint_every)?,
             vtk_every_s: None,
             cache: absolute(&self.cache),
+            record: false,
             overrides: Vec::new(),
         })
     }

@@ -598,3 +598,80 @@ fn negative_numbers_reach_the_range_checks() {
         assert!(!out.exists(), "{cmd} {flag} -1 wrote {}", out.display());
     }
 }
+
+/// A recorded shard (`--record`) killed after some checkpoints resumes its recording
+/// from the last one: its recorder state and marks equal those of an uninterrupted
+/// recorded run byte for byte; and a recorded comparison merges into a replay file
+/// that reads back with both runs, their frames every 0.1 s to the end, and their
+/// time series equal to the merged CSVs.
+#[test]
+fn recorded_runs_resume_their_recording_and_merge_into_a_replay() {
+    let recorded = |dir: &Path| {
+        let mut a = shard_args(dir);
+        a.push("--record".into());
+        a
+    };
+    let whole = tmp("jobs_record_whole");
+    let (code, _, err) = run(&recorded(&whole));
+    assert_eq!(code, 0, "recorded shard: {err}");
+    let dir = tmp("jobs_record_killed");
+    let mut c = spawn(&recorded(&dir), &[]);
+    wait_for("two checkpoints", || {
+        manifest(&dir).is_some_and(|m| m["checkpoint"]["time_s"].as_f64().unwrap_or(0.0) > 0.15)
+    });
+    c.kill().expect("kill");
+    let _ = c.wait();
+    let (code, _, err) = run(&args(&["paper"], &[("--resume", &dir)]));
+    assert_eq!(code, 0, "resume: {err}");
+    for f in ["replay.rec", "marks.json", "oc2.csv"] {
+        let (a, b) = (
+            std::fs::read(whole.join(f)).expect(f),
+            std::fs::read(dir.join(f)).expect(f),
+        );
+        assert!(
+            a == b,
+            "{f}: the resumed recording differs ({} vs {} bytes)",
+            b.len(),
+            a.len()
+        );
+    }
+
+    let out = tmp("jobs_record_merge");
+    let (code, _, err) = run(&args(
+        &["paper", "--oc", "1,2", "--duration", "0.5", "--record"],
+        &[("--out", &out)],
+    ));
+    assert_eq!(code, 0, "recorded comparison: {err}");
+    let bytes = std::fs::read(out.join("replay_c1.bin")).expect("replay_c1.bin");
+    let replay = tetherdem::replay::Replay::from_bytes(&bytes).expect("reads back");
+    assert_eq!(replay.runs.len(), 2);
+    for (r, (oc, tethered)) in replay.runs.iter().zip([(1, false), (2, true)]) {
+        assert_eq!((r.oc, r.tethered), (oc, tethered));
+        assert_eq!(
+            r.samples_csv,
+            read(&out.join(format!("oc{oc}.csv"))),
+            "OC{oc} samples"
+        );
+        let last = r.frames.last().map_or(0.0, |f| f.t_s);
+        println!(
+            "OC{oc}: {} frames to {last:.3} s, {} marks",
+            r.frames.len(),
+            r.marks.len()
+        );
+        assert!(
+            r.frames.len() >= 6 && (last - 0.5).abs() < 1e-3,
+            "frames to the end"
+        );
+        assert_eq!(r.frames[0].detectors.len(), 16, "both detectors' poses");
+        assert_eq!(
+            r.frames[0].tether.is_empty(),
+            !tethered,
+            "tether nodes when tethered"
+        );
+    }
+    println!(
+        "replay_c1.bin: {} bytes, {} drawn grains",
+        bytes.len(),
+        replay.drawn.len()
+    );
+}

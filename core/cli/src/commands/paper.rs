@@ -31,6 +31,11 @@ pub struct PaperArgs {
     /// Write ParaView frames every T simulated seconds (first seed only).
     #[arg(long)]
     vtk_every: Option<f64>,
+    /// Record every run for the page's study replay: ten frames per simulated
+    /// second (the detectors, the tether and the grains in motion) in each shard's
+    /// replay.rec; the merge packs each comparison into replay_c{K}.bin.
+    #[arg(long)]
+    record: bool,
     /// Continue the shard or study in DIR from its last checkpoints (shards already
     /// done are kept). Its options come from its manifests; --jobs still applies.
     #[arg(long, value_name = "DIR")]
@@ -58,6 +63,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
     }
     let options = StudyOptions {
         vtk_every_s: a.vtk_every,
+        record: a.record,
         ..a.study.options()?
     };
     // Validate every condition before anything is written.

@@ -1,0 +1,147 @@
+//! A shard's recording for the page's study replay (`paper --record`): the
+//! recorder's state in the shard's folder (`replay.rec`, written with each checkpoint
+//! and at the end, so a resumed shard records on from its checkpoint) and the run's
+//! marks (`marks.json`, at the end); and the merge's packing of a comparison's two
+//! recordings into one replay file (`replay_c{K}.bin`).
+
+use crate::common::CliResult;
+use crate::shard::{write_atomically, Manifest};
+use std::path::{Path, PathBuf};
+use tetherdem::marks::{marks, Mark};
+use tetherdem::replay::{Recorder, Replay, RunRecording, FRAME_DT_S};
+use tetherdem::run::Run;
+use tetherdem::COMPARISONS;
+
+/// The recorder's state in a shard's folder.
+pub const RECORDING: &str = "replay.rec";
+/// The run's marked moments in a shard's folder, written at its end.
+pub const MARKS: &str = "marks.json";
+
+/// The recorder of a shard's run: fresh for a run from its start, or the one in
+/// `dir` cut to the checkpoint the run resumed from.
+pub fn recorder_for(dir: &Path, run: &Run, resumed: bool) -> CliResult<Recorder> {
+    if !resumed || run.world.steps() == 0 {
+        let mut rec = Recorder::new(&run.world);
+        rec.record(&run.world);
+        return Ok(rec);
+    }
+    let p = dir.join(RECORDING);
+    let bytes = std::fs::read(&p).map_err(|e| {
+        format!(
+            "{}: {e}; the run was not recorded up to its checkpoint, so it cannot record on from there: run it without --resume to record it whole",
+            p.display()
+        )
+    })?;
+    let mut rec = Recorder::from_bytes(&bytes).map_err(|e| format!("{}: {e}", p.display()))?;
+    rec.truncate_to(run.world.time_s());
+    let last = rec.frames.last().map_or(f64::NEG_INFINITY, |f| f.t_s);
+    if run.world.time_s() - last > FRAME_DT_S + 1e-9 {
+        return Err(format!(
+            "{}: the recording ends at {last:.3} s, short of the checkpoint at {:.3} s: run it without --resume to record it whole",
+            p.display(),
+            run.world.time_s()
+        ));
+    }
+    Ok(rec)
+}
+
+/// Writes the recorder's state to `dir`.
+pub fn save(dir: &Path, rec: &Recorder) -> CliResult<()> {
+    write_atomically(&dir.join(RECORDING), &rec.to_bytes(), None)
+}
+
+/// At the run's end: its last frame, the recorder's state and the run's marks.
+pub fn finish(dir: &Path, rec: &mut Recorder, run: &Run) -> CliResult<()> {
+    rec.finish(&run.world);
+    save(dir, rec)?;
+    let m = marks(&run.events, &run.samples);
+    let text = serde_json::to_string_pretty(&m).map_err(|e| e.to_string())?;
+    write_atomically(&dir.join(MARKS), text.as_bytes(), None)
+}
+
+/// Packs the recordings of each comparison whose two runs (of the first seed that
+/// has both) were recorded to the end into `out/replay_c{K}.bin`; returns the files.
+pub fn pack_replays(shards: &[(PathBuf, Manifest)], out: &Path) -> CliResult<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let mut seeds: Vec<u64> = shards.iter().map(|(_, m)| m.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    for (id, (u, t)) in COMPARISONS {
+        let recorded = |oc: u8, seed: u64| {
+            shards.iter().find(|(d, m)| {
+                m.oc == oc && m.seed == seed && d.join(RECORDING).exists() && d.join(MARKS).exists()
+            })
+        };
+        let Some((pu, pt)) = seeds
+            .iter()
+            .find_map(|&s| Some((recorded(u, s)?, recorded(t, s)?)))
+        else {
+            continue;
+        };
+        let load = |(d, m): &(PathBuf, Manifest),
+                    tethered: bool|
+         -> CliResult<(Recorder, RunParts)> {
+            let read = |name: &str| {
+                std::fs::read(d.join(name)).map_err(|e| format!("{}: {e}", d.join(name).display()))
+            };
+            let rec = Recorder::from_bytes(&read(RECORDING)?)
+                .map_err(|e| format!("{}: {e}", d.join(RECORDING).display()))?;
+            let marks: Vec<Mark> = serde_json::from_slice(&read(MARKS)?)
+                .map_err(|e| format!("{}: {e}", d.join(MARKS).display()))?;
+            let csv = String::from_utf8_lossy(&read(&m.csv_name())?).into_owned();
+            Ok((
+                rec,
+                RunParts {
+                    oc: m.oc,
+                    tethered,
+                    csv,
+                    marks,
+                },
+            ))
+        };
+        let (ru, mu) = load(pu, false)?;
+        let (rt, mt) = load(pt, true)?;
+        let m = &pu.1;
+        let s = &m.scenario;
+        let label = format!(
+            "comparison {id}: OC {u} (untethered) and OC {t} (tethered), seed {}, {} grains of {:.0} mm, {:.0} s, recorded natively by tetherdem {}",
+            m.seed,
+            ru.start.len(),
+            s.grains.diameter_m * 1e3,
+            m.duration_s,
+            env!("CARGO_PKG_VERSION")
+        );
+        let runs = [mu.with(&ru), mt.with(&rt)];
+        let replay = Replay::pack(
+            &label,
+            [s.groove.length_x_m, s.groove.width_z_m, s.bed.depth_m],
+            2.5 * s.grains.diameter_m,
+            &runs,
+        )
+        .map_err(|e| format!("comparison {id}: {e}"))?;
+        let p = out.join(format!("replay_c{id}.bin"));
+        write_atomically(&p, &replay.to_bytes(), None)?;
+        written.push(p);
+    }
+    Ok(written)
+}
+
+/// A run's parts of a replay besides its recorder.
+struct RunParts {
+    oc: u8,
+    tethered: bool,
+    csv: String,
+    marks: Vec<Mark>,
+}
+
+impl RunParts {
+    fn with(self, recorder: &Recorder) -> RunRecording<'_> {
+        RunRecording {
+            oc: self.oc,
+            tethered: self.tethered,
+            samples_csv: self.csv,
+            marks: self.marks,
+            recorder,
+        }
+    }
+}
