@@ -37,6 +37,7 @@ let F = null;        // sample field positions, by name (settings.js sampleField
 let scrub = null;    // the time shown while scrubbing (s); null: the run's latest
 let forceRedraw = false; // a size, the camera or the scrub changed: draw again
 let narrated = '';   // the mark the caption narrates
+let grainDiameter;   // grain diameter of the runs shown (m); undefined: the live preset's
 let wordsAt = -Infinity; // when the run in words was last written (ms)
 /** Simulated time between the frames kept for scrubbing (s). */
 const HISTORY_DT_S = 0.1;
@@ -161,7 +162,7 @@ function firstWall() {
 /** The comparison of the pair as shown (whole run and to the first wall), or null. */
 function computeMetrics() {
   const w = firstWall();
-  return compare_metrics(flat(shownSamples(twin)), flat(shownSamples(main)), w ? w.t : undefined);
+  return compare_metrics(flat(shownSamples(twin)), flat(shownSamples(main)), w ? w.t : undefined, grainDiameter);
 }
 
 /**
@@ -180,7 +181,7 @@ function metricCells(info, mm, f, untetheredSamples) {
     return {
       text: 'n/m', nm: true,
       reason: `not meaningful: the untethered ${who(k)} moved ${moved.toFixed(1)} mm ${axis ? 'sideways (Z)' : 'forward (X)'}, `
-        + `under one grain diameter (${(contract.grain_diameter_m * 1000).toFixed(0)} mm), so the ratio divides by almost nothing`,
+        + `under one grain diameter (${((grainDiameter ?? contract.grain_diameter_m) * 1000).toFixed(0)} mm), so the ratio divides by almost nothing`,
     };
   });
   return [cells[0], { text: ' / ' }, cells[1]];

@@ -16,8 +16,9 @@
 use serde::{Deserialize, Serialize};
 use tetherdem::bed_csv::{parse_bed, parse_contacts};
 use tetherdem::comparison::PairComparison;
-use tetherdem::marks::{marks, TAUT_FORCE_N};
+use tetherdem::marks::{marks, Mark, TAUT_FORCE_N};
 use tetherdem::metrics::METRIC_INFO;
+use tetherdem::replay::{Player, Replay};
 use tetherdem::run::{csv_header, sample_field, Run, Sample, SampleField};
 use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
@@ -291,7 +292,11 @@ fn detector_values(run: &Run) -> Vec<f64> {
 
 /// The samples of `run` from `from` on, [`PAGE_FIELDS`] each.
 fn sample_values(run: &Run, from: usize) -> Vec<f64> {
-    let s: &[Sample] = run.samples.get(from..).unwrap_or(&[]);
+    page_values(run.samples.get(from..).unwrap_or(&[]))
+}
+
+/// Samples as [`PAGE_FIELDS`] each.
+fn page_values(s: &[Sample]) -> Vec<f64> {
     let fields = page_fields();
     s.iter().flat_map(|s| fields.map(|f| (f.get)(s))).collect()
 }
@@ -506,8 +511,10 @@ pub fn compare_metrics(
     untethered: &[f64],
     tethered: &[f64],
     first_wall_s: Option<f64>,
+    grain_diameter_m: Option<f64>,
 ) -> Result<JsValue, JsValue> {
-    let grain = DemoParams::default().scenario().grains.diameter_m;
+    let grain =
+        grain_diameter_m.unwrap_or_else(|| DemoParams::default().scenario().grains.diameter_m);
     let (u, t) = (samples_from(untethered)?, samples_from(tethered)?);
     match PairComparison::of(&u, &t, first_wall_s, grain) {
         Some(c) => serde_wasm_bindgen::to_value(&c).map_err(js_err),
@@ -539,4 +546,169 @@ pub fn bench_steps(
 #[wasm_bindgen]
 pub fn golden_hash() -> String {
     format!("{:016x}", tetherdem::golden::reduced_oc2_hash())
+}
+
+/// A recording of a comparison's runs (`tetherdem paper --record`) for the page's
+/// study replay: the core's [`Player`] over the file's bytes, handing out each frame
+/// in the layouts of [`Demo`] (grains [`FRAME_STRIDE`] floats each, detectors as
+/// [`DETECTOR_LAYOUT`], samples as [`PAGE_FIELDS`]).
+#[wasm_bindgen]
+pub struct StudyReplay {
+    player: Player,
+    samples: Vec<Vec<Sample>>,
+    frame: Vec<f32>,
+}
+
+#[wasm_bindgen]
+impl StudyReplay {
+    /// The replay in `bytes` (a `replay_c{K}.bin`); refused, saying why, when it is
+    /// not one or of another version.
+    #[wasm_bindgen(constructor)]
+    pub fn new(bytes: &[u8]) -> Result<StudyReplay, JsValue> {
+        let replay = Replay::from_bytes(bytes).map_err(js_err)?;
+        let samples = replay
+            .runs
+            .iter()
+            .map(|r| Sample::parse_csv(&r.samples_csv))
+            .collect::<Result<_, _>>()
+            .map_err(js_err)?;
+        Ok(StudyReplay {
+            player: Player::new(replay),
+            samples,
+            frame: Vec::new(),
+        })
+    }
+
+    /// What it is: the comparison, seed, grains and build that recorded it.
+    pub fn label(&self) -> String {
+        self.player.replay.label.clone()
+    }
+
+    /// Grains in the recorded runs.
+    pub fn grain_total(&self) -> u32 {
+        self.player.replay.grain_total
+    }
+
+    /// Grains drawn (those near the surface and every one that moves).
+    pub fn drawn_count(&self) -> usize {
+        self.player.replay.drawn.len()
+    }
+
+    /// Groove length x, width z and bed depth (m).
+    pub fn groove(&self) -> Vec<f64> {
+        self.player.replay.groove_m.to_vec()
+    }
+
+    /// The run whose detectors are (or are not) tethered, or None.
+    pub fn run_index(&self, tethered: bool) -> Option<usize> {
+        self.player
+            .replay
+            .runs
+            .iter()
+            .position(|r| r.tethered == tethered)
+    }
+
+    /// The operating condition of run `run`.
+    pub fn oc(&self, run: usize) -> u8 {
+        self.player.replay.runs.get(run).map_or(0, |r| r.oc)
+    }
+
+    /// Frames of run `run`.
+    pub fn frame_count(&self, run: usize) -> usize {
+        self.player
+            .replay
+            .runs
+            .get(run)
+            .map_or(0, |r| r.frames.len())
+    }
+
+    /// Simulated time of frame `k` of run `run` (s).
+    pub fn frame_time(&self, run: usize, k: usize) -> f64 {
+        self.player
+            .replay
+            .runs
+            .get(run)
+            .and_then(|r| r.frames.get(k))
+            .map_or(0.0, |f| f.t_s)
+    }
+
+    /// Rebuilds the grain buffer for frame `k` of run `run`; returns its length in
+    /// floats. Read it at [`StudyReplay::frame_ptr`].
+    pub fn update_frame(&mut self, run: usize, k: usize) -> usize {
+        self.frame = if run < self.player.replay.runs.len() {
+            self.player.grain_frame(run, k)
+        } else {
+            Vec::new()
+        };
+        self.frame.len()
+    }
+
+    /// Pointer to the grain buffer in wasm memory.
+    pub fn frame_ptr(&self) -> *const f32 {
+        self.frame.as_ptr()
+    }
+
+    /// The detectors at frame `k` of run `run`, as [`DETECTOR_LAYOUT`] says.
+    pub fn detectors(&self, run: usize, k: usize) -> Vec<f64> {
+        self.frame_of(run, k)
+            .map_or_else(Vec::new, |f| f.detectors.clone())
+    }
+
+    /// The tether's nodes at frame `k` of run `run`, x, y, z per node (m).
+    pub fn tether(&self, run: usize, k: usize) -> Vec<f64> {
+        self.frame_of(run, k)
+            .map_or_else(Vec::new, |f| f.tether.iter().map(|&x| x as f64).collect())
+    }
+
+    /// Samples of run `run` at times up to `t_s` (s), from index `from` on, as
+    /// [`PAGE_FIELDS`] each.
+    pub fn samples_until(&self, run: usize, from: usize, t_s: f64) -> Vec<f64> {
+        let s = self.samples.get(run).map_or(&[][..], |s| s.as_slice());
+        let end = s.partition_point(|x| x.t_s <= t_s + 1e-9);
+        page_values(s.get(from..end).unwrap_or(&[]))
+    }
+
+    /// Samples of run `run` at times up to `t_s` (s).
+    pub fn sample_count_until(&self, run: usize, t_s: f64) -> usize {
+        let s = self.samples.get(run).map_or(&[][..], |s| s.as_slice());
+        s.partition_point(|x| x.t_s <= t_s + 1e-9)
+    }
+
+    /// The marks of run `run` up to `t_s` (s), as [`Demo::marks`] gives them.
+    pub fn marks_until(&self, run: usize, t_s: f64) -> Result<JsValue, JsValue> {
+        let m: Vec<Mark> = self
+            .player
+            .replay
+            .runs
+            .get(run)
+            .map(|r| {
+                r.marks
+                    .iter()
+                    .filter(|m| m.t_s <= t_s + 1e-9)
+                    .copied()
+                    .collect()
+            })
+            .unwrap_or_default();
+        serde_wasm_bindgen::to_value(&m).map_err(js_err)
+    }
+
+    /// Run `run`'s samples as CSV, the columns of `tetherdem paper`'s oc files.
+    pub fn csv(&self, run: usize) -> String {
+        self.player
+            .replay
+            .runs
+            .get(run)
+            .map_or_else(String::new, |r| r.samples_csv.clone())
+    }
+}
+
+impl StudyReplay {
+    /// The grain buffer as [`StudyReplay::update_frame`] left it.
+    pub fn frame(&self) -> &[f32] {
+        &self.frame
+    }
+
+    fn frame_of(&self, run: usize, k: usize) -> Option<&tetherdem::replay::Frame> {
+        self.player.replay.runs.get(run)?.frames.get(k)
+    }
 }

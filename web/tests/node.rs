@@ -8,8 +8,8 @@ use tetherdem::metrics::Metrics;
 use tetherdem::run::Run;
 use tetherdem::GrainRecord;
 use tetherdem_web::{
-    compare_metrics, golden_hash, page_contract, Demo, DemoParams, DETECTOR_LAYOUT, FRAME_STRIDE,
-    PAGE_FIELDS,
+    compare_metrics, golden_hash, page_contract, Demo, DemoParams, StudyReplay, DETECTOR_LAYOUT,
+    FRAME_STRIDE, PAGE_FIELDS,
 };
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -174,6 +174,7 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
             &untethered.samples_since(0),
             &tethered.samples_since(0),
             None,
+            None,
         )
         .expect("metrics"),
     )
@@ -224,6 +225,7 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
             &untethered.samples_since(0),
             &tethered.samples_since(0),
             Some(0.1),
+            None,
         )
         .expect("metrics"),
     )
@@ -243,11 +245,122 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
         marks(&rt.events, &rt.samples),
         "marks against the core's"
     );
-    let e = compare_metrics(&[1.0, 2.0], &[], None).expect_err("not whole samples");
+    let e = compare_metrics(&[1.0, 2.0], &[], None, None).expect_err("not whole samples");
     assert!(
         e.as_string()
             .unwrap_or_default()
             .contains("values per sample"),
         "{e:?}"
+    );
+}
+
+/// The study replay: two core runs recorded (as `paper --record` does) and packed,
+/// read through `StudyReplay`, give back each run's detectors and tether at every
+/// frame, its samples in the page's layout, its marks, grains within the recording's
+/// bound of the run's, and metrics equal to the core's comparison of the two runs.
+#[wasm_bindgen_test]
+fn a_study_replay_gives_back_the_recorded_runs() {
+    use tetherdem::replay::{detector_values, Recorder, Replay, RunRecording, MOVE_M, QUANTUM_M};
+    let grains: Vec<GrainRecord> = tetherdem::bed_csv::parse_bed(&bed()).expect("bed").0;
+    let record = |tethered: bool| {
+        let p = DemoParams {
+            vx_mm_s: 300.0,
+            vy_mm_s: -100.0,
+            tethered,
+            sleep: true,
+        };
+        let mut s = p.scenario();
+        s.duration_s = 0.6;
+        let mut r = Run::with_contacts(&s, &grains, &[]).expect("run");
+        let mut rec = Recorder::new(&r.world);
+        rec.record(&r.world);
+        let mut at = Vec::new();
+        while !r.finished() {
+            r.step().expect("steps");
+            if rec.due(&r.world) {
+                rec.record(&r.world);
+                at.push((detector_values(&r.world), r.world.grains().pos.clone()));
+            }
+        }
+        rec.finish(&r.world);
+        (r, rec, at)
+    };
+    let (ru, rec_u, at_u) = record(false);
+    let (rt, rec_t, _) = record(true);
+    let runs = [
+        RunRecording {
+            oc: 1,
+            tethered: false,
+            samples_csv: ru.csv(),
+            marks: marks(&ru.events, &ru.samples),
+            recorder: &rec_u,
+        },
+        RunRecording {
+            oc: 2,
+            tethered: true,
+            samples_csv: rt.csv(),
+            marks: marks(&rt.events, &rt.samples),
+            recorder: &rec_t,
+        },
+    ];
+    let replay = Replay::pack("test", [1.4, 1.1, 0.15], 0.1, &runs).expect("packs");
+    let mut v = StudyReplay::new(&replay.to_bytes()).expect("reads");
+    let (u, t) = (
+        v.run_index(false).expect("untethered"),
+        v.run_index(true).expect("tethered"),
+    );
+    assert_eq!((v.oc(u), v.oc(t)), (1, 2));
+    let frames = v.frame_count(u);
+    assert_eq!(frames, rec_u.frames.len());
+    assert!(
+        v.tether(u, 1).is_empty() && !v.tether(t, 1).is_empty(),
+        "tether nodes when tethered"
+    );
+    // Frame k + 1 is the k-th due frame: its detectors and grains against the run's.
+    let bound = (MOVE_M + 0.5 * QUANTUM_M) as f32 + 1e-5;
+    for (k, (det, pos)) in at_u.iter().enumerate() {
+        assert_eq!(&v.detectors(u, k + 1), det, "detectors at frame {}", k + 1);
+        let len = v.update_frame(u, k + 1);
+        assert_eq!(len, v.drawn_count() * FRAME_STRIDE);
+        let buf: Vec<f32> = v.frame().to_vec();
+        for (slot, &i) in replay.drawn.iter().enumerate() {
+            let p = pos[i as usize];
+            for (c, want) in [p.x, p.y, p.z].into_iter().enumerate() {
+                let err = (buf[slot * FRAME_STRIDE + c] - want as f32).abs();
+                assert!(
+                    err <= bound,
+                    "grain {i} frame {}: error {err} m over {bound} m",
+                    k + 1
+                );
+            }
+        }
+    }
+    // Samples and marks up to the end, and the metrics of the pair.
+    let end = v.frame_time(u, frames - 1);
+    let su = v.samples_until(u, 0, end);
+    let st = v.samples_until(t, 0, end);
+    assert_eq!(
+        su.len(),
+        ru.samples.len() * PAGE_FIELDS.len(),
+        "every sample to the end"
+    );
+    let got: Vec<Mark> =
+        serde_wasm_bindgen::from_value(v.marks_until(t, end).expect("marks")).expect("marks");
+    assert_eq!(got, marks(&rt.events, &rt.samples));
+    let c: PairComparison = serde_wasm_bindgen::from_value(
+        compare_metrics(&su, &st, None, Some(0.02)).expect("metrics"),
+    )
+    .expect("deserialises");
+    // As `tetherdem paper`'s merge compares them: from the runs' CSV text.
+    let parsed = |r: &Run| tetherdem::run::Sample::parse_csv(&r.csv()).expect("parses");
+    let want = Metrics::compare(&parsed(&ru), &parsed(&rt)).expect("two samples");
+    assert_eq!(
+        format!("{:?}", c.whole),
+        format!("{want:?}"),
+        "replay metrics against the merge's"
+    );
+    assert!(
+        StudyReplay::new(b"not a replay").is_err(),
+        "refuses what is not a replay"
     );
 }
