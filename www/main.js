@@ -10,7 +10,7 @@
 import { applyLimits, defaults, sampleFields, settingsFromUrl, syncControls, writeUrl } from './settings.js';
 import { TRACK_WINDOW_S, bindCamera, drawOblique, drawTop, showColourBar } from './views.js';
 import { drawPlots } from './plots.js';
-import init, { compare_metrics } from './pkg/tetherdem_web.js';
+import init, { compare_metrics, contract as pageContract } from './pkg/tetherdem_web.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -38,6 +38,7 @@ let scrub = null;    // the time shown while scrubbing (s); null: the run's late
 let forceRedraw = false; // a size, the camera or the scrub changed: draw again
 let narrated = '';   // the mark the caption narrates
 let grainDiameter;   // grain diameter of the runs shown (m); undefined: the live preset's
+let replayInfo = null; // the recording played, in replay mode: its worker's 'ready' answer
 let wordsAt = -Infinity; // when the run in words was last written (ms)
 /** Simulated time between the frames kept for scrubbing (s). */
 const HISTORY_DT_S = 0.1;
@@ -53,8 +54,9 @@ const PLOT_MS = 100; // the plots are redrawn at most this often (ms)
  * compare mode also its untethered twin, on the other core.
  */
 class Sim {
-  constructor() {
-    this.worker = new Worker(new URL('./sim-worker.js', import.meta.url), { type: 'module' });
+  /** On `script`: sim-worker.js (live) or replay-worker.js (a recording). */
+  constructor(script) {
+    this.worker = new Worker(new URL(script, import.meta.url), { type: 'module' });
     this.latest = null;  // the last frame of the current run
     this.queue = [];     // its frames not yet shown (a round completes when all runs are there)
     this.shown = null;   // the frame of the last completed round: what is drawn
@@ -467,6 +469,51 @@ function onFrame(sim, m) {
   plan(performance.now());
 }
 
+/**
+ * The line that says what the page runs: the live reduced preset and how far its
+ * landing is from the study's full bed, or the recording and that it is one; with
+ * the way to the other.
+ */
+function showSource(ready) {
+  const el = $('source-note');
+  el.textContent = '';
+  const link = (text, href) => {
+    const a = document.createElement('a');
+    a.textContent = text;
+    a.href = href;
+    return a;
+  };
+  if (replayInfo) {
+    el.append(`Study replay: a recording of a ${ready.grainTotal.toLocaleString('en')}-grain native run (${ready.label}); not live, the controls show its settings. `,
+      link('Back to the live demo', location.pathname));
+  } else {
+    el.append(`Live: the reduced preset (${ready.grains.toLocaleString('en')} grains of ${(contract.grain_diameter_m * 1000).toFixed(0)} mm), computed in your browser. `
+      + 'Its detectors rebound higher than on the study\'s full bed of 20 mm grains (first-impact restitution about 1.3 against 0.2; core/docs/coarse-graining.md). ');
+  }
+  offerReplays(el);
+}
+
+/** Links to the recorded comparisons that `replay/index.json` lists, if any. */
+async function offerReplays(el) {
+  let list = [];
+  try {
+    const res = await fetch('replay/index.json');
+    if (res.ok) list = (await res.json()).recordings || [];
+  } catch { /* no recordings */ }
+  const here = settings.replay;
+  const others = list.filter((r) => r.file !== here);
+  if (!others.length) return;
+  el.append(here ? ' Other recordings: ' : ' Study replay (full scale, recorded): ');
+  others.forEach((r, i) => {
+    const a = document.createElement('a');
+    a.href = `${location.pathname}?replay=${encodeURIComponent(r.file)}`;
+    a.textContent = r.title;
+    if (i) el.append(', ');
+    el.append(a);
+  });
+  el.append('.');
+}
+
 /** Samples as one flat Float64Array, for the core's metrics. */
 function flat(samples) {
   const n = contract.sample_fields.length;
@@ -504,15 +551,22 @@ function plan(now) {
     wanted = t + stepRequest;
     stepRequest = 0;
   } else if (running) {
-    goal = Math.min(Math.max(goal, t) + settings.speed * Math.min(0.25, (now - lastIssue) / 1000), t + 0.5);
-    wanted = Math.min(goal, t + Math.max(ROUND_MS / msPerSimS, contract.output_interval_s / 10));
+    // The wall time since the last planning: plan() is called with rAF's frame time
+    // and with performance.now(), which can be a little later; a negative interval
+    // counts as none (else max(goal, t) would drop it and the clock would run fast).
+    const wall = Math.max(0, Math.min(0.25, (now - lastIssue) / 1000));
+    goal = Math.min(Math.max(goal, t) + settings.speed * wall, t + 0.5);
+    // A live round is about ROUND_MS of work; a recording's frames cost nothing.
+    wanted = replayInfo ? goal : Math.min(goal, t + Math.max(ROUND_MS / msPerSimS, contract.output_interval_s / 10));
   } else {
     wanted = t;
   }
-  lastIssue = now;
+  lastIssue = Math.max(lastIssue, now);
   const last = inFlight.length ? inFlight[inFlight.length - 1].targets : runs.map((r) => r.latest.steps);
   const targets = runs.map((r) => {
-    const steps = Math.round(wanted / r.latest.dt);
+    // A recording's frames are 0.1 s apart: the last one the clock has passed (a
+    // live run takes the step nearest the time asked for).
+    const steps = replayInfo ? Math.floor(wanted / r.latest.dt + 1e-9) : Math.round(wanted / r.latest.dt);
     return keepRunning ? steps : Math.min(steps, r.latest.studySteps);
   });
   if (targets.every((n, k) => n <= last[k])) return;
@@ -664,6 +718,11 @@ function stagePicture() {
   }
   g.fillStyle = '#e6edf3';
   g.font = `${12 * ratio}px system-ui`;
+  if (replayInfo) {
+    g.fillText(`tetherdem study replay (recorded, ${replayInfo.grainTotal.toLocaleString('en')} grains): Vx ${settings.vx} mm/s, Vy ${settings.vy} mm/s, t = ${shownTime().toFixed(2)} s`,
+      8 * ratio, (box.height + 16) * ratio);
+    return out;
+  }
   g.fillText(`tetherdem, reduced preset: Vx ${settings.vx} mm/s, Vy ${settings.vy} mm/s, ${runCompare ? 'tethered (solid) against untethered (dashed)' : settings.tether ? 'tethered' : 'untethered'}, t = ${shownTime().toFixed(2)} s`,
     8 * ratio, (box.height + 16) * ratio);
   return out;
@@ -709,6 +768,12 @@ function bindControls() {
   });
   for (const b of document.querySelectorAll('.presets button')) {
     b.addEventListener('click', () => {
+      // Replaying, a comparison's button opens its recording (when there is one).
+      if (settings.replay) {
+        const k = [300, 200, 100].indexOf(Number(b.dataset.vx)) + 1;
+        location.search = `?replay=${encodeURIComponent(`replay/replay_c${k}.bin`)}`;
+        return;
+      }
       settings.vx = Number(b.dataset.vx);
       settings.vy = Number(b.dataset.vy);
       syncControls(settings);
@@ -717,7 +782,8 @@ function bindControls() {
   }
   $('step').addEventListener('click', () => {
     scrub = null;
-    stepRequest = contract.output_interval_s;
+    // One output interval, or one recorded frame.
+    stepRequest = Math.max(contract.output_interval_s, main.latest ? main.latest.dt : 0);
     plan(performance.now());
   });
   $('keep').addEventListener('click', () => {
@@ -747,7 +813,8 @@ function bindControls() {
   });
   $('play').addEventListener('click', togglePlay);
   $('reset-all').addEventListener('click', () => {
-    settings = defaults(contract);
+    settings = { ...defaults(contract), replay: settings.replay, compare: settings.replay ? true : defaults(contract).compare };
+    if (replayInfo) [settings.vx, settings.vy] = replayInfo.speeds;
     syncControls(settings);
     showColourBar($('colour-bar'), settings.shade, groove[2]);
     if (!running) togglePlay();
@@ -842,28 +909,39 @@ async function start() {
   // metrics of the pair (it takes no steps).
   const module = await WebAssembly.compileStreaming(fetch(new URL('./pkg/tetherdem_web_bg.wasm', import.meta.url)));
   await init({ module_or_path: module });
-  main = new Sim();
-  twin = new Sim();
+  const { s, notes } = settingsFromUrl(pageContract());
+  settings = s;
+  const script = settings.replay ? './replay-worker.js' : './sim-worker.js';
+  main = new Sim(script);
+  twin = new Sim(script);
   contract = (await main.ask('contract', 'contract', { module })).contract;
   applyLimits(contract);
   F = sampleFields(contract);
   fillExplanations();
   $('track-window').textContent = String(TRACK_WINDOW_S);
-  const { s, notes } = settingsFromUrl(contract);
-  settings = s;
   syncControls(settings);
   if (notes.length) showMessage(notes.join(' '));
   asked = 1;
   runCompare = settings.compare;
   const [pm, pt] = runParams();
   // Both threads load the bed at once; the twin sends no grains (they are not drawn).
+  const replay = settings.replay;
   const [ready] = await Promise.all([
-    main.ask('init', 'ready', { id: asked, params: pm }),
-    twin.ask('init', 'ready', { id: asked, params: pt, grains: false, module }),
+    main.ask('init', 'ready', { id: asked, params: pm, replay }),
+    twin.ask('init', 'ready', { id: asked, params: pt, grains: false, module, replay }),
   ]);
   groove = ready.groove;
-  grainCount = ready.grains;
-  $('grains').textContent = `${ready.grains}`;
+  grainCount = ready.grainTotal || ready.grains;
+  $('grains').textContent = ready.grainTotal
+    ? `${ready.grainTotal.toLocaleString('en')} (${ready.grains.toLocaleString('en')} drawn)`
+    : `${ready.grains}`;
+  if (replay) {
+    replayInfo = ready;
+    grainDiameter = ready.grainDiameter;
+    [settings.vx, settings.vy] = ready.speeds;
+    syncControls(settings);
+  }
+  showSource(ready);
   showColourBar($('colour-bar'), settings.shade, groove[2]);
   writeUrl(settings);
   bindControls();
@@ -887,6 +965,9 @@ window.tetherdem = {
     const latest = currentFrame();
     const pair = runCompare && twin && twin.current() ? twin.shown || twin.latest : null;
     return {
+      mode: settings && settings.replay ? 'replay' : 'live',
+      replay: replayInfo ? { label: replayInfo.label, grains: replayInfo.grainTotal, drawn: replayInfo.grains, bytes: replayInfo.bytes, load_ms: replayInfo.loadMs } : null,
+      source_note: document.getElementById('source-note').textContent,
       vx_mm_s: settings ? settings.vx : NaN,
       vy_mm_s: settings ? settings.vy : NaN,
       tethered: settings ? settings.tether : true,

@@ -62,6 +62,16 @@ export function settingsFromUrl(contract) {
     if (SPEEDS.includes(v)) s.speed = v;
     else notes.push(`speed=${q.get('speed')} is not one of ${SPEEDS.join(', ')}; using 1×.`);
   }
+  // A study replay: a recording's path under the page (`replay=replay/replay_c1.bin`).
+  if (q.has('replay')) {
+    const r = q.get('replay');
+    if (/^[\w-]+(\/[\w-]+)*\.bin$/.test(r)) {
+      s.replay = r;
+      s.compare = true;
+    } else {
+      notes.push(`replay=${r} is not a recording's path under the page (like replay/replay_c1.bin); running live.`);
+    }
+  }
   return { s, notes };
 }
 
@@ -71,6 +81,7 @@ export function writeUrl(settings) {
     vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, compare: settings.compare ? 1 : 0, speed: settings.speed,
   });
   if (!settings.sleep) q.set('sleep', '0');
+  if (settings.replay) q.set('replay', settings.replay);
   history.replaceState(null, '', `${location.pathname}?${q}`);
 }
 
@@ -96,6 +107,8 @@ export function syncControls(settings) {
   // (for a single run) shows that, dimmed and disabled.
   $('tethered').checked = settings.compare || settings.tether;
   $('tethered').disabled = settings.compare;
+  // A recording has its own settings: the controls show them, fixed.
+  for (const id of ['vx', 'vy', 'compare']) $(id).disabled = Boolean(settings.replay);
   $('tethered-row').classList.toggle('dimmed', settings.compare);
   $('tethered-note').textContent = settings.compare ? '(both shown)' : '(single run)';
   $('metrics-panel').hidden = !settings.compare;

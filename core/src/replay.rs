@@ -31,15 +31,15 @@ pub const RECORDER_MAGIC: &[u8; 8] = b"TDRECORD";
 
 /// One grain in a frame: its index (in the run; in a [`Replay`], its slot among
 /// the drawn grains), its offset from its start in steps of [`QUANTUM_M`], and its
-/// speed (mm/s, saturating).
+/// speed (mm/s, saturating at 255: the page's speed shading tops out at 100 mm/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Moved {
     /// The grain.
     pub grain: u32,
     /// Offset from its start, in quanta.
     pub offset: [i16; 3],
-    /// Speed (mm/s).
-    pub speed_mm_s: u16,
+    /// Speed (mm/s), at most 255.
+    pub speed_mm_s: u8,
 }
 
 /// One recorded moment of a run.
@@ -134,13 +134,11 @@ impl Recorder {
             let far = (0..3).any(|k| (q[k] as i32 - l[k] as i32).abs() > limit);
             if far || (first && q != [0; 3]) {
                 self.last[i] = q;
-                let speed = (g.vel[i].length() * 1e3)
-                    .round()
-                    .clamp(0.0, u16::MAX as f64);
+                let speed = (g.vel[i].length() * 1e3).round().clamp(0.0, u8::MAX as f64);
                 moved.push(Moved {
                     grain: i as u32,
                     offset: q,
-                    speed_mm_s: speed as u16,
+                    speed_mm_s: speed as u8,
                 });
             }
         }
@@ -236,6 +234,8 @@ pub struct Replay {
     pub grain_total: u32,
     /// The groove: length x, width z, bed depth (m).
     pub groove_m: [f64; 3],
+    /// The grains' nominal diameter (m).
+    pub grain_diameter_m: f64,
     /// Each drawn grain's index in the runs.
     pub drawn: Vec<u32>,
     /// Each drawn grain's start: x, y, z (m) and radius (m).
@@ -265,6 +265,7 @@ impl Replay {
     pub fn pack(
         label: &str,
         groove_m: [f64; 3],
+        grain_diameter_m: f64,
         surface_depth_m: f64,
         runs: &[RunRecording],
     ) -> Result<Replay, String> {
@@ -335,6 +336,7 @@ impl Replay {
             label: label.into(),
             grain_total: n as u32,
             groove_m,
+            grain_diameter_m,
             drawn: list,
             start,
             runs,
@@ -349,6 +351,7 @@ impl Replay {
         b.str(&self.label);
         b.u32(self.grain_total);
         self.groove_m.iter().for_each(|&x| b.f64(x));
+        b.f64(self.grain_diameter_m);
         b.f64(FRAME_DT_S);
         b.f64(QUANTUM_M);
         b.u32(self.drawn.len() as u32);
@@ -378,6 +381,7 @@ impl Replay {
         let label = r.str()?;
         let grain_total = r.u32()?;
         let groove_m = [r.f64()?, r.f64()?, r.f64()?];
+        let grain_diameter_m = r.f64()?;
         let (dt, quantum) = (r.f64()?, r.f64()?);
         if dt != FRAME_DT_S || quantum != QUANTUM_M {
             return Err(format!(
@@ -415,6 +419,7 @@ impl Replay {
             label,
             grain_total,
             groove_m,
+            grain_diameter_m,
             drawn,
             start,
             runs,
@@ -437,7 +442,7 @@ pub struct Player {
 struct PlayState {
     at: Option<usize>,
     offset: Vec<[i16; 3]>,
-    speed: Vec<u16>,
+    speed: Vec<u8>,
 }
 
 /// Floats per grain in [`Player::grain_frame`]: x, y, z, radius (m) and speed (m/s).
@@ -538,7 +543,15 @@ impl Bytes {
         self.u32(s.len() as u32);
         self.raw(s.as_bytes());
     }
+    /// Frames, each grain as the step from the one before in the frame (a varint),
+    /// its offset as the step from the offset last written for it (three i8, or the
+    /// escape −128 and the whole offset as three i16) and its speed (a u8).
     fn frames(&mut self, frames: &[Frame]) {
+        let grains = frames
+            .iter()
+            .flat_map(|f| &f.moved)
+            .map(|m| m.grain as usize + 1);
+        let mut last = vec![[0i16; 3]; grains.max().unwrap_or(0)];
         self.u32(frames.len() as u32);
         for f in frames {
             self.f64(f.t_s);
@@ -547,12 +560,28 @@ impl Bytes {
             self.u32(f.tether.len() as u32);
             f.tether.iter().for_each(|&x| self.f32(x));
             self.u32(f.moved.len() as u32);
+            let mut prev = 0u32;
             for m in &f.moved {
-                self.u32(m.grain);
-                m.offset.iter().for_each(|&o| self.u16(o as u16));
-                self.u16(m.speed_mm_s);
+                self.varint(m.grain.wrapping_sub(prev));
+                prev = m.grain;
+                let l = std::mem::replace(&mut last[m.grain as usize], m.offset);
+                let d = [0, 1, 2].map(|k| m.offset[k] as i32 - l[k] as i32);
+                if d.iter().all(|x| (-127..=127).contains(x)) {
+                    d.iter().for_each(|&x| self.u8(x as i8 as u8));
+                } else {
+                    self.u8(i8::MIN as u8);
+                    m.offset.iter().for_each(|&o| self.u16(o as u16));
+                }
+                self.u8(m.speed_mm_s);
             }
         }
+    }
+    fn varint(&mut self, mut x: u32) {
+        while x >= 0x80 {
+            self.u8((x as u8) | 0x80);
+            x >>= 7;
+        }
+        self.u8(x as u8);
     }
     fn mark(&mut self, m: &Mark) {
         self.u8(match m.kind {
@@ -623,9 +652,10 @@ impl<'a> Reader<'a> {
         let n = self.u32()? as usize;
         String::from_utf8(self.take(n)?.to_vec()).map_err(|e| format!("a text field: {e}"))
     }
-    /// Frames whose grains are below `grains`.
+    /// Frames (as [`Bytes::frames`] wrote them) whose grains are below `grains`.
     fn frames(&mut self, grains: usize) -> Result<Vec<Frame>, String> {
         let n = self.u32()? as usize;
+        let mut last = vec![[0i16; 3]; grains];
         let mut out = Vec::with_capacity(n.min(1 << 16));
         for _ in 0..n {
             let t_s = self.f64()?;
@@ -635,18 +665,27 @@ impl<'a> Reader<'a> {
             let tether = (0..k).map(|_| self.f32()).collect::<Result<_, _>>()?;
             let k = self.u32()? as usize;
             let mut moved = Vec::with_capacity(k.min(1 << 20));
+            let mut grain = 0u32;
             for _ in 0..k {
-                let grain = self.u32()?;
-                if grain as usize >= grains {
+                grain = grain.wrapping_add(self.varint()?);
+                let g = grain as usize;
+                if g >= grains {
                     return Err(format!(
                         "a frame at {t_s} s lists grain {grain} of {grains}"
                     ));
                 }
-                let offset = [self.u16()? as i16, self.u16()? as i16, self.u16()? as i16];
+                let first = self.u8()? as i8;
+                let offset = if first == i8::MIN {
+                    [self.u16()? as i16, self.u16()? as i16, self.u16()? as i16]
+                } else {
+                    let d = [first, self.u8()? as i8, self.u8()? as i8];
+                    [0, 1, 2].map(|c| (last[g][c] as i32 + d[c] as i32) as i16)
+                };
+                last[g] = offset;
                 moved.push(Moved {
                     grain,
                     offset,
-                    speed_mm_s: self.u16()?,
+                    speed_mm_s: self.u8()?,
                 });
             }
             out.push(Frame {
@@ -657,6 +696,17 @@ impl<'a> Reader<'a> {
             });
         }
         Ok(out)
+    }
+    fn varint(&mut self) -> Result<u32, String> {
+        let mut x = 0u32;
+        for shift in (0..35).step_by(7) {
+            let b = self.u8()?;
+            x |= ((b & 0x7f) as u32) << shift;
+            if b < 0x80 {
+                return Ok(x);
+            }
+        }
+        Err("a grain index runs over five bytes".into())
     }
     fn mark(&mut self) -> Result<Mark, String> {
         let kind = match self.u8()? {

@@ -21,7 +21,7 @@ bash web/build.sh
 # The study's comparison 1 (OC 1 and 2, reduced, seed 1) from `tetherdem paper`, on
 # the same bed as the page's: the page's end-of-study metrics must equal it.
 paper_out=target/browser-paper
-cargo run --release -q -p tetherdem-cli -- paper --oc 1,2 --checkpoint-every 0 \
+cargo run --release -q -p tetherdem-cli -- paper --oc 1,2 --checkpoint-every 0 --record \
   --cache "$paper_out/bed-cache" --out "$paper_out" > "$paper_out.log" 2>&1 \
   || { cat "$paper_out.log"; exit 1; }
 if ! cmp -s "$(ls "$paper_out"/bed-cache/bed_reduced_seed1_*.csv | grep -v contacts | head -1)" www/bed.csv; then
@@ -29,6 +29,8 @@ if ! cmp -s "$(ls "$paper_out"/bed-cache/bed_reduced_seed1_*.csv | grep -v conta
   exit 1
 fi
 export TETHERDEM_PAPER_JSON="$paper_out/comparison.json"
+# Its recording, for the page's study replay, served as www/replay-test/.
+ln -sfn "$(pwd)/$paper_out" www/replay-test
 
 # A free loopback port: bind port 0 and let the kernel choose.
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')
@@ -41,7 +43,7 @@ cleanup() {
     kill "$server_pid" 2>/dev/null || true
     wait "$server_pid" 2>/dev/null || true
   fi
-  rm -f "$server_log"
+  rm -f "$server_log" www/replay-test
 }
 trap cleanup EXIT
 

@@ -812,6 +812,51 @@ async function main() {
     }
     // A speed the machine cannot keep up with is marked, with the factor it reaches
     // (and one it keeps up with is not): the page after the last measurement, at 4×.
+    // i. The study replay: a recording of the same two native runs (run.sh records
+    //    them with `paper --record` and serves them as replay-test/), played in the
+    //    page's views and plots, scrubbed, ending with the paper's metrics; the live
+    //    page says which preset it runs.
+    await check('study replay: the recorded runs play, scrub, and end with the paper\'s metrics; the mode switch', 40_000, async () => {
+      const pr = await context.newPage();
+      watch(pr, 'replay');
+      await pr.goto(pageUrl('?replay=replay-test/replay_c1.bin&speed=4'), { waitUntil: 'load' });
+      await waitReady(pr, 15_000);
+      const first = await state(pr);
+      assert(first.mode === 'replay' && first.replay && /comparison 1/.test(first.replay.label), `mode ${first.mode}, replay ${JSON.stringify(first.replay)}`);
+      assert(/recording of a 1,613-grain native run/.test(first.source_note) && /not live/.test(first.source_note), `note "${first.source_note}"`);
+      assert(first.vx_mm_s === 300 && first.vy_mm_s === -100, `the controls show ${first.vx_mm_s} / ${first.vy_mm_s} mm/s`);
+      assert(await pr.locator('#vx').isDisabled(), 'Vx is fixed in a replay');
+      console.log(`# replay: ${first.replay.bytes} bytes, loaded and read in ${first.replay.load_ms.toFixed(0)} ms`);
+      const done = await waitForState(pr, (s) => s.ended === true, 25_000, 'the replay\'s end');
+      assert(Math.abs(done.time_s - 20) < 1e-3, `ended at ${done.time_s} s`);
+      if (EXPECTED) {
+        const want = EXPECTED.comparisons.find((c) => c.id === 1);
+        for (const k of ['max_dev_mm.x', 'max_dev_mm.y', 'max_dev_mm.z', 'final_dx_pct.a', 'z_spread_ratio.b', 'peak_connection_force_n']) {
+          const [g, w] = [pick(done.metrics, k), pick(want, k)];
+          assert(Math.abs(g - w) <= 1e-9 * Math.max(1, Math.abs(w)), `${k}: replay ${g}, paper ${w}`);
+        }
+        assert(Math.abs(done.comparison.first_wall_s - want.first_wall_contact_s[0]) < 1e-9, `first wall ${done.comparison.first_wall_s}`);
+      }
+      assert(done.marks.length > 0 && done.marks.some((m) => m.kind === 'touchdown'), `${done.marks.length} marks`);
+      // Scrubbed back to 5 s: the views and the timeline show that time.
+      const before = await canvasHash(pr, '#top-view');
+      await pr.evaluate(() => {
+        const tl = document.getElementById('timeline');
+        tl.value = '5';
+        tl.dispatchEvent(new Event('input', { bubbles: true }));
+      });
+      const back = await waitForState(pr, (s) => s.scrub_s !== null && Math.abs(s.shown_time_s - 5) < 0.11, 5_000, 'scrubbed to 5 s');
+      await sleep(300);
+      assert(await canvasHash(pr, '#top-view') !== before, 'the top view did not change when scrubbed');
+      assert(back.running === false, 'scrubbing pauses');
+      // The way back to the live demo.
+      await pr.getByRole('link', { name: 'Back to the live demo' }).click();
+      await waitReady(pr, 15_000);
+      const live = await state(pr);
+      assert(live.mode === 'live' && /^Live: the reduced preset/.test(live.source_note) && /coarse-graining/.test(live.source_note), `live note "${live.source_note}"`);
+      await pr.close();
+    });
+
     await check('a speed this machine cannot reach is marked as such', 5_000, async () => {
       const seen = await page.evaluate(() => ({
         rtf: window.tetherdem.state().realtime_factor,

@@ -1,4 +1,4 @@
-//! Recordings for the study replay: grains in free flight (x = x₀ + v t, no contact,
+//! Recordings for the study replay: grains in free flight (slow and fast) (x = x₀ + v t, no contact,
 //! no gravity) recorded every 0.1 s and played back lie within the recording's
 //! stated bound of their analytic positions at every frame, a grain at rest is never
 //! written, the file round-trips bit for bit, a resumed recorder keeps only the
@@ -11,14 +11,16 @@ use tetherdem::run::Run;
 use tetherdem::{DVec3, GrainRecord};
 use tetherdem_tests::{bare_scenario, grain};
 
-/// Three grains far apart: two flying at 30 and 7 mm/s, one at rest.
+/// Four grains far apart: flying at 30 and 7 mm/s, one at rest, and one at 1 m/s
+/// (0.1 m between frames: its offsets take the file's escape for large steps).
 fn flight() -> (Vec<GrainRecord>, Vec<DVec3>) {
     let v = vec![
         DVec3::new(0.03, 0.0, -0.01),
         DVec3::new(0.0, 0.007, 0.0),
         DVec3::ZERO,
+        DVec3::new(0.0, 0.0, 1.0),
     ];
-    let g = [0.0, 1.0, 2.0]
+    let g = [0.0, 1.0, 2.0, 3.0]
         .iter()
         .zip(&v)
         .map(|(&x, &v)| GrainRecord {
@@ -65,6 +67,7 @@ fn replayed_grains_in_free_flight_stay_within_the_recording_bound_of_x0_plus_vt(
     let replay = Replay::pack(
         "free flight",
         [3.0, 1.0, 1.0],
+        0.02,
         0.0,
         &[RunRecording {
             oc: 1,
@@ -151,6 +154,7 @@ fn a_replay_of_another_version_is_refused_saying_so() {
     let replay = Replay::pack(
         "v",
         [3.0, 1.0, 1.0],
+        0.02,
         0.0,
         &[RunRecording {
             oc: 1,

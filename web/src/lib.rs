@@ -548,6 +548,10 @@ pub fn golden_hash() -> String {
     format!("{:016x}", tetherdem::golden::reduced_oc2_hash())
 }
 
+/// How much later than a frame a sample may be stamped and still belong to it (s):
+/// the CSV gives times to 1 µs.
+const SAMPLE_TIME_TOLERANCE_S: f64 = 1e-6;
+
 /// A recording of a comparison's runs (`tetherdem paper --record`) for the page's
 /// study replay: the core's [`Player`] over the file's bytes, handing out each frame
 /// in the layouts of [`Demo`] (grains [`FRAME_STRIDE`] floats each, detectors as
@@ -599,6 +603,11 @@ impl StudyReplay {
         self.player.replay.groove_m.to_vec()
     }
 
+    /// The grains' nominal diameter (m).
+    pub fn grain_diameter_m(&self) -> f64 {
+        self.player.replay.grain_diameter_m
+    }
+
     /// The run whose detectors are (or are not) tethered, or None.
     pub fn run_index(&self, tethered: bool) -> Option<usize> {
         self.player
@@ -611,6 +620,12 @@ impl StudyReplay {
     /// The operating condition of run `run`.
     pub fn oc(&self, run: usize) -> u8 {
         self.player.replay.runs.get(run).map_or(0, |r| r.oc)
+    }
+
+    /// Vx and Vy of run `run`'s operating condition (mm/s); empty for an unknown one.
+    pub fn speeds_mm_s(&self, run: usize) -> Vec<f64> {
+        OperatingCondition::get(self.oc(run))
+            .map_or_else(|_| Vec::new(), |o| vec![o.vx_m_s * 1e3, o.vy_m_s * 1e3])
     }
 
     /// Frames of run `run`.
@@ -663,15 +678,16 @@ impl StudyReplay {
     /// Samples of run `run` at times up to `t_s` (s), from index `from` on, as
     /// [`PAGE_FIELDS`] each.
     pub fn samples_until(&self, run: usize, from: usize, t_s: f64) -> Vec<f64> {
+        let end = self.sample_count_until(run, t_s);
         let s = self.samples.get(run).map_or(&[][..], |s| s.as_slice());
-        let end = s.partition_point(|x| x.t_s <= t_s + 1e-9);
         page_values(s.get(from..end).unwrap_or(&[]))
     }
 
     /// Samples of run `run` at times up to `t_s` (s).
     pub fn sample_count_until(&self, run: usize, t_s: f64) -> usize {
+        // The samples' times come from the CSV, to 1 µs (a frame's is exact).
         let s = self.samples.get(run).map_or(&[][..], |s| s.as_slice());
-        s.partition_point(|x| x.t_s <= t_s + 1e-9)
+        s.partition_point(|x| x.t_s <= t_s + SAMPLE_TIME_TOLERANCE_S)
     }
 
     /// The marks of run `run` up to `t_s` (s), as [`Demo::marks`] gives them.

@@ -303,7 +303,7 @@ fn a_study_replay_gives_back_the_recorded_runs() {
             recorder: &rec_t,
         },
     ];
-    let replay = Replay::pack("test", [1.4, 1.1, 0.15], 0.1, &runs).expect("packs");
+    let replay = Replay::pack("test", [1.4, 1.1, 0.15], 0.05, 0.1, &runs).expect("packs");
     let mut v = StudyReplay::new(&replay.to_bytes()).expect("reads");
     let (u, t) = (
         v.run_index(false).expect("untethered"),

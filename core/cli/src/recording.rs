@@ -115,6 +115,7 @@ pub fn pack_replays(shards: &[(PathBuf, Manifest)], out: &Path) -> CliResult<Vec
         let replay = Replay::pack(
             &label,
             [s.groove.length_x_m, s.groove.width_z_m, s.bed.depth_m],
+            s.grains.diameter_m,
             2.5 * s.grains.diameter_m,
             &runs,
         )
