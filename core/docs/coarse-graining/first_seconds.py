@@ -4,12 +4,13 @@ the hops and the highest point above the start; per comparison, the largest |ΔZ
 (tethered minus untethered Z displacement, either detector) and the peak connection
 force; mean ± sd over the seeds found.
 
-Usage: python3 first_seconds.py ROOT, where ROOT holds the shard folders
+Usage: python3 first_seconds.py ROOT [T], where ROOT holds the shard folders
 oc{N}-seed{K}/ of `tetherdem paper` (their oc{N}.csv and events.csv; a shard stopped
-after 3 s is enough). Prints one Markdown row per comparison (1 and 3), then JSON."""
+after T s is enough) and T is the window (s, default 3; 20 for whole runs). Prints one
+Markdown row per comparison (1 and 3), then JSON."""
 import csv, json, sys, statistics, os
-T = 3.0
 root = sys.argv[1]
+T = float(sys.argv[2]) if len(sys.argv) > 2 else 3.0
 def rows(oc, seed):
     d = f"{root}/oc{oc}-seed{seed}"
     p = f"{d}/oc{oc}.csv"
