@@ -5,7 +5,8 @@
 //! The page's compare mode runs two [`Demo`]s, the tethered run and its untethered
 //! twin, in two workers that it keeps in lockstep (same step counts), so that the
 //! two runs use both cores; [`compare_metrics`] compares their samples as
-//! `tetherdem paper` does.
+//! `tetherdem paper` does. The study replay reads a recording of native runs
+//! (`tetherdem paper --record`) through [`StudyReplay`], in the same layouts.
 //!
 //! No physics lives here. Parameters cross as plain objects (serde-wasm-bindgen),
 //! the grains as one `f32` buffer rebuilt every frame that JavaScript views through
