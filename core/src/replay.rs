@@ -190,7 +190,8 @@ impl Recorder {
         let mut r = Reader::new(bytes);
         r.magic(RECORDER_MAGIC, "a recording in progress")?;
         let n = r.u32()? as usize;
-        let (mut start, mut radius) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let cap = n.min(1 << 20);
+        let (mut start, mut radius) = (Vec::with_capacity(cap), Vec::with_capacity(cap));
         for _ in 0..n {
             start.push([r.f32()?, r.f32()?, r.f32()?]);
             radius.push(r.f32()?);
@@ -389,7 +390,8 @@ impl Replay {
             ));
         }
         let n = r.u32()? as usize;
-        let (mut drawn, mut start) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let cap = n.min(1 << 20);
+        let (mut drawn, mut start) = (Vec::with_capacity(cap), Vec::with_capacity(cap));
         for _ in 0..n {
             drawn.push(r.u32()?);
             start.push([r.f32()?, r.f32()?, r.f32()?, r.f32()?]);
