@@ -812,6 +812,17 @@ async function main() {
     }
     // A speed the machine cannot keep up with is marked, with the factor it reaches
     // (and one it keeps up with is not): the page after the last measurement, at 4×.
+    await check('a speed this machine cannot reach is marked as such', 5_000, async () => {
+      const seen = await page.evaluate(() => ({
+        rtf: window.tetherdem.state().realtime_factor,
+        warn: document.querySelector('#rtf').classList.contains('warn'),
+        option: document.querySelector('#speed').selectedOptions[0].textContent,
+      }));
+      const short = seen.rtf < 0.9 * 4;
+      assert(seen.warn === short, `real-time factor ${seen.rtf} at 4×, marked: ${seen.warn}`);
+      if (short) assert(/here/.test(seen.option) && seen.option.includes(seen.rtf.toFixed(2).slice(0, 3)), `speed list says "${seen.option}"`);
+    });
+
     // i. The study replay: a recording of the same two native runs (run.sh records
     //    them with `paper --record` and serves them as replay-test/), played in the
     //    page's views and plots, scrubbed, ending with the paper's metrics; the live
@@ -849,23 +860,15 @@ async function main() {
       await sleep(300);
       assert(await canvasHash(pr, '#top-view') !== before, 'the top view did not change when scrubbed');
       assert(back.running === false, 'scrubbing pauses');
-      // The way back to the live demo.
+      // The way back to the live demo (the end-of-study card closed first: it lies
+      // over the stage).
+      await pr.keyboard.press('Escape');
+      await pr.locator('#summary').waitFor({ state: 'hidden', timeout: 3_000 });
       await pr.getByRole('link', { name: 'Back to the live demo' }).click();
       await waitReady(pr, 15_000);
       const live = await state(pr);
       assert(live.mode === 'live' && /^Live: the reduced preset/.test(live.source_note) && /coarse-graining/.test(live.source_note), `live note "${live.source_note}"`);
       await pr.close();
-    });
-
-    await check('a speed this machine cannot reach is marked as such', 5_000, async () => {
-      const seen = await page.evaluate(() => ({
-        rtf: window.tetherdem.state().realtime_factor,
-        warn: document.querySelector('#rtf').classList.contains('warn'),
-        option: document.querySelector('#speed').selectedOptions[0].textContent,
-      }));
-      const short = seen.rtf < 0.9 * 4;
-      assert(seen.warn === short, `real-time factor ${seen.rtf} at 4×, marked: ${seen.warn}`);
-      if (short) assert(/here/.test(seen.option) && seen.option.includes(seen.rtf.toFixed(2).slice(0, 3)), `speed list says "${seen.option}"`);
     });
 
     // a (end). No console errors and no uncaught exceptions over the whole run.
