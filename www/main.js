@@ -477,12 +477,6 @@ function onFrame(sim, m) {
 function showSource(ready) {
   const el = $('source-note');
   el.textContent = '';
-  const link = (text, href) => {
-    const a = document.createElement('a');
-    a.textContent = text;
-    a.href = href;
-    return a;
-  };
   if (replayInfo) {
     $('about-source').textContent = `Study replay: ${ready.label}. The engineering runs' native solver computed every `
       + `one of the ${ready.grainTotal.toLocaleString('en')} grains; the recording keeps ten frames per simulated second, `
@@ -498,6 +492,14 @@ function showSource(ready) {
   offerReplays(el);
 }
 
+/** A link with `text` to `href`. */
+function link(text, href) {
+  const a = document.createElement('a');
+  a.textContent = text;
+  a.href = href;
+  return a;
+}
+
 /** Links to the recorded comparisons that `replay/index.json` lists, if any. */
 async function offerReplays(el) {
   let list = [];
@@ -510,11 +512,8 @@ async function offerReplays(el) {
   if (!others.length) return;
   el.append(here ? ' Other recordings: ' : ' Study replay (full scale, recorded): ');
   others.forEach((r, i) => {
-    const a = document.createElement('a');
-    a.href = `${location.pathname}?replay=${encodeURIComponent(r.file)}`;
-    a.textContent = r.title;
     if (i) el.append(', ');
-    el.append(a);
+    el.append(link(r.title, `${location.pathname}?replay=${encodeURIComponent(r.file)}`));
   });
   el.append('.');
 }
@@ -775,7 +774,7 @@ function bindControls() {
     b.addEventListener('click', () => {
       // Replaying, a comparison's button opens its recording (when there is one).
       if (settings.replay) {
-        const k = [300, 200, 100].indexOf(Number(b.dataset.vx)) + 1;
+        const k = b.dataset.comparison;
         location.search = `?replay=${encodeURIComponent(`replay/replay_c${k}.bin`)}`;
         return;
       }
@@ -818,7 +817,8 @@ function bindControls() {
   });
   $('play').addEventListener('click', togglePlay);
   $('reset-all').addEventListener('click', () => {
-    settings = { ...defaults(contract), replay: settings.replay, compare: settings.replay ? true : defaults(contract).compare };
+    const d = defaults(contract);
+    settings = { ...d, replay: settings.replay, compare: settings.replay ? true : d.compare };
     if (replayInfo) [settings.vx, settings.vy] = replayInfo.speeds;
     syncControls(settings);
     showColourBar($('colour-bar'), settings.shade, groove[2]);

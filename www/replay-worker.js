@@ -65,10 +65,9 @@ onmessage = async (ev) => {
         run = r;
         grains = m.grains !== false;
         const frames = replay.frame_count(run);
-        const end = replay.frame_time(run, frames - 1);
-        info = {
-          tethered, studySteps: frames - 1, dt: end / Math.max(1, frames - 1),
-        };
+        // Frames lie on a grid of one spacing, but the last (the run's end).
+        const spacing = frames > 1 ? replay.frame_time(run, 1) - replay.frame_time(run, 0) : 0.1;
+        info = { tethered, studySteps: frames - 1, dt: spacing };
         postMessage({
           type: 'ready', grains: replay.drawn_count(), grainTotal: replay.grain_total(),
           groove: Array.from(replay.groove()), dt: info.dt, studySteps: info.studySteps,

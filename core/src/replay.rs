@@ -466,12 +466,6 @@ impl Player {
         Player { replay, state }
     }
 
-    /// The frame of run `run` at or just before time `t_s` (s), or 0.
-    pub fn frame_at(&self, run: usize, t_s: f64) -> usize {
-        let f = &self.replay.runs[run].frames;
-        f.partition_point(|f| f.t_s <= t_s + 1e-9).saturating_sub(1)
-    }
-
     /// Brings run `run`'s grains to frame `k`: forward from where they are, or
     /// from the start when `k` lies before.
     fn seek(&mut self, run: usize, k: usize) {
