@@ -22,8 +22,18 @@ mkdir -p www/vendor
 cp web/node_modules/uplot/dist/uPlot.iife.min.js web/node_modules/uplot/dist/uPlot.min.css \
   web/node_modules/uplot/LICENSE www/vendor/
 
-# The pre-settled bed of the reduced preset (seed 1), the same bed as
-# `tetherdem paper`'s; remade when the solver changes.
-if [ ! -f www/bed.csv ] || [ ! -f www/bed.contacts.csv ] || [ -n "$(find core/src core/Cargo.toml -newer www/bed.csv -print -quit)" ]; then
-  cargo run --release -q -p tetherdem-cli -- bed core/scenarios/reduced.toml --out www/bed.csv
-fi
+# The pre-settled beds of the page's presets (seed 1), the same beds as
+# `tetherdem paper --scale reduced` and `--scale calibrated` prepare; remade when the
+# solver changes.
+for preset in reduced calibrated; do
+  out=www/bed.csv
+  [ "$preset" = reduced ] || out=www/bed-$preset.csv
+  if [ ! -f "$out" ] || [ ! -f "${out%.csv}.contacts.csv" ] || [ -n "$(find core/src core/Cargo.toml "core/scenarios/$preset.toml" -newer "$out" -print -quit)" ]; then
+    cargo run --release -q -p tetherdem-cli -- bed "core/scenarios/$preset.toml" --out "$out"
+  fi
+done
+
+# The calibration report the page links to, with its plots.
+mkdir -p www/docs
+cp core/docs/coarse-graining.md www/docs/
+if [ -d core/docs/coarse-graining ]; then cp -r core/docs/coarse-graining www/docs/; fi

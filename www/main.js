@@ -113,7 +113,7 @@ function showMessage(text) {
 
 /** The settings of the main run and of the twin. */
 function runParams() {
-  const p = { vx_mm_s: settings.vx, vy_mm_s: settings.vy, sleep: settings.sleep };
+  const p = { vx_mm_s: settings.vx, vy_mm_s: settings.vy, sleep: settings.sleep, preset: settings.preset };
   return [{ ...p, tethered: settings.tether || settings.compare }, { ...p, tethered: false }];
 }
 
@@ -470,9 +470,9 @@ function onFrame(sim, m) {
 }
 
 /**
- * The line that says what the page runs: the live reduced preset and how far its
- * landing is from the study's full bed, or the recording and that it is one; with
- * the way to the other.
+ * The line that says what the page runs: the live preset and how far its landing is
+ * from the study's full bed, or the recording and that it is one; with the way to
+ * the other.
  */
 function showSource(ready) {
   const el = $('source-note');
@@ -486,10 +486,21 @@ function showSource(ready) {
     el.append(`Study replay: a recording of a ${ready.grainTotal.toLocaleString('en')}-grain native run (${ready.label}); not live, the controls show its settings. `,
       link('Back to the live demo', location.pathname));
   } else {
-    el.append(`Live: the reduced preset (${ready.grains.toLocaleString('en')} grains of ${(contract.grain_diameter_m * 1000).toFixed(0)} mm), computed in your browser. `
-      + 'Its detectors rebound higher than on the study\'s full bed of 20 mm grains (first-impact restitution about 1.3 against 0.2; core/docs/coarse-graining.md). ');
+    const p = livePreset();
+    const mm = (p.grain_diameter_m * 1000).toFixed(0);
+    $('about-source').textContent = `The live bed: the ${p.label} preset, ${ready.grains.toLocaleString('en')} grains of ${mm} mm `
+      + `(the study's are 20 mm, about 162,000), ${ready.groove[2]} m deep in a ${ready.groove[0]} m × ${ready.groove[1]} m groove; `
+      + 'detectors, tether, materials and gravity as in the study, but for what the preset changes to land closer to the full bed '
+      + '(core/docs/coarse-graining.md). The run stops at the study\'s 20 s.';
+    el.append(`Live: the ${p.label} preset (${ready.grains.toLocaleString('en')} grains of ${mm} mm), computed in your browser: ${p.fidelity} (`,
+      link('the calibration report', 'docs/coarse-graining.md'), '). ');
   }
   offerReplays(el);
+}
+
+/** The live preset's description in the contract. */
+function livePreset() {
+  return contract.presets.find((p) => p.name === settings.preset) || contract.presets[0];
 }
 
 /** A link with `text` to `href`. */
@@ -727,7 +738,7 @@ function stagePicture() {
       8 * ratio, (box.height + 16) * ratio);
     return out;
   }
-  g.fillText(`tetherdem, reduced preset: Vx ${settings.vx} mm/s, Vy ${settings.vy} mm/s, ${runCompare ? 'tethered (solid) against untethered (dashed)' : settings.tether ? 'tethered' : 'untethered'}, t = ${shownTime().toFixed(2)} s`,
+  g.fillText(`tetherdem, ${settings.replay ? 'study replay' : `${settings.preset} preset`}: Vx ${settings.vx} mm/s, Vy ${settings.vy} mm/s, ${runCompare ? 'tethered (solid) against untethered (dashed)' : settings.tether ? 'tethered' : 'untethered'}, t = ${shownTime().toFixed(2)} s`,
     8 * ratio, (box.height + 16) * ratio);
   return out;
 }
@@ -816,9 +827,17 @@ function bindControls() {
     forceRedraw = true;
   });
   $('play').addEventListener('click', togglePlay);
+  // Another live bed is another pair of threads' worth of setup: the page reloads on it.
+  $('preset').addEventListener('change', () => {
+    settings.preset = $('preset').value;
+    writeUrl(settings);
+    location.reload();
+  });
   $('reset-all').addEventListener('click', () => {
     const d = defaults(contract);
+    const other = !settings.replay && settings.preset !== d.preset;
     settings = { ...d, replay: settings.replay, compare: settings.replay ? true : d.compare };
+    if (other) { writeUrl(settings); location.reload(); return; }
     if (replayInfo) [settings.vx, settings.vy] = replayInfo.speeds;
     syncControls(settings);
     showColourBar($('colour-bar'), settings.shade, groove[2]);
@@ -932,17 +951,17 @@ async function start() {
   // Both threads load the bed at once; the twin sends no grains (they are not drawn).
   const replay = settings.replay;
   const [ready] = await Promise.all([
-    main.ask('init', 'ready', { id: asked, params: pm, replay }),
-    twin.ask('init', 'ready', { id: asked, params: pt, grains: false, module, replay }),
+    main.ask('init', 'ready', { id: asked, params: pm, replay, bed: livePreset() }),
+    twin.ask('init', 'ready', { id: asked, params: pt, grains: false, module, replay, bed: livePreset() }),
   ]);
   groove = ready.groove;
   grainCount = ready.grainTotal || ready.grains;
   $('grains').textContent = ready.grainTotal
     ? `${ready.grainTotal.toLocaleString('en')} (${ready.grains.toLocaleString('en')} drawn)`
     : `${ready.grains}`;
+  grainDiameter = ready.grainDiameter;
   if (replay) {
     replayInfo = ready;
-    grainDiameter = ready.grainDiameter;
     [settings.vx, settings.vy] = ready.speeds;
     syncControls(settings);
   }

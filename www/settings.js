@@ -8,7 +8,7 @@ const $ = (id) => document.getElementById(id);
 /** The default settings of `contract`. */
 export function defaults(contract) {
   const d = contract.defaults;
-  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1, sleep: true, shade: 'height' };
+  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1, sleep: true, shade: 'height', preset: d.preset };
 }
 
 /** Reads the settings from the URL; invalid values are clamped or refused, with a message. */
@@ -57,6 +57,12 @@ export function settingsFromUrl(contract) {
     if (t === '0' || t === 'false') s.sleep = false;
     else if (t !== '1' && t !== 'true') notes.push(`sleep=${t} is not 0 or 1; grains at rest sleep.`);
   }
+  // The live bed: one of the contract's presets (`preset=reduced` for the old one).
+  if (q.has('preset')) {
+    const t = q.get('preset').slice(0, 24);
+    if (contract.presets.some((p) => p.name === t)) s.preset = t;
+    else notes.push(`preset=${t} is not one of ${contract.presets.map((p) => p.name).join(', ')}; using the ${s.preset} preset.`);
+  }
   if (q.has('speed')) {
     const v = Number(q.get('speed'));
     if (SPEEDS.includes(v)) s.speed = v;
@@ -81,12 +87,19 @@ export function writeUrl(settings) {
     vx: settings.vx, vy: settings.vy, tether: settings.tether ? 1 : 0, compare: settings.compare ? 1 : 0, speed: settings.speed,
   });
   if (!settings.sleep) q.set('sleep', '0');
+  q.set('preset', settings.preset);
   if (settings.replay) q.set('replay', settings.replay);
   history.replaceState(null, '', `${location.pathname}?${q}`);
 }
 
 /** Gives the sliders the contract's ranges and step, and the captions its numbers. */
 export function applyLimits(contract) {
+  $('preset').replaceChildren(...contract.presets.map((p) => {
+    const o = document.createElement('option');
+    o.value = p.name;
+    o.textContent = `${p.label} (${(p.grain_diameter_m * 1000).toFixed(0)} mm grains)`;
+    return o;
+  }));
   $('mark-interval').textContent = String(contract.mark_interval_s);
   $('timeline').max = String(contract.study_duration_s);
   $('summary-duration').textContent = String(contract.study_duration_s);
@@ -108,7 +121,8 @@ export function syncControls(settings) {
   $('tethered').checked = settings.compare || settings.tether;
   $('tethered').disabled = settings.compare;
   // A recording has its own settings: the controls show them, fixed.
-  for (const id of ['vx', 'vy', 'compare']) $(id).disabled = Boolean(settings.replay);
+  for (const id of ['vx', 'vy', 'compare', 'preset']) $(id).disabled = Boolean(settings.replay);
+  $('preset').value = settings.preset;
   $('tethered-row').classList.toggle('dimmed', settings.compare);
   $('tethered-note').textContent = settings.compare ? '(both shown)' : '(single run)';
   $('metrics-panel').hidden = !settings.compare;

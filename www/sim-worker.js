@@ -112,13 +112,14 @@ onmessage = async (ev) => {
         // The pre-settled bed and its contact histories, parsed (header checked) by
         // the core.
         wasm = wasm || await init(m.module ? { module_or_path: m.module } : undefined);
-        const bed = await fetchText('bed.csv');
-        const contacts = await fetchText('bed.contacts.csv', true);
+        // The preset's bed (the contract's `presets`), the reduced one's by default.
+        const bed = await fetchText(m.bed ? m.bed.bed_file : 'bed.csv');
+        const contacts = await fetchText(m.bed ? m.bed.contacts_file : 'bed.contacts.csv', true);
         demo = new Demo(bed, contacts, m.params);
         grains = m.grains !== false;
         postMessage({
           type: 'ready', grains: demo.grain_count(), groove: Array.from(demo.groove()),
-          dt: demo.dt_s(), studySteps: demo.study_steps(),
+          dt: demo.dt_s(), studySteps: demo.study_steps(), grainDiameter: demo.grain_diameter_m(),
         });
         restart(m.id);
         break;

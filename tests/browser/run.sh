@@ -15,17 +15,19 @@ if [ ! -d tests/browser/node_modules/playwright-core ]; then
   npm install --prefix tests/browser --no-audit --no-fund
 fi
 
-# Builds the wasm into www/pkg and the bed asset www/bed.csv.
+# Builds the wasm into www/pkg and the bed assets (www/bed-calibrated.csv, the default
+# preset's, and www/bed.csv, the reduced one's).
 bash web/build.sh
 
-# The study's comparison 1 (OC 1 and 2, reduced, seed 1) from `tetherdem paper`, on
-# the same bed as the page's: the page's end-of-study metrics must equal it.
+# The study's comparison 1 (OC 1 and 2, the page's default calibrated preset, seed 1)
+# from `tetherdem paper`, on the same bed as the page's: the page's end-of-study
+# metrics must equal it.
 paper_out=target/browser-paper
-cargo run --release -q -p tetherdem-cli -- paper --oc 1,2 --checkpoint-every 0 --record \
+cargo run --release -q -p tetherdem-cli -- paper --scale calibrated --oc 1,2 --checkpoint-every 0 --record \
   --cache "$paper_out/bed-cache" --out "$paper_out" > "$paper_out.log" 2>&1 \
   || { cat "$paper_out.log"; exit 1; }
-if ! cmp -s "$(ls "$paper_out"/bed-cache/bed_reduced_seed1_*.csv | grep -v contacts | head -1)" www/bed.csv; then
-  echo "the paper run's bed differs from www/bed.csv" >&2
+if ! cmp -s "$(ls "$paper_out"/bed-cache/bed_calibrated_seed1_*.csv | grep -v contacts | head -1)" www/bed-calibrated.csv; then
+  echo "the paper run's bed differs from www/bed-calibrated.csv" >&2
   exit 1
 fi
 export TETHERDEM_PAPER_JSON="$paper_out/comparison.json"

@@ -385,7 +385,7 @@ async function main() {
         assert(end.state_hash === paperHash(2), `tethered state ${end.state_hash}, paper's OC 2 ${paperHash(2)}`);
         assert(end.twin_state_hash === paperHash(1), `untethered state ${end.twin_state_hash}, paper's OC 1 ${paperHash(1)}`);
         // The metrics are those of `tetherdem paper` on the same bed and conditions
-        // (OC 1 and 2, reduced scale, seed 1).
+        // (OC 1 and 2, calibrated preset, seed 1).
         const want = EXPECTED.comparisons.find((c) => c.id === 1);
         for (const k of ['max_dev_mm.x', 'max_dev_mm.y', 'max_dev_mm.z', 'final_dx_pct.a', 'z_spread_ratio.b', 'peak_connection_force_n']) {
           const [g, w] = [pick(end.metrics, k), pick(want, k)];
@@ -433,7 +433,7 @@ async function main() {
     });
 
     // g2b. Metrics up to the first wall contact, and a ratio over almost no
-    //      displacement shown as not meaningful.
+    //      displacement shown as not meaningful where it is.
     await check('metrics to the first wall contact equal the paper\'s, and the n/m ratio is explained', 10_000, async () => {
       assert(end, 'the run did not end');
       const c = end.comparison;
@@ -448,14 +448,20 @@ async function main() {
         }
         assert(c.findings.final_dx_meaningful.b === want.final_dx_pct_meaningful.b[0], `final ΔX b meaningful ${c.findings.final_dx_meaningful.b}`);
       }
-      // The untethered b comes back to near its start: final ΔX b is "n/m", with its reason.
-      assert(c.findings.final_dx_meaningful.b === false, 'final ΔX b is called meaningful');
-      const nm = await p3.locator('#summary-metrics .nm').first().getAttribute('title');
-      assert(nm && /not meaningful/.test(nm) && /grain/.test(nm), `n/m reason "${nm}"`);
+      // A ratio over less than a grain's displacement is "n/m", with its reason; the
+      // summary shows one exactly where the page's findings say so.
+      const nmCount = ['a', 'b'].filter((k) => !c.findings.final_dx_meaningful[k] || !c.findings.z_spread_meaningful[k]).length;
+      const nms = await p3.locator('#summary-metrics .nm').count();
+      assert((nms > 0) === (nmCount > 0), `${nms} n/m cells for ${nmCount} detectors with a ratio not meaningful`);
+      if (nms > 0) {
+        const nm = await p3.locator('#summary-metrics .nm').first().getAttribute('title');
+        assert(nm && /not meaningful/.test(nm) && /grain/.test(nm), `n/m reason "${nm}"`);
+      }
+      const wallAt = c.first_wall_s.toFixed(2);
       const head = await p3.locator('#summary-metrics tr').first().innerText();
-      assert(/whole run/.test(head) && /to wall \(4\.50 s\)/.test(head), `columns "${head}"`);
+      assert(/whole run/.test(head) && head.includes(`to wall (${wallAt} s)`), `columns "${head}" (first wall ${wallAt} s)`);
       const flag = await p3.locator('#summary-wall').innerText();
-      assert(/front wall, 4\.50 s/.test(flag), `wall flag "${flag}"`);
+      assert(/front wall/.test(flag) && flag.includes(`${wallAt} s`), `wall flag "${flag}"`);
     });
 
     // g2c. The finished run scrubbed back: views, caption and timeline at that time.
@@ -834,7 +840,8 @@ async function main() {
       await waitReady(pr, 15_000);
       const first = await state(pr);
       assert(first.mode === 'replay' && first.replay && /comparison 1/.test(first.replay.label), `mode ${first.mode}, replay ${JSON.stringify(first.replay)}`);
-      assert(/recording of a 1,613-grain native run/.test(first.source_note) && /not live/.test(first.source_note), `note "${first.source_note}"`);
+      assert(/recording of a [\d,]+-grain native run/.test(first.source_note) && /not live/.test(first.source_note), `note "${first.source_note}"`);
+      assert(first.replay.grains > 1000, `the recording has ${first.replay.grains} grains`);
       assert(first.vx_mm_s === 300 && first.vy_mm_s === -100, `the controls show ${first.vx_mm_s} / ${first.vy_mm_s} mm/s`);
       assert(await pr.locator('#vx').isDisabled(), 'Vx is fixed in a replay');
       console.log(`# replay: ${first.replay.bytes} bytes, loaded and read in ${first.replay.load_ms.toFixed(0)} ms`);
@@ -867,7 +874,21 @@ async function main() {
       await pr.getByRole('link', { name: 'Back to the live demo' }).click();
       await waitReady(pr, 15_000);
       const live = await state(pr);
-      assert(live.mode === 'live' && /^Live: the reduced preset/.test(live.source_note) && /coarse-graining/.test(live.source_note), `live note "${live.source_note}"`);
+      assert(live.mode === 'live' && /^Live: the calibrated preset/.test(live.source_note) && /calibration report/.test(live.source_note), `live note "${live.source_note}"`);
+      assert(live.core && live.core.preset === 'calibrated', `the threads run ${JSON.stringify(live.core)}`);
+      const report = await pr.getByRole('link', { name: 'the calibration report' }).getAttribute('href');
+      const served = await pr.evaluate(async (href) => (await fetch(href)).status, report);
+      assert(served === 200, `the report link ${report} answers ${served}`);
+      // The old preset stays selectable: the bed selector reloads the page on it.
+      await Promise.all([
+        pr.waitForNavigation({ timeout: 10_000 }),
+        pr.locator('#preset').selectOption('reduced'),
+      ]);
+      await waitReady(pr, 15_000);
+      const old = await state(pr);
+      assert(/preset=reduced/.test(pr.url()), `address ${pr.url()}`);
+      assert(/^Live: the reduced preset \(1,613 grains of 50 mm\)/.test(old.source_note), `note "${old.source_note}"`);
+      assert(old.core && old.core.preset === 'reduced' && old.grains === 1613, `the threads run ${JSON.stringify(old.core)} on ${old.grains} grains`);
       await pr.close();
     });
 

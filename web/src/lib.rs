@@ -45,27 +45,87 @@ pub struct DemoParams {
     /// Whether resting grains sleep (the preset's `[sleep] enabled`; default on).
     #[serde(default = "sleep_by_default")]
     pub sleep: bool,
+    /// The live preset: `"calibrated"` (the default) or `"reduced"`; each has its own
+    /// bed (see [`PAGE_PRESETS`]).
+    #[serde(default = "preset_by_default")]
+    pub preset: Scale,
 }
 
 fn sleep_by_default() -> bool {
     true
 }
 
+fn preset_by_default() -> Scale {
+    Scale::Calibrated
+}
+
+/// One live preset the page offers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PresetInfo {
+    /// Its name, as in `DemoParams::preset` and the `preset=` page address.
+    pub name: String,
+    /// What the page calls it.
+    pub label: String,
+    /// Its pre-settled bed (seed 1) under the page, and the bed's contact histories.
+    pub bed_file: String,
+    /// See `bed_file`.
+    pub contacts_file: String,
+    /// Its grain diameter (m).
+    pub grain_diameter_m: f64,
+    /// How its landing compares with the full bed's, in one line.
+    pub fidelity: String,
+}
+
+/// The live presets, the default first: (preset, label, bed file, fidelity).
+pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
+    (
+        Scale::Calibrated,
+        "calibrated",
+        "bed-calibrated.csv",
+        "the closest to the study's full bed of 20 mm grains that the page can run live: \
+         first-impact restitution about 0.6 against the full bed's 0.2, hops up to about \
+         0.2 m against 0.04 m",
+    ),
+    (
+        Scale::Reduced,
+        "reduced",
+        "bed.csv",
+        "its detectors rebound higher than on the study's full bed of 20 mm grains \
+         (first-impact restitution about 1.2 against 0.2, hops up to about 0.3 m against 0.04 m)",
+    ),
+];
+
+/// The page's presets (see [`PAGE_PRESETS`]).
+pub fn page_presets() -> Vec<PresetInfo> {
+    PAGE_PRESETS
+        .iter()
+        .map(|&(scale, label, bed, fidelity)| PresetInfo {
+            name: scale.name().into(),
+            label: label.into(),
+            bed_file: bed.into(),
+            contacts_file: bed.replace(".csv", ".contacts.csv"),
+            grain_diameter_m: Scenario::preset(scale).grains.diameter_m,
+            fidelity: fidelity.into(),
+        })
+        .collect()
+}
+
 impl Default for DemoParams {
-    /// OC 2: Vx = 300 mm/s, Vy = −100 mm/s, tethered, sleeping on.
+    /// OC 2: Vx = 300 mm/s, Vy = −100 mm/s, tethered, sleeping on, the calibrated preset.
     fn default() -> Self {
         DemoParams {
             vx_mm_s: 300.0,
             vy_mm_s: -100.0,
             tethered: true,
             sleep: true,
+            preset: preset_by_default(),
         }
     }
 }
 
 /// The page's default settings: one run's, and whether it compares the tethered
 /// run with its untethered twin.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PageDefaults {
     /// Forward speed Vx (mm/s).
     pub vx_mm_s: f64,
@@ -75,6 +135,8 @@ pub struct PageDefaults {
     pub tethered: bool,
     /// Compare mode: the tethered run and the untethered twin side by side.
     pub compare: bool,
+    /// The live preset's name.
+    pub preset: String,
 }
 
 impl DemoParams {
@@ -90,10 +152,19 @@ impl DemoParams {
                 ));
             }
         }
+        if !PAGE_PRESETS.iter().any(|p| p.0 == self.preset) {
+            return Err(format!(
+                "invalid setting: preset = \"{}\"; allowed: {}",
+                self.preset.name(),
+                PAGE_PRESETS
+                    .map(|p| format!("\"{}\"", p.0.name()))
+                    .join(" or ")
+            ));
+        }
         Ok(())
     }
 
-    /// The reduced preset with these settings.
+    /// The preset with these settings.
     pub fn scenario(&self) -> Scenario {
         let oc = OperatingCondition {
             id: if self.tethered { 2 } else { 1 },
@@ -103,7 +174,7 @@ impl DemoParams {
         };
         // The preset's duration (20 s) stays: the runs record their last sample there,
         // as `tetherdem paper`'s, and go on when the visitor keeps them running.
-        let mut s = Scenario::for_condition(Scale::Reduced, &oc);
+        let mut s = Scenario::for_condition(self.preset, &oc);
         s.name = "demo".into();
         s.sleep.enabled = self.sleep;
         s
@@ -190,9 +261,11 @@ pub struct Contract {
     pub output_interval_s: f64,
     /// The study's duration (s).
     pub study_duration_s: f64,
-    /// The grains' diameter (m): a ratio over an untethered displacement shorter
-    /// than this is not meaningful.
+    /// The default preset's grain diameter (m): a ratio over an untethered
+    /// displacement shorter than this is not meaningful.
     pub grain_diameter_m: f64,
+    /// The live presets, the default first.
+    pub presets: Vec<PresetInfo>,
     /// The metrics of a comparison: key, label, unit, whether a ratio, meaning.
     pub metric_info: Vec<MetricHelp>,
     /// A connection force above this marks the tether jerking taut (N).
@@ -233,11 +306,13 @@ pub fn page_contract() -> Contract {
             vy_mm_s: d.vy_mm_s,
             tethered: d.tethered,
             compare: true,
+            preset: d.preset.name().into(),
         },
+        presets: page_presets(),
         mark_interval_s: MARK_INTERVAL_S,
         tether_rods: s.tether.segments,
         output_interval_s: s.output_interval_s,
-        study_duration_s: Scenario::preset(Scale::Reduced).duration_s,
+        study_duration_s: s.duration_s,
         grain_diameter_m: s.grains.diameter_m,
         metric_info: METRIC_INFO
             .iter()
@@ -340,6 +415,13 @@ impl Demo {
     pub fn set_params(&mut self, params: JsValue) -> Result<(), JsValue> {
         let p: DemoParams = serde_wasm_bindgen::from_value(params).map_err(js_err)?;
         p.validate().map_err(js_err)?;
+        if p.preset != self.params.preset {
+            return Err(js_err(format!(
+                "invalid setting: preset = \"{}\"; this demo's bed is the {} preset's (start a new demo on that preset's bed)",
+                p.preset.name(),
+                self.params.preset.name()
+            )));
+        }
         self.run = self.start(&p)?;
         self.params = p;
         Ok(())
@@ -398,6 +480,16 @@ impl Demo {
     /// Number of grains.
     pub fn grain_count(&self) -> usize {
         self.run.world.grains().len()
+    }
+
+    /// The preset's mean grain diameter (m).
+    pub fn grain_diameter_m(&self) -> f64 {
+        self.run.world.scenario().grains.diameter_m
+    }
+
+    /// The preset's name (`"calibrated"` or `"reduced"`).
+    pub fn preset(&self) -> String {
+        self.params.preset.name().into()
     }
 
     /// Groove length along X, width along Z and bed depth (m).

@@ -6,7 +6,7 @@ use tetherdem::golden::REDUCED_OC2_HASH;
 use tetherdem::marks::{marks, Mark};
 use tetherdem::metrics::Metrics;
 use tetherdem::run::Run;
-use tetherdem::GrainRecord;
+use tetherdem::{GrainRecord, Scale};
 use tetherdem_web::{
     compare_metrics, golden_hash, page_contract, Demo, DemoParams, StudyReplay, DETECTOR_LAYOUT,
     FRAME_STRIDE, PAGE_FIELDS,
@@ -26,13 +26,15 @@ fn bed() -> String {
     v
 }
 
-/// The settings of one run (sleeping on, as by default).
+/// The settings of one run on the reduced preset (whose 50 mm grains [`bed`] has),
+/// sleeping on, as by default.
 fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
     serde_wasm_bindgen::to_value(&DemoParams {
         vx_mm_s: vx,
         vy_mm_s: vy,
         tethered,
         sleep: true,
+        preset: Scale::Reduced,
     })
     .expect("serialises")
 }
@@ -69,6 +71,21 @@ fn construct_step_and_read_state() {
         "tether nodes as the contract says"
     );
     assert_eq!(c.sample_fields.len(), PAGE_FIELDS.len());
+    // The page opens on the calibrated preset; the reduced one stays offered.
+    assert_eq!(c.defaults.preset, "calibrated");
+    let names: Vec<&str> = c.presets.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["calibrated", "reduced"],
+        "the presets, default first"
+    );
+    assert_eq!(
+        c.presets[0].grain_diameter_m,
+        tetherdem::params::CALIBRATED_GRAIN_DIAMETER_M
+    );
+    assert_eq!(c.grain_diameter_m, c.presets[0].grain_diameter_m);
+    assert_eq!(d.preset(), "reduced");
+    assert_eq!(d.grain_diameter_m(), 0.05, "the reduced preset's grains");
     // The page's fields are the core's, by name (none missing), with their units.
     assert_eq!(c.sample_fields, PAGE_FIELDS.map(String::from).to_vec());
     for (name, unit) in c.sample_fields.iter().zip(&c.sample_units) {
@@ -108,7 +125,29 @@ fn set_params_restarts_and_refuses_bad_values() {
             vy_mm_s: -50.0,
             tethered: false,
             sleep: true,
+            preset: Scale::Reduced,
         }
+    );
+    // The preset is the bed's: another preset needs a new demo on its bed, and the
+    // full scale is not one the page runs.
+    let other = |preset| {
+        let p = DemoParams { preset, ..p };
+        serde_wasm_bindgen::to_value(&p).expect("serialises")
+    };
+    let msg = d
+        .set_params(other(Scale::Calibrated))
+        .expect_err("another preset")
+        .as_string()
+        .unwrap_or_default();
+    assert!(msg.contains("the reduced preset's"), "{msg}");
+    let msg = d
+        .set_params(other(Scale::Full))
+        .expect_err("not a page preset")
+        .as_string()
+        .unwrap_or_default();
+    assert!(
+        msg.contains("preset = \"full\"") && msg.contains("\"calibrated\" or \"reduced\""),
+        "{msg}"
     );
     let err = d
         .set_params(params(999.0, -100.0, true))
@@ -188,6 +227,7 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
             vy_mm_s: -100.0,
             tethered,
             sleep: true,
+            preset: Scale::Reduced,
         };
         let mut r = Run::with_contacts(&p.scenario(), &grains, &[]).expect("run");
         for _ in 0..n {
@@ -268,6 +308,7 @@ fn a_study_replay_gives_back_the_recorded_runs() {
             vy_mm_s: -100.0,
             tethered,
             sleep: true,
+            preset: Scale::Reduced,
         };
         let mut s = p.scenario();
         s.duration_s = 0.6;

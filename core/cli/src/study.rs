@@ -21,6 +21,9 @@ pub enum ScaleArg {
     Reduced,
     /// The model at full size, about 162,000 grains.
     Full,
+    /// The page's live default: the reduced groove with a bed of 45 mm grains
+    /// calibrated against the full bed's landing (core/docs/coarse-graining.md).
+    Calibrated,
 }
 
 impl From<ScaleArg> for Scale {
@@ -28,6 +31,7 @@ impl From<ScaleArg> for Scale {
         match s {
             ScaleArg::Reduced => Scale::Reduced,
             ScaleArg::Full => Scale::Full,
+            ScaleArg::Calibrated => Scale::Calibrated,
         }
     }
 }
@@ -41,11 +45,11 @@ pub fn check_seeds(k: u64) -> CliResult<()> {
 }
 
 /// The simulated time between checkpoints: `--checkpoint-every` if given (checked),
-/// else 0.5 s at full scale and 5 s at the reduced scale.
+/// else 0.5 s at full scale and 5 s at the reduced and calibrated scales.
 pub fn checkpoint_every(scale: Scale, given: Option<f64>) -> CliResult<f64> {
     let t = given.unwrap_or(match scale {
         Scale::Full => 0.5,
-        Scale::Reduced => 5.0,
+        Scale::Reduced | Scale::Calibrated => 5.0,
     });
     if !(t.is_finite() && t >= 0.0) {
         return Err(format!(

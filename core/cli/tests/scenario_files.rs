@@ -1,5 +1,6 @@
 //! The example scenarios in `core/scenarios/` parse, validate, and the commented
-//! `reduced.toml` and `paper.toml` are exactly the presets they document.
+//! `reduced.toml`, `paper.toml` and `calibrated.toml` are exactly the presets they
+//! document.
 
 use tetherdem::{Scale, Scenario};
 use tetherdem_cli::files::scenario_from_toml;
@@ -15,12 +16,13 @@ fn load(name: &str) -> Scenario {
     s
 }
 
-/// Every key of `reduced.toml` states the reduced preset's value, and `paper.toml`
-/// is the full preset.
+/// Every key of `reduced.toml` states the reduced preset's value, `paper.toml` is the
+/// full preset, and `calibrated.toml` the calibrated one.
 #[test]
 fn example_scenarios_are_the_presets() {
     assert_eq!(load("reduced.toml"), Scenario::preset(Scale::Reduced));
     assert_eq!(load("paper.toml"), Scenario::preset(Scale::Full));
+    assert_eq!(load("calibrated.toml"), Scenario::preset(Scale::Calibrated));
     let small = load("small.toml");
     assert!(
         !small.detectors.enabled && small.duration_s == 1.0,

@@ -2,15 +2,24 @@
 run and detector, the first-impact normal restitution e and horizontal speed kept,
 the hops and the highest point above the start; per comparison, the largest |ΔZ|
 (tethered minus untethered Z displacement, either detector) and the peak connection
-force; mean ± sd over the seeds found.
+force; mean ± sd over the seeds found (1 to 20).
 
-Usage: python3 first_seconds.py ROOT [T], where ROOT holds the shard folders
-oc{N}-seed{K}/ of `tetherdem paper` (their oc{N}.csv and events.csv; a shard stopped
-after T s is enough) and T is the window (s, default 3; 20 for whole runs). Prints one
-Markdown row per comparison (1 and 3), then JSON."""
+Usage: python3 first_seconds.py ROOT [T] [--values FILE], where ROOT holds the shard
+folders oc{N}-seed{K}/ of `tetherdem paper` (their oc{N}.csv and events.csv; a shard
+stopped after T s is enough) and T is the window (s, default 3; 20 for whole runs).
+Prints one Markdown row per comparison (1 and 3), then JSON. With --values, also
+writes every figure as a CSV row (comparison, seed, run, detector, figure, value; run
+and detector empty for the pair's figures): the calibration test
+(tests/tests/calibration.rs) checks the calibrated preset against such a file."""
 import csv, json, sys, statistics, os
-root = sys.argv[1]
-T = float(sys.argv[2]) if len(sys.argv) > 2 else 3.0
+args = sys.argv[1:]
+values_path = None
+if '--values' in args:
+    i = args.index('--values')
+    values_path = args[i + 1]
+    del args[i:i + 2]
+root = args[0]
+T = float(args[1]) if len(args) > 1 else 3.0
 def rows(oc, seed):
     d = f"{root}/oc{oc}-seed{seed}"
     p = f"{d}/oc{oc}.csv"
@@ -34,7 +43,7 @@ def det_figs(r, ev, k):
 out = {}
 for cid, (u, t) in {1: (1, 2), 3: (5, 6)}.items():
     per_seed = []
-    for seed in (1, 2, 3):
+    for seed in range(1, 21):
         ru, eu = rows(u, seed)
         rt, et = rows(t, seed)
         if not ru or not rt or ru[-1]['t_s'] < T - 0.06 or rt[-1]['t_s'] < T - 0.06:
@@ -56,3 +65,15 @@ for cid, ps in out.items():
     allv = lambda key: [d[key] for p in ps for d in p['dets']]
     print(f"| {cid} | {len(ps)} ({', '.join(map(str, seeds))}) | {ms(allv('e'))} | {ms(allv('kept'))} | {ms(allv('hops'))} | {ms(allv('top_mm'))} | {ms([p['max_dz_mm'] for p in ps])} | {ms([p['peak_n'] for p in ps])} |")
 print(json.dumps(out))
+if values_path:
+    with open(values_path, 'w') as f:
+        f.write(f"# first_seconds.py {os.path.basename(root.rstrip('/'))} {T:g}: the figures of the first {T:g} s\n")
+        f.write("comparison,seed,run,detector,figure,value\n")
+        runs = {1: ('OC1', 'OC2'), 3: ('OC5', 'OC6')}
+        for cid, ps in out.items():
+            for p in ps:
+                for j, d in enumerate(p['dets']):
+                    for key in ('e', 'kept', 'hops', 'top_mm'):
+                        f.write(f"{cid},{p['seed']},{runs[cid][j // 2]},{'ab'[j % 2]},{key},{d[key]!r}\n")
+                for key in ('max_dz_mm', 'peak_n'):
+                    f.write(f"{cid},{p['seed']},,,{key},{p[key]!r}\n")

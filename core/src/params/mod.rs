@@ -9,7 +9,10 @@
 mod presets;
 mod validate;
 
-pub use presets::{OperatingCondition, Scale, COMPARISONS, OPERATING_CONDITIONS};
+pub use presets::{
+    OperatingCondition, Scale, CALIBRATED_BED_DEPTH_M, CALIBRATED_GRAIN_DETECTOR_FRICTION,
+    CALIBRATED_GRAIN_DIAMETER_M, COMPARISONS, OPERATING_CONDITIONS,
+};
 
 pub use crate::conventions::{
     Conventions, CoulombCap, RollingLever, RollingModel, SlidingHistory, VelocityLever,

@@ -12,6 +12,10 @@ pub enum Scale {
     Reduced,
     /// The model at full size: 2 m × 2 m groove, 0.3 m bed of 20 mm grains (about 162,000).
     Full,
+    /// The page's live default: the reduced groove with the bed of the coarse-graining
+    /// sweep that lands closest to the full bed within the page's budget (see
+    /// [`Scenario::preset`] and `core/docs/coarse-graining.md`).
+    Calibrated,
 }
 
 impl Scale {
@@ -20,9 +24,17 @@ impl Scale {
         match self {
             Scale::Reduced => "reduced",
             Scale::Full => "full",
+            Scale::Calibrated => "calibrated",
         }
     }
 }
+
+/// The calibrated preset's grain diameter (m): see [`Scenario::preset`].
+pub const CALIBRATED_GRAIN_DIAMETER_M: f64 = 0.045;
+/// The calibrated preset's bed depth (m).
+pub const CALIBRATED_BED_DEPTH_M: f64 = 0.1;
+/// The calibrated preset's grain–detector static friction coefficient (dimensionless).
+pub const CALIBRATED_GRAIN_DETECTOR_FRICTION: f64 = 0.4;
 
 /// One of the model's six operating conditions.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,6 +105,17 @@ impl Scenario {
     ///
     /// The tether (4 mm) still meets grains much larger than itself, as in the full
     /// bed, so its drag is still a capsule ploughing through a layer of spheres.
+    ///
+    /// `Calibrated` is the reduced preset with the bed and the one pair property that
+    /// the coarse-graining sweep (`core/docs/coarse-graining.md`) found closest to the
+    /// full bed's landing at no more cost (about 1,500 grains):
+    /// - grain diameter 45 mm ([`CALIBRATED_GRAIN_DIAMETER_M`]);
+    /// - bed depth 0.1 m ([`CALIBRATED_BED_DEPTH_M`]), about two and a half layers;
+    /// - grain–detector friction 0.4 instead of 1.2
+    ///   ([`CALIBRATED_GRAIN_DETECTOR_FRICTION`]).
+    ///
+    /// It halves the reduced bed's first-impact rebound and hop height, but stays far
+    /// from the full bed's (the report gives the figures side by side).
     pub fn preset(scale: Scale) -> Scenario {
         let mut s = Scenario {
             name: scale.name().into(),
@@ -109,13 +132,18 @@ impl Scenario {
             sleep: SleepParams::default(),
             conventions: Conventions::default(),
         };
-        if scale == Scale::Reduced {
+        if scale != Scale::Full {
             s.grains.diameter_m = 0.05;
             s.groove.length_x_m = 1.4;
             s.groove.width_z_m = 1.1;
             s.bed.depth_m = 0.15;
             s.time_step.rayleigh_fraction = 0.25;
             s.bed.max_settle_time_s = 20.0;
+        }
+        if scale == Scale::Calibrated {
+            s.grains.diameter_m = CALIBRATED_GRAIN_DIAMETER_M;
+            s.bed.depth_m = CALIBRATED_BED_DEPTH_M;
+            s.pairs.grain_detector.friction = CALIBRATED_GRAIN_DETECTOR_FRICTION;
         }
         s
     }

@@ -1,0 +1,49 @@
+// Benchmark (not a test): the page's real-time factor and frame rate over the first
+// 10 s after load, landing included, for each live preset in compare mode, the
+// presets alternating, `ROUNDS` rounds (default 3); prints every round and the
+// medians. At SPEED 1 (the default) the page holds real time when it can; at 4 the
+// factor is the headroom. Usage: node tests/browser/page_speed.mjs URL [ROUNDS [SPEED]],
+// with www/ served at URL (as tests/browser/run.sh serves it).
+import { chromium } from 'playwright-core';
+
+const [url, roundsArg, speedArg] = process.argv.slice(2);
+const rounds = Number(roundsArg || 3);
+const speed = Number(speedArg || 1);
+const presets = ['calibrated', 'reduced'];
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
+const seen = Object.fromEntries(presets.map((p) => [p, []]));
+for (let r = 0; r < rounds; r += 1) {
+  for (const preset of presets) {
+    await page.goto(`${url}?preset=${preset}&compare=1&speed=${speed}`, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.tetherdem && window.tetherdem.ready, null, { timeout: 30_000 });
+    await page.evaluate(() => window.tetherdem.ready);
+    const m = await page.evaluate(async () => {
+      const start = performance.now();
+      const t0 = window.tetherdem.state().time_s;
+      let frames = 0;
+      await new Promise((resolve) => {
+        const tick = () => {
+          frames += 1;
+          if (performance.now() - start < 10_000) requestAnimationFrame(tick);
+          else resolve();
+        };
+        requestAnimationFrame(tick);
+      });
+      const s = window.tetherdem.state();
+      const wall = (performance.now() - start) / 1000;
+      return { rtf: (s.time_s - t0) / wall, fps: frames / wall, grains: s.grains };
+    });
+    seen[preset].push(m);
+    console.log(`round ${r + 1} ${preset}: ${m.grains} grains, real-time factor ${m.rtf.toFixed(3)}, ${m.fps.toFixed(1)} fps`);
+  }
+}
+const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
+for (const p of presets) {
+  console.log(`median ${p} at ${speed}×: real-time factor ${median(seen[p].map((m) => m.rtf)).toFixed(3)}, ${median(seen[p].map((m) => m.fps)).toFixed(1)} fps`);
+}
+await browser.close();
