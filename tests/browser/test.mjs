@@ -450,9 +450,12 @@ async function main() {
       }
       // A ratio over less than a grain's displacement is "n/m", with its reason; the
       // summary shows one exactly where the page's findings say so.
-      const nmCount = ['a', 'b'].filter((k) => !c.findings.final_dx_meaningful[k] || !c.findings.z_spread_meaningful[k]).length;
+      // Both columns: the whole run's findings and those to the first wall.
+      const nmCount = [c.findings, c.findings_before_wall].filter(Boolean)
+        .flatMap((f) => ['a', 'b'].flatMap((k) => [f.final_dx_meaningful[k], f.z_spread_meaningful[k]]))
+        .filter((ok) => !ok).length;
       const nms = await p3.locator('#summary-metrics .nm').count();
-      assert((nms > 0) === (nmCount > 0), `${nms} n/m cells for ${nmCount} detectors with a ratio not meaningful`);
+      assert(nms === nmCount, `${nms} n/m cells for ${nmCount} ratios not meaningful`);
       if (nms > 0) {
         const nm = await p3.locator('#summary-metrics .nm').first().getAttribute('title');
         assert(nm && /not meaningful/.test(nm) && /grain/.test(nm), `n/m reason "${nm}"`);

@@ -82,16 +82,17 @@ pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
         Scale::Calibrated,
         "calibrated",
         "bed-calibrated.csv",
-        "the closest to the study's full bed of 20 mm grains that the page can run live: \
-         first-impact restitution about 0.6 against the full bed's 0.2, hops up to about \
-         0.2 m against 0.04 m",
+        "the closest to the study's full bed of 20 mm grains that the page can run live, \
+         but its detectors still rebound higher (first-impact restitution 0.6 against the \
+         full bed's 0.2, highest hop about 0.2 m against 0.04 m)",
     ),
     (
         Scale::Reduced,
         "reduced",
         "bed.csv",
-        "its detectors rebound higher than on the study's full bed of 20 mm grains \
-         (first-impact restitution about 1.2 against 0.2, hops up to about 0.3 m against 0.04 m)",
+        "the demo's first bed: its detectors rebound much higher than on the study's full \
+         bed of 20 mm grains (first-impact restitution 1.2 against 0.2, highest hop about \
+         0.3 m against 0.04 m)",
     ),
 ];
 
