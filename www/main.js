@@ -519,6 +519,15 @@ async function offerReplays(el) {
     if (res.ok) list = (await res.json()).recordings || [];
   } catch { /* no recordings */ }
   const here = settings.replay;
+  // Replaying, a Study button opens its comparison's recording: only where there is one.
+  if (here) {
+    for (const b of document.querySelectorAll('.presets button')) {
+      const file = `replay/replay_c${b.dataset.comparison}.bin`;
+      const there = file === here || list.some((r) => r.file === file);
+      b.disabled = !there;
+      if (!there) b.title = `No recording of comparison ${b.dataset.comparison} yet`;
+    }
+  }
   const others = list.filter((r) => r.file !== here);
   if (!others.length) return;
   el.append(here ? ' Other recordings: ' : ' Study replay (full scale, recorded): ');

@@ -847,6 +847,12 @@ async function main() {
       assert(first.replay.grains > 1000, `the recording has ${first.replay.grains} grains`);
       assert(first.vx_mm_s === 300 && first.vy_mm_s === -100, `the controls show ${first.vx_mm_s} / ${first.vy_mm_s} mm/s`);
       assert(await pr.locator('#vx').isDisabled(), 'Vx is fixed in a replay');
+      // The Study buttons open the other comparisons' recordings: only those listed.
+      const listed = JSON.parse(readFileSync(new URL('../../www/replay/index.json', import.meta.url), 'utf8')).recordings.map((r) => r.file);
+      for (const k of [1, 2, 3]) {
+        const off = await pr.locator(`.presets button[data-comparison="${k}"]`).isDisabled();
+        assert(off === !listed.includes(`replay/replay_c${k}.bin`), `comparison ${k}'s button disabled: ${off}, listed: ${listed}`);
+      }
       console.log(`# replay: ${first.replay.bytes} bytes, loaded and read in ${first.replay.load_ms.toFixed(0)} ms`);
       const done = await waitForState(pr, (s) => s.ended === true, 25_000, 'the replay\'s end');
       assert(Math.abs(done.time_s - 20) < 1e-3, `ended at ${done.time_s} s`);
