@@ -1,5 +1,6 @@
 //! Browser bindings of tetherdem: a thin wasm-bindgen wrapper that owns a core
-//! [`Run`] of the reduced preset and hands its state to JavaScript, with the page's
+//! [`Run`] of a live preset (calibrated or reduced, [`PAGE_PRESETS`]) and hands its
+//! state to JavaScript, with the page's
 //! contract (buffer layouts, limits, defaults) and the study's metrics of two runs.
 //!
 //! The page's compare mode runs two [`Demo`]s, the tethered run and its untethered
@@ -353,6 +354,27 @@ impl Demo {
     }
 }
 
+/// Refuses a bed whose grains are not the preset's size (the wrong preset's bed file):
+/// every radius within the preset's spread of half its diameter.
+fn check_preset_bed(p: &DemoParams, bed: &[GrainRecord]) -> Result<(), JsValue> {
+    let s = p.scenario();
+    let r = 0.5 * s.grains.diameter_m;
+    let (lo, hi) = (
+        r * (1.0 - s.grains.diameter_spread) * (1.0 - 1e-9),
+        r * (1.0 + s.grains.diameter_spread) * (1.0 + 1e-9),
+    );
+    match bed.iter().position(|g| !(lo..=hi).contains(&g.radius)) {
+        None => Ok(()),
+        Some(i) => Err(js_err(format!(
+            "bed.csv, line {}: a grain of radius {} m; the {} preset's grains have radius {lo:.6}–{hi:.6} m (is this the {} preset's bed?)",
+            i + 2,
+            bed[i].radius,
+            p.preset.name(),
+            p.preset.name()
+        ))),
+    }
+}
+
 /// The run of settings `p` on `bed` with its contact histories `contacts`.
 fn start_run(
     p: &DemoParams,
@@ -400,6 +422,7 @@ impl Demo {
             serde_wasm_bindgen::from_value(params).map_err(js_err)?
         };
         params.validate().map_err(js_err)?;
+        check_preset_bed(&params, &bed)?;
         tetherdem::bed::check_grains(&params.scenario(), &bed).map_err(js_err)?;
         let run = start_run(&params, &bed, &contacts)?;
         Ok(Demo {

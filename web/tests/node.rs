@@ -140,6 +140,16 @@ fn set_params_restarts_and_refuses_bad_values() {
         .as_string()
         .unwrap_or_default();
     assert!(msg.contains("the reduced preset's"), "{msg}");
+    // A bed of another preset's grains (the wrong bed file) is refused, naming both.
+    let msg = Demo::new(&bed(), "", other(Scale::Calibrated))
+        .err()
+        .expect("50 mm grains for the calibrated preset")
+        .as_string()
+        .unwrap_or_default();
+    assert!(
+        msg.contains("radius 0.025 m") && msg.contains("calibrated preset's bed"),
+        "{msg}"
+    );
     let msg = d
         .set_params(other(Scale::Full))
         .expect_err("not a page preset")

@@ -108,14 +108,15 @@ impl Scenario {
     ///
     /// `Calibrated` is the reduced preset with the bed and the one pair property that
     /// the coarse-graining sweep (`core/docs/coarse-graining.md`) found closest to the
-    /// full bed's landing at no more cost (about 1,500 grains):
+    /// full bed's landing at no more cost (1,334 grains on bed seed 1):
     /// - grain diameter 45 mm ([`CALIBRATED_GRAIN_DIAMETER_M`]);
     /// - bed depth 0.1 m ([`CALIBRATED_BED_DEPTH_M`]), about two and a half layers;
     /// - grain–detector friction 0.4 instead of 1.2
     ///   ([`CALIBRATED_GRAIN_DETECTOR_FRICTION`]).
     ///
-    /// It halves the reduced bed's first-impact rebound and hop height, but stays far
-    /// from the full bed's (the report gives the figures side by side).
+    /// It halves the reduced bed's first-impact rebound (e 0.59 against 1.18) and
+    /// lowers its hops by a third, but stays far from the full bed's (the report gives
+    /// the figures side by side).
     pub fn preset(scale: Scale) -> Scenario {
         let mut s = Scenario {
             name: scale.name().into(),
