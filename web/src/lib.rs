@@ -75,10 +75,12 @@ pub struct PresetInfo {
     pub grain_diameter_m: f64,
     /// How its landing compares with the full bed's, in one line.
     pub fidelity: String,
+    /// What it changes from the study's model, in one line.
+    pub changes: String,
 }
 
-/// The live presets, the default first: (preset, label, bed file, fidelity).
-pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
+/// The live presets, the default first: (preset, label, bed file, fidelity, changes).
+pub const PAGE_PRESETS: [(Scale, &str, &str, &str, &str); 2] = [
     (
         Scale::Calibrated,
         "calibrated",
@@ -86,6 +88,8 @@ pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
         "the closest to the study's full bed of 20 mm grains that the page can run live, \
          but its detectors still rebound higher (first-impact restitution 0.6 against the \
          full bed's 0.2, highest hop about 0.2 m against 0.04 m)",
+        "a smaller groove and a shallower bed of coarser grains, to run live, and \
+         grain–detector friction 0.4 instead of 1.2, to land closer to the full bed",
     ),
     (
         Scale::Reduced,
@@ -94,6 +98,7 @@ pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
         "the demo's first bed: its detectors rebound much higher than on the study's full \
          bed of 20 mm grains (first-impact restitution 1.2 against 0.2, highest hop about \
          0.3 m against 0.04 m)",
+        "a smaller groove and a shallower bed of coarser grains, to run live",
     ),
 ];
 
@@ -101,13 +106,14 @@ pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
 pub fn page_presets() -> Vec<PresetInfo> {
     PAGE_PRESETS
         .iter()
-        .map(|&(scale, label, bed, fidelity)| PresetInfo {
+        .map(|&(scale, label, bed, fidelity, changes)| PresetInfo {
             name: scale.name().into(),
             label: label.into(),
             bed_file: bed.into(),
             contacts_file: bed.replace(".csv", ".contacts.csv"),
             grain_diameter_m: Scenario::preset(scale).grains.diameter_m,
             fidelity: fidelity.into(),
+            changes: changes.into(),
         })
         .collect()
 }
