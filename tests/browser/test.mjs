@@ -898,6 +898,15 @@ async function main() {
       assert(/preset=reduced/.test(pr.url()), `address ${pr.url()}`);
       assert(/^Live: the reduced preset \(1,613 grains of 50 mm\)/.test(old.source_note), `note "${old.source_note}"`);
       assert(old.core && old.core.preset === 'reduced' && old.grains === 1613, `the threads run ${JSON.stringify(old.core)} on ${old.grains} grains`);
+      // The live page offers the committed full-scale recordings under the caption.
+      for (const r of JSON.parse(readFileSync(new URL('../../www/replay/index.json', import.meta.url), 'utf8')).recordings.slice(0, 1)) {
+        await pr.getByRole('link', { name: r.title }).click();
+        await waitReady(pr, 20_000);
+        const full = await state(pr);
+        assert(full.mode === 'replay' && full.replay.grains === 162249, `${r.file}: mode ${full.mode}, ${full.replay && full.replay.grains} grains`);
+        assert(/recording of a 162,249-grain native run/.test(full.source_note), `note "${full.source_note}"`);
+        console.log(`# ${r.file}: ${full.replay.bytes} bytes, ${full.replay.drawn} grains drawn, loaded and read in ${full.replay.load_ms.toFixed(0)} ms`);
+      }
       await pr.close();
     });
 
