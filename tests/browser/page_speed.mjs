@@ -5,6 +5,7 @@
 // factor is the headroom. Usage: node tests/browser/page_speed.mjs URL [ROUNDS [SPEED]],
 // with www/ served at URL (as tests/browser/run.sh serves it).
 import { chromium } from 'playwright-core';
+import { overTenSeconds } from './measure.mjs';
 
 const [url, roundsArg, speedArg] = process.argv.slice(2);
 const rounds = Number(roundsArg || 3);
@@ -22,22 +23,7 @@ for (let r = 0; r < rounds; r += 1) {
     await page.goto(`${url}?preset=${preset}&compare=1&speed=${speed}`, { waitUntil: 'load' });
     await page.waitForFunction(() => window.tetherdem && window.tetherdem.ready, null, { timeout: 30_000 });
     await page.evaluate(() => window.tetherdem.ready);
-    const m = await page.evaluate(async () => {
-      const start = performance.now();
-      const t0 = window.tetherdem.state().time_s;
-      let frames = 0;
-      await new Promise((resolve) => {
-        const tick = () => {
-          frames += 1;
-          if (performance.now() - start < 10_000) requestAnimationFrame(tick);
-          else resolve();
-        };
-        requestAnimationFrame(tick);
-      });
-      const s = window.tetherdem.state();
-      const wall = (performance.now() - start) / 1000;
-      return { rtf: (s.time_s - t0) / wall, fps: frames / wall, grains: s.grains };
-    });
+    const m = await overTenSeconds(page);
     seen[preset].push(m);
     console.log(`round ${r + 1} ${preset}: ${m.grains} grains, real-time factor ${m.rtf.toFixed(3)}, ${m.fps.toFixed(1)} fps`);
   }

@@ -8,6 +8,7 @@ import { readFileSync } from 'node:fs';
 import { mkdir, readFile, stat } from 'node:fs/promises';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { overTenSeconds } from './measure.mjs';
 
 const BASE = process.argv[2] || 'http://127.0.0.1:8000/';
 const OUT_DIR = join(dirname(fileURLToPath(import.meta.url)), 'out');
@@ -839,6 +840,8 @@ async function main() {
     await check('study replay: the recorded runs play, scrub, and end with the paper\'s metrics; the mode switch', 40_000, async () => {
       const pr = await context.newPage();
       watch(pr, 'replay');
+      // The committed recordings (www/replay/index.json).
+      const { recordings } = JSON.parse(readFileSync(new URL('../../www/replay/index.json', import.meta.url), 'utf8'));
       await pr.goto(pageUrl('?replay=replay-test/replay_c1.bin&speed=4'), { waitUntil: 'load' });
       await waitReady(pr, 15_000);
       const first = await state(pr);
@@ -848,7 +851,7 @@ async function main() {
       assert(first.vx_mm_s === 300 && first.vy_mm_s === -100, `the controls show ${first.vx_mm_s} / ${first.vy_mm_s} mm/s`);
       assert(await pr.locator('#vx').isDisabled(), 'Vx is fixed in a replay');
       // The Study buttons open the other comparisons' recordings: only those listed.
-      const listed = JSON.parse(readFileSync(new URL('../../www/replay/index.json', import.meta.url), 'utf8')).recordings.map((r) => r.file);
+      const listed = recordings.map((r) => r.file);
       for (const k of [1, 2, 3]) {
         const off = await pr.locator(`.presets button[data-comparison="${k}"]`).isDisabled();
         assert(off === !listed.includes(`replay/replay_c${k}.bin`), `comparison ${k}'s button disabled: ${off}, listed: ${listed}`);
@@ -899,7 +902,7 @@ async function main() {
       assert(/^Live: the reduced preset \(1,613 grains of 50 mm\)/.test(old.source_note), `note "${old.source_note}"`);
       assert(old.core && old.core.preset === 'reduced' && old.grains === 1613, `the threads run ${JSON.stringify(old.core)} on ${old.grains} grains`);
       // The live page offers the committed full-scale recordings under the caption.
-      for (const r of JSON.parse(readFileSync(new URL('../../www/replay/index.json', import.meta.url), 'utf8')).recordings.slice(0, 1)) {
+      for (const r of recordings.slice(0, 1)) {
         await pr.getByRole('link', { name: r.title }).click();
         await waitReady(pr, 20_000);
         const full = await state(pr);
@@ -929,23 +932,7 @@ async function main() {
 async function measure(page, query) {
   await page.goto(pageUrl(query), { waitUntil: 'load' });
   await waitReady(page, 15_000);
-  const m = await page.evaluate(async () => {
-    const start = performance.now();
-    const t0 = (await window.tetherdem.state()).time_s;
-    let frames = 0;
-    await new Promise((resolve) => {
-      const tick = () => {
-        frames += 1;
-        if (performance.now() - start < 10_000) requestAnimationFrame(tick);
-        else resolve();
-      };
-      requestAnimationFrame(tick);
-    });
-    const s1 = await window.tetherdem.state();
-    const wall = (performance.now() - start) / 1000;
-    return { dt: s1.time_s - t0, wall, frames, pageRtf: s1.realtime_factor, pageFps: s1.fps };
-  });
-  return { ...m, rtf: m.dt / m.wall, fps: m.frames / m.wall };
+  return overTenSeconds(page);
 }
 
 /** Prints debugging help when something failed, then the closing line. */
