@@ -488,11 +488,11 @@ function showSource(ready) {
   } else {
     const p = livePreset();
     const mm = (p.grain_diameter_m * 1000).toFixed(0);
-    $('about-source').textContent = `The live bed: the ${p.label} preset, ${ready.grains.toLocaleString('en')} grains of ${mm} mm `
+    $('about-source').textContent = `The live bed: the ${p.name} preset, ${ready.grains.toLocaleString('en')} grains of ${mm} mm `
       + `(the study's are 20 mm, about 162,000), ${ready.groove[2]} m deep in a ${ready.groove[0]} m × ${ready.groove[1]} m groove; `
       + `detectors, tether, materials and gravity as in the study. What the preset changes: ${p.changes} `
       + '(see the calibration report, linked under the caption). The run stops at the study\'s 20 s.';
-    el.append(`Live: the ${p.label} preset (${ready.grains.toLocaleString('en')} grains of ${mm} mm), computed in your browser; ${p.fidelity}. See `,
+    el.append(`Live: the ${p.name} preset (${ready.grains.toLocaleString('en')} grains of ${mm} mm), computed in your browser; ${p.fidelity}. See `,
       link('the calibration report', 'docs/coarse-graining.md'), '. ');
   }
   offerReplays(el);

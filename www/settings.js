@@ -97,7 +97,7 @@ export function applyLimits(contract) {
   $('preset').replaceChildren(...contract.presets.map((p) => {
     const o = document.createElement('option');
     o.value = p.name;
-    o.textContent = `${p.label} (${(p.grain_diameter_m * 1000).toFixed(0)} mm grains)`;
+    o.textContent = `${p.name} (${(p.grain_diameter_m * 1000).toFixed(0)} mm grains)`;
     return o;
   }));
   $('mark-interval').textContent = String(contract.mark_interval_s);

@@ -63,10 +63,8 @@ fn preset_by_default() -> Scale {
 /// One live preset the page offers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PresetInfo {
-    /// Its name, as in `DemoParams::preset` and the `preset=` page address.
+    /// Its name, as in `DemoParams::preset`, the `preset=` page address and the page.
     pub name: String,
-    /// What the page calls it.
-    pub label: String,
     /// Its pre-settled bed (seed 1) under the page, and the bed's contact histories.
     pub bed_file: String,
     /// See `bed_file`.
@@ -79,11 +77,10 @@ pub struct PresetInfo {
     pub changes: String,
 }
 
-/// The live presets, the default first: (preset, label, bed file, fidelity, changes).
-pub const PAGE_PRESETS: [(Scale, &str, &str, &str, &str); 2] = [
+/// The live presets, the default first: (preset, bed file, fidelity, changes).
+pub const PAGE_PRESETS: [(Scale, &str, &str, &str); 2] = [
     (
         Scale::Calibrated,
-        "calibrated",
         "bed-calibrated.csv",
         "the closest to the study's full bed of 20 mm grains that the page can run live, \
          but its detectors still rebound higher (first-impact restitution 0.6 against the \
@@ -93,7 +90,6 @@ pub const PAGE_PRESETS: [(Scale, &str, &str, &str, &str); 2] = [
     ),
     (
         Scale::Reduced,
-        "reduced",
         "bed.csv",
         "the demo's first bed: its detectors rebound much higher than on the study's full \
          bed of 20 mm grains (first-impact restitution 1.2 against 0.2, highest hop about \
@@ -106,9 +102,8 @@ pub const PAGE_PRESETS: [(Scale, &str, &str, &str, &str); 2] = [
 pub fn page_presets() -> Vec<PresetInfo> {
     PAGE_PRESETS
         .iter()
-        .map(|&(scale, label, bed, fidelity, changes)| PresetInfo {
+        .map(|&(scale, bed, fidelity, changes)| PresetInfo {
             name: scale.name().into(),
-            label: label.into(),
             bed_file: bed.into(),
             contacts_file: bed.replace(".csv", ".contacts.csv"),
             grain_diameter_m: Scenario::preset(scale).grains.diameter_m,
