@@ -837,7 +837,7 @@ async function main() {
     //    them with `paper --record` and serves them as replay-test/), played in the
     //    page's views and plots, scrubbed, ending with the paper's metrics; the live
     //    page says which preset it runs.
-    await check('study replay: the recorded runs play, scrub, and end with the paper\'s metrics; the mode switch', 40_000, async () => {
+    await check('study replay: the recorded runs play, scrub, and end with the paper\'s metrics; the mode switch', 60_000, async () => {
       const pr = await context.newPage();
       watch(pr, 'replay');
       // The committed recordings (www/replay/index.json).
@@ -901,8 +901,12 @@ async function main() {
       assert(/preset=reduced/.test(pr.url()), `address ${pr.url()}`);
       assert(/^Live: the reduced preset \(1,613 grains of 50 mm\)/.test(old.source_note), `note "${old.source_note}"`);
       assert(old.core && old.core.preset === 'reduced' && old.grains === 1613, `the threads run ${JSON.stringify(old.core)} on ${old.grains} grains`);
-      // The live page offers the committed full-scale recordings under the caption.
-      for (const r of recordings.slice(0, 1)) {
+      // The live page offers each committed full-scale recording under the caption.
+      for (const [n, r] of recordings.entries()) {
+        if (n > 0) {
+          await pr.goto(pageUrl('?preset=reduced'), { waitUntil: 'load' });
+          await waitReady(pr, 15_000);
+        }
         await pr.getByRole('link', { name: r.title }).click();
         await waitReady(pr, 20_000);
         const full = await state(pr);
