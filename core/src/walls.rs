@@ -214,6 +214,26 @@ fn wall_load(
     (l.force, l.torque_a, l.roll_a)
 }
 
+/// How many candidates ahead of the one in hand the wall stage fetches a history.
+const PREFETCH_AHEAD: usize = 8;
+
+/// Hints the processor to fetch `h[k]` into the cache (no effect on the result; a
+/// no-op off x86-64).
+#[inline(always)]
+fn prefetch(h: &[DVec3], k: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(x) = h.get(k) {
+        // SAFETY: a prefetch reads nothing architecturally; the pointer is valid.
+        unsafe {
+            core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(
+                (x as *const DVec3).cast(),
+            )
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (h, k);
+}
+
 /// Grain–wall Hertz–Mindlin contacts of the awake grains: adds forces, torques and
 /// rolling limits (a sleeping grain's wall contacts are frozen with it).
 pub fn grain_wall_contacts(
@@ -225,8 +245,13 @@ pub fn grain_wall_contacts(
     sleep: &Sleep,
 ) {
     let nw = walls.planes.len();
-    for (&i, &near) in walls.candidates.iter().zip(&walls.near) {
+    for (c_at, (&i, &near)) in walls.candidates.iter().zip(&walls.near).enumerate() {
         let i = i as usize;
+        // The candidates are sparse in the grains' order, so their histories miss the
+        // cache: ask for one a few candidates ahead.
+        if let Some(&ahead) = walls.candidates.get(c_at + PREFETCH_AHEAD) {
+            prefetch(&walls.history, ahead as usize * nw);
+        }
         if !sleep.is_awake(i) {
             continue;
         }
