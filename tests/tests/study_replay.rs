@@ -7,6 +7,7 @@
 use serde_json::Value;
 use tetherdem::comparison::PairComparison;
 use tetherdem::marks::MarkKind;
+use tetherdem::metrics::{Ab, Xyz};
 use tetherdem::replay::{Player, Replay};
 use tetherdem::run::Sample;
 
@@ -96,32 +97,18 @@ fn committed_replays_play_and_end_with_the_full_scale_study_metrics() {
                 "{file} {what}: the replay gives {got}, the study {want}"
             );
         };
+        // Each component of a per-axis or per-detector metric under `key`.
+        let close_parts = |parts: &[(&str, f64)], key: &str| {
+            for &(k, v) in parts {
+                close(v, num(&want[key][k], key), &format!("{key}.{k}"));
+            }
+        };
+        let xyz = |v: &Xyz| [("x", v.x), ("y", v.y), ("z", v.z)];
+        let ab = |v: &Ab| [("a", v.a), ("b", v.b)];
         let m = &c.whole;
-        for (k, v) in [
-            ("x", m.max_dev_mm.x),
-            ("y", m.max_dev_mm.y),
-            ("z", m.max_dev_mm.z),
-        ] {
-            close(
-                v,
-                num(&want["max_dev_mm"][k], "max_dev_mm"),
-                &format!("max_dev_mm.{k}"),
-            );
-        }
-        for (k, v) in [("a", m.final_dx_pct.a), ("b", m.final_dx_pct.b)] {
-            close(
-                v,
-                num(&want["final_dx_pct"][k], "final_dx_pct"),
-                &format!("final_dx_pct.{k}"),
-            );
-        }
-        for (k, v) in [("a", m.z_spread_ratio.a), ("b", m.z_spread_ratio.b)] {
-            close(
-                v,
-                num(&want["z_spread_ratio"][k], "z_spread_ratio"),
-                &format!("z_spread_ratio.{k}"),
-            );
-        }
+        close_parts(&xyz(&m.max_dev_mm), "max_dev_mm");
+        close_parts(&ab(&m.final_dx_pct), "final_dx_pct");
+        close_parts(&ab(&m.z_spread_ratio), "z_spread_ratio");
         close(
             m.peak_connection_force_n,
             num(&want["peak_connection_force_n"], "peak"),
@@ -131,17 +118,7 @@ fn committed_replays_play_and_end_with_the_full_scale_study_metrics() {
             (Some(g), Some(w)) => {
                 close(g, w, "first_wall_contact_s");
                 let b = c.before_wall.expect("metrics to the wall");
-                for (k, v) in [
-                    ("x", b.max_dev_mm.x),
-                    ("y", b.max_dev_mm.y),
-                    ("z", b.max_dev_mm.z),
-                ] {
-                    close(
-                        v,
-                        num(&want["max_dev_mm_before_wall"][k], "before wall"),
-                        &format!("max_dev_mm_before_wall.{k}"),
-                    );
-                }
+                close_parts(&xyz(&b.max_dev_mm), "max_dev_mm_before_wall");
                 close(
                     b.peak_connection_force_n,
                     num(
