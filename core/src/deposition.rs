@@ -196,7 +196,8 @@ impl Pile {
     /// sweeps run over the grains found overlapping (the active set, `active`), which
     /// is cheap even when a grain slides down a narrow crevice and alternating
     /// projections converge slowly; every grain of `near` is checked once more at
-    /// the end, and any new overlap joins the active set.
+    /// the end, and any new overlap joins the active set. `tol` must be far above a
+    /// rounding error of a radius (both callers pass [`TOLERANCE_FRACTION`] of it).
     fn project(
         &self,
         q: &mut DVec3,
@@ -208,21 +209,26 @@ impl Pile {
     ) -> bool {
         let lo = DVec3::new(r, r, r);
         let hi = DVec3::new(c.length_x_m - r, f64::INFINITY, c.width_z_m - r);
-        let overlap = |q: DVec3, j: u32| {
+        // Whether the sphere at `q` overlaps grain j by more than `tol`. Most grains of
+        // `near` are farther than touching (|d|² ≥ rr²), and for them rr − |d| is at
+        // most a rounding error of rr, far below `tol` (10⁻⁸ of a radius): they are
+        // passed over without the square root, with the same answer.
+        let overlaps = |q: DVec3, j: u32| {
             let rr = r + self.radius[j as usize];
-            rr - (q - self.pos[j as usize]).length()
+            let d2 = (q - self.pos[j as usize]).length_squared();
+            d2 < rr * rr && rr - d2.sqrt() > tol
         };
         active.clear();
         for _ in 0..PROJECTION_ROUNDS {
             // Grow the active set with every grain of `near` that overlaps now.
             let before = active.len();
             for &j in near {
-                if overlap(*q, j) > tol && !active.contains(&j) {
+                if overlaps(*q, j) && !active.contains(&j) {
                     active.push(j);
                 }
             }
             let walls_ok = q.cmpge(lo - tol).all() && q.cmple(hi + tol).all();
-            if active.len() == before && walls_ok && active.iter().all(|&j| overlap(*q, j) <= tol) {
+            if active.len() == before && walls_ok && !active.iter().any(|&j| overlaps(*q, j)) {
                 return true;
             }
             for _ in 0..PROJECTION_SWEEPS {
