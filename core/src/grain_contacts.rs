@@ -114,7 +114,6 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
         q.close(s, i);
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
         if s.any_asleep {
-            q.flush(s, history);
             let (pi, ri) = (v.pos[i], v.radius[i]);
             for &(h, k) in &rev[rev_start[i] as usize..rev_start[i + 1] as usize] {
                 let (h, k) = (h as usize, k as usize);
@@ -131,16 +130,18 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
                 let dist = d2.sqrt();
                 let overlap = rsum - dist;
                 let (bh, bi) = (ball(&v, h), ball(&v, i));
-                let l =
+                let load =
                     grain_pair_load(c, &bh, &bi, Touch { d, dist, overlap }, &mut history[k], dt);
-                s.acc.force[h] += l.force;
-                s.acc.torque[h] += l.torque_i;
-                s.acc.roll[h] += l.roll[0];
-                s.acc.force[i] -= l.force;
-                s.acc.torque[i] += l.torque_j;
-                s.acc.roll[i] += l.roll[1];
-                s.stats.record(overlap, ri.min(v.radius[h]), i);
-                s.sleep.touch(h);
+                q.hold(
+                    s,
+                    Held {
+                        h,
+                        i,
+                        load,
+                        overlap,
+                        r_min: ri.min(v.radius[h]),
+                    },
+                );
             }
         }
     }
@@ -157,15 +158,39 @@ struct Waiting {
     t: Touch,
 }
 
+/// The load of a pair (h, i) whose row owner h sleeps, evaluated after row i (for
+/// i's wake of h), to be added once the loads before it are in.
+#[derive(Clone, Copy)]
+struct Held {
+    h: usize,
+    i: usize,
+    load: PairLoad,
+    overlap: f64,
+    /// min(ri, rh) (m), for the contact statistics.
+    r_min: f64,
+}
+
+/// A row closed while a pair waited: its grain, and the end of its held loads in
+/// [`Queue::held`].
+#[derive(Clone, Copy)]
+struct Closed {
+    row: u32,
+    held_end: u32,
+}
+
 /// The loads waiting to be added in the rows' order: at most one touching pair not
 /// yet evaluated, the rows closed after it (their sums go to their grains once the
-/// pair's load is in), and the running sums of the row being added.
+/// pair's load is in), each followed by the loads of its pairs with sleeping row
+/// owners, and the running sums of the row being added. So a pair waits across rows
+/// for a second one whether or not some grain sleeps, and every accumulator gets its
+/// terms in the same order as if each were added at once.
 #[derive(Default)]
 struct Queue {
     /// Whether pairs share the two-lane kernel (else each goes alone at once).
     paired: bool,
     waiting: Option<Waiting>,
-    closed: Vec<u32>,
+    closed: Vec<Closed>,
+    held: Vec<Held>,
     fi: DVec3,
     ti: DVec3,
     roll_i: f64,
@@ -176,9 +201,25 @@ impl Queue {
     #[inline(always)]
     fn close(&mut self, s: &mut Stage, i: usize) {
         if self.waiting.is_some() {
-            self.closed.push(i as u32);
+            self.closed.push(Closed {
+                row: i as u32,
+                held_end: self.held.len() as u32,
+            });
         } else {
             self.add_row(s, i);
+        }
+    }
+
+    /// The load of a pair with a sleeping row owner, after the row just closed: added
+    /// now, or after that row's sums.
+    #[inline(always)]
+    fn hold(&mut self, s: &mut Stage, p: Held) {
+        match self.closed.last_mut() {
+            Some(last) => {
+                self.held.push(p);
+                last.held_end = self.held.len() as u32;
+            }
+            None => add_held(s, &p),
         }
     }
 
@@ -205,14 +246,20 @@ impl Queue {
         }
     }
 
-    /// Rows closed while a pair waited.
+    /// Rows closed while a pair waited, each with its held loads.
     #[inline(always)]
     fn add_closed(&mut self, s: &mut Stage) {
+        let mut from = 0;
         for r in 0..self.closed.len() {
-            let i = self.closed[r] as usize;
-            self.add_row(s, i);
+            let Closed { row, held_end } = self.closed[r];
+            self.add_row(s, row as usize);
+            for p in &self.held[from..held_end as usize] {
+                add_held(s, p);
+            }
+            from = held_end as usize;
         }
         self.closed.clear();
+        self.held.clear();
     }
 
     /// The touching pair `p`: waits for a partner, or goes with the waiting one
@@ -267,6 +314,26 @@ impl Queue {
             self.add_closed(s);
         }
     }
+}
+
+/// Adds the load of pair (h, i), h asleep, to both grains, and notes h's wake check.
+#[inline(always)]
+fn add_held(s: &mut Stage, p: &Held) {
+    let Held {
+        h,
+        i,
+        load: l,
+        overlap,
+        r_min,
+    } = *p;
+    s.acc.force[h] += l.force;
+    s.acc.torque[h] += l.torque_i;
+    s.acc.roll[h] += l.roll[0];
+    s.acc.force[i] -= l.force;
+    s.acc.torque[i] += l.torque_j;
+    s.acc.roll[i] += l.roll[1];
+    s.stats.record(overlap, r_min, i);
+    s.sleep.touch(h);
 }
 
 /// Row i (at slot `at` of the list) into the queue: its touching pairs go two at a
