@@ -7,7 +7,7 @@ force; mean ± sd over the seeds found (1 to 20).
 Usage: python3 first_seconds.py ROOT [T] [--values FILE], where ROOT holds the shard
 folders oc{N}-seed{K}/ of `tetherdem paper` (their oc{N}.csv and events.csv; a shard
 stopped after T s is enough) and T is the window (s, default 3; 20 for whole runs).
-Prints one Markdown row per comparison (1 and 3), then JSON. With --values, also
+Prints one Markdown row per comparison found (1, 2 and 3), then JSON. With --values, also
 writes every figure as a CSV row (comparison, seed, run, detector, figure, value; run
 and detector empty for the pair's figures): the calibration test
 (tests/tests/calibration.rs) checks the calibrated preset against such a file."""
@@ -41,7 +41,7 @@ def det_figs(r, ev, k):
         'top_mm': 1000 * max(x[f'{d}_y_m'] - y0 for x in r),
     }
 out = {}
-for cid, (u, t) in {1: (1, 2), 3: (5, 6)}.items():
+for cid, (u, t) in {1: (1, 2), 2: (3, 4), 3: (5, 6)}.items():
     per_seed = []
     for seed in range(1, 21):
         ru, eu = rows(u, seed)
@@ -69,7 +69,7 @@ if values_path:
     with open(values_path, 'w') as f:
         f.write(f"# first_seconds.py {os.path.basename(root.rstrip('/'))} {T:g}: the figures of the first {T:g} s\n")
         f.write("comparison,seed,run,detector,figure,value\n")
-        runs = {1: ('OC1', 'OC2'), 3: ('OC5', 'OC6')}
+        runs = {1: ('OC1', 'OC2'), 2: ('OC3', 'OC4'), 3: ('OC5', 'OC6')}
         for cid, ps in out.items():
             for p in ps:
                 for j, d in enumerate(p['dets']):
