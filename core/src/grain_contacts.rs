@@ -139,7 +139,6 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
                         i,
                         load,
                         overlap,
-                        r_min: ri.min(v.radius[h]),
                     },
                 );
             }
@@ -166,8 +165,6 @@ struct Held {
     i: usize,
     load: PairLoad,
     overlap: f64,
-    /// min(ri, rh) (m), for the contact statistics.
-    r_min: f64,
 }
 
 /// A row closed while a pair waited: its grain, and the end of its held loads in
@@ -324,7 +321,6 @@ fn add_held(s: &mut Stage, p: &Held) {
         i,
         load: l,
         overlap,
-        r_min,
     } = *p;
     s.acc.force[h] += l.force;
     s.acc.torque[h] += l.torque_i;
@@ -332,7 +328,7 @@ fn add_held(s: &mut Stage, p: &Held) {
     s.acc.force[i] -= l.force;
     s.acc.torque[i] += l.torque_j;
     s.acc.roll[i] += l.roll[1];
-    s.stats.record(overlap, r_min, i);
+    s.stats.record(overlap, s.v.radius[i].min(s.v.radius[h]), i);
     s.sleep.touch(h);
 }
 
