@@ -11,6 +11,7 @@ fi
 [ -x web/node_modules/.bin/wasm-opt ] || exit 0
 if web/node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
     --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
+    --enable-simd \
     "$wasm" -o "$wasm.opt"; then
   before=$(stat -c %s "$wasm"); after=$(stat -c %s "$wasm.opt")
   if [ "$after" -lt "$before" ]; then

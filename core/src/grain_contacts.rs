@@ -287,7 +287,7 @@ impl Queue {
             force: l.force.lane(q),
             torque_i: l.torque_a.lane(q),
             torque_j: l.torque_b.lane(q),
-            roll: [l.roll_a.0[q], l.roll_b.0[q]],
+            roll: [l.roll_a.get(q), l.roll_b.get(q)],
         };
         self.add_pair(s, w.i, w.j, &lane(0), w.t.overlap);
         self.add_closed(s);

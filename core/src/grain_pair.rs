@@ -148,8 +148,8 @@ impl Touch2 {
     pub fn pair(a: &Touch, b: &Touch) -> Touch2 {
         Touch2 {
             d: V2::pair(a.d, b.d),
-            dist: F2([a.dist, b.dist]),
-            overlap: F2([a.overlap, b.overlap]),
+            dist: F2::new(a.dist, b.dist),
+            overlap: F2::new(a.overlap, b.overlap),
         }
     }
 }
@@ -172,8 +172,8 @@ impl Balls2 {
     #[inline(always)]
     pub fn pair(a: &Ball, b: &Ball) -> Balls2 {
         Balls2 {
-            radius: F2([a.radius, b.radius]),
-            inv_mass: F2([a.inv_mass, b.inv_mass]),
+            radius: F2::new(a.radius, b.radius),
+            inv_mass: F2::new(a.inv_mass, b.inv_mass),
             vel: V2::pair(a.vel, b.vel),
             omega: V2::pair(a.omega, b.omega),
         }
@@ -471,7 +471,7 @@ mod tests {
                     let same = l.force.lane(q) == sl.force
                         && l.torque_a.lane(q) == sl.torque_i
                         && l.torque_b.lane(q) == sl.torque_j
-                        && [l.roll_a.0[q], l.roll_b.0[q]] == sl.roll
+                        && [l.roll_a.get(q), l.roll_b.get(q)] == sl.roll
                         && l.xi.lane(q) == sx;
                     assert!(
                         same,
