@@ -10,6 +10,7 @@ use crate::hertz_mindlin::hertz_energy;
 use crate::lanes::V2;
 use crate::material::PairConstants;
 use crate::neighbour_grid::NeighbourList;
+use crate::prefetch::prefetch;
 use crate::sleep::Sleep;
 use glam::DVec3;
 
@@ -110,7 +111,7 @@ fn stage(s: &mut Stage, list: &mut NeighbourList) {
         let i = s.sleep.state.awake_list[a] as usize;
         let (b, e) = (start[i] as usize, start[i + 1] as usize);
         // Row i: the pairs (i, j > i), whatever j's state.
-        row_paired(s, &mut q, i, &partner[b..e], history, b);
+        row_paired(s, &mut q, i, partner, b, e, history);
         q.close(s, i);
         // Pairs (h < i, i) whose row owner h sleeps (an awake h visits them itself).
         if s.any_asleep {
@@ -332,22 +333,33 @@ fn add_held(s: &mut Stage, p: &Held) {
     s.sleep.touch(h);
 }
 
-/// Row i (at slot `at` of the list) into the queue: its touching pairs go two at a
-/// time through the two-lane kernel (with the next row's when the row has an odd
-/// number), the others have their history cleared.
+/// Row i (slots `b..e` of the list `partner`) into the queue: its touching pairs go
+/// two at a time through the two-lane kernel (with the next row's when the row has
+/// an odd number), the others have their history cleared.
 #[inline(always)]
 fn row_paired(
     s: &mut Stage,
     q: &mut Queue,
     i: usize,
     partner: &[u32],
+    b: usize,
+    e: usize,
     history: &mut [DVec3],
-    at: usize,
 ) {
     let v = s.v;
     let (pi, ri) = (v.pos[i], v.radius[i]);
-    for (n, &j) in partner.iter().enumerate() {
-        let (j, k) = (j as usize, at + n);
+    for k in b..e {
+        // The partners are scattered through the grains' arrays, and at full scale
+        // those are larger than the cache: ask for a later slot's partner now.
+        if let Some(&jn) = partner.get(k + PREFETCH_AHEAD) {
+            let jn = jn as usize;
+            prefetch(v.pos, jn);
+            prefetch(v.vel, jn);
+            prefetch(v.omega, jn);
+            prefetch(s.acc.force, jn);
+            prefetch(s.acc.torque, jn);
+        }
+        let j = partner[k] as usize;
         let d = pi - v.pos[j];
         let rsum = ri + v.radius[j];
         let d2 = d.length_squared();
@@ -364,6 +376,10 @@ fn row_paired(
         q.push(s, Waiting { i, j, k, t }, history);
     }
 }
+
+/// How many list slots ahead of the one in hand the row loop asks for a partner's
+/// state and accumulators.
+const PREFETCH_AHEAD: usize = 16;
 
 /// The load on sleeping grain `i` from its contacts with other sleeping grains,
 /// evaluated without changing their histories: (force N, torque N·m, rolling limit

@@ -32,6 +32,7 @@ pub mod material;
 pub mod metrics;
 pub mod neighbour_grid;
 pub mod params;
+pub mod prefetch;
 pub mod reference;
 pub mod replay;
 pub mod rigid_body;

@@ -9,6 +9,7 @@ use crate::contact_site::{contact_site, Side};
 use crate::contact_site::{grain_side, ContactStats};
 use crate::grains::Grains;
 use crate::material::PairConstants;
+use crate::prefetch::prefetch;
 use crate::sleep::Sleep;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -216,23 +217,6 @@ fn wall_load(
 
 /// How many candidates ahead of the one in hand the wall stage fetches a history.
 const PREFETCH_AHEAD: usize = 8;
-
-/// Hints the processor to fetch `h[k]` into the cache (no effect on the result; a
-/// no-op off x86-64).
-#[inline(always)]
-fn prefetch(h: &[DVec3], k: usize) {
-    #[cfg(target_arch = "x86_64")]
-    if let Some(x) = h.get(k) {
-        // SAFETY: a prefetch reads nothing architecturally; the pointer is valid.
-        unsafe {
-            core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(
-                (x as *const DVec3).cast(),
-            )
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (h, k);
-}
 
 /// Grain–wall Hertz–Mindlin contacts of the awake grains: adds forces, torques and
 /// rolling limits (a sleeping grain's wall contacts are frozen with it).
