@@ -68,6 +68,7 @@ pub fn grain_grain_contacts(
     let (v, acc) = g.split();
     let mut s = Stage {
         any_asleep: sleep.state.awake_list.len() < n,
+        prefetch: n >= PREFETCH_MIN_GRAINS,
         v,
         acc,
         c,
@@ -88,6 +89,8 @@ struct Stage<'a> {
     sleep: &'a mut Sleep,
     /// Whether some grain sleeps (then sleeping grains are noted and visited).
     any_asleep: bool,
+    /// Whether the row loop prefetches partners (large beds).
+    prefetch: bool,
 }
 
 /// The rows of the awake grains, and the pairs whose row owner sleeps.
@@ -351,13 +354,15 @@ fn row_paired(
     for k in b..e {
         // The partners are scattered through the grains' arrays, and at full scale
         // those are larger than the cache: ask for a later slot's partner now.
-        if let Some(&jn) = partner.get(k + PREFETCH_AHEAD) {
-            let jn = jn as usize;
-            prefetch(v.pos, jn);
-            prefetch(v.vel, jn);
-            prefetch(v.omega, jn);
-            prefetch(s.acc.force, jn);
-            prefetch(s.acc.torque, jn);
+        if s.prefetch {
+            if let Some(&jn) = partner.get(k + PREFETCH_AHEAD) {
+                let jn = jn as usize;
+                prefetch(v.pos, jn);
+                prefetch(v.vel, jn);
+                prefetch(v.omega, jn);
+                prefetch(s.acc.force, jn);
+                prefetch(s.acc.torque, jn);
+            }
         }
         let j = partner[k] as usize;
         let d = pi - v.pos[j];
@@ -380,6 +385,12 @@ fn row_paired(
 /// How many list slots ahead of the one in hand the row loop asks for a partner's
 /// state and accumulators.
 const PREFETCH_AHEAD: usize = 16;
+
+/// From this many grains on the row loop prefetches: the arrays it reads of a
+/// partner (about 150 bytes per grain) then outgrow a 1 MB cache. In smaller beds
+/// the hints only cost instructions (measured: 0.96× on the 7,000-grain bench bed,
+/// 1.07× on the 162,249-grain full bed).
+const PREFETCH_MIN_GRAINS: usize = 16_384;
 
 /// The load on sleeping grain `i` from its contacts with other sleeping grains,
 /// evaluated without changing their histories: (force N, torque N·m, rolling limit
