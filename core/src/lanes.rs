@@ -516,82 +516,96 @@ impl Neg for V2 {
     }
 }
 
+/// Checks this target's lane registers against the scalar IEEE operations, bit for
+/// bit, over `cases` pairs of operand vectors (signed zeros, subnormals, arbitrary
+/// finite bit patterns and small numbers): +, −, ×, ÷, √, negation and |x|, the
+/// comparisons, the select and the lane tests. Returns how many results were
+/// compared, or the first that differs. The native test and the wasm test under
+/// Node both run it, so each register backend is held to the scalar code.
+pub fn check_against_scalar(cases: usize) -> Result<usize, String> {
+    let mut s = 0x9e3779b97f4a7c15u64;
+    let mut next = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        s
+    };
+    let special = [0.0, -0.0, 1.0, -1.0, 5e-324, -2.2e-308, 1e300, 3.0];
+    let mut value = |k: usize| -> f64 {
+        match k % 3 {
+            0 => special[(next() >> 61) as usize],
+            1 => Some(f64::from_bits(next()))
+                .filter(|x| x.is_finite())
+                .unwrap_or(1.5),
+            _ => ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1e-3,
+        }
+    };
+    let bits = |x: [f64; 2]| [x[0].to_bits(), x[1].to_bits()];
+    let mut compared = 0;
+    for k in 0..cases {
+        let (a0, a1, b0, b1) = (value(k), value(k + 1), value(k + 2), value(k + 3));
+        let (a, b) = (F2::new(a0, a1), F2::new(b0, b1));
+        let ops: [(&str, [f64; 2], [f64; 2]); 9] = [
+            ("+", (a + b).to_array(), [a0 + b0, a1 + b1]),
+            ("-", (a - b).to_array(), [a0 - b0, a1 - b1]),
+            ("*", (a * b).to_array(), [a0 * b0, a1 * b1]),
+            ("/", (a / b).to_array(), [a0 / b0, a1 / b1]),
+            ("neg", (-a).to_array(), [-a0, -a1]),
+            ("abs", a.abs().to_array(), [a0.abs(), a1.abs()]),
+            (
+                "sqrt",
+                a.abs().sqrt().to_array(),
+                [a0.abs().sqrt(), a1.abs().sqrt()],
+            ),
+            ("lanes", [a.get(0), a.get(1)], [a0, a1]),
+            ("splat", F2::splat(b1).to_array(), [b1, b1]),
+        ];
+        for (op, lanes, scalar) in ops {
+            if bits(lanes) != bits(scalar) {
+                return Err(format!(
+                    "{op} of {a:?} and {b:?}: lanes {lanes:?}, scalar {scalar:?}"
+                ));
+            }
+        }
+        let m = a.lt(b);
+        let [m0, m1] = m.to_array();
+        let masks: [(&str, [bool; 2], [bool; 2]); 6] = [
+            ("<", [m0, m1], [a0 < b0, a1 < b1]),
+            (">", a.gt(b).to_array(), [a0 > b0, a1 > b1]),
+            (">=", a.ge(b).to_array(), [a0 >= b0, a1 >= b1]),
+            ("!=", a.ne(b).to_array(), [a0 != b0, a1 != b1]),
+            ("all", [m.all(); 2], [m0 && m1; 2]),
+            ("any", [m.any(); 2], [m0 || m1; 2]),
+        ];
+        for (op, lanes, scalar) in masks {
+            if lanes != scalar {
+                return Err(format!(
+                    "{op} of {a:?} and {b:?}: lanes {lanes:?}, scalar {scalar:?}"
+                ));
+            }
+        }
+        let picked = m.select(a, b).to_array();
+        let expected = [if m0 { a0 } else { b0 }, if m1 { a1 } else { b1 }];
+        if bits(picked) != bits(expected) {
+            return Err(format!("select by {m:?}: {picked:?} against {expected:?}"));
+        }
+        compared += ops.len() + masks.len() + 1;
+    }
+    Ok(compared)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// Each lane operation is the scalar IEEE operation, bit for bit (rounding of
-    /// +, −, ×, ÷ and √, signs of zeros, subnormals, comparisons and selects), on the
-    /// register backend this target compiles.
+    /// +, −, ×, ÷ and √, signs of zeros, subnormals, comparisons and selects), on
+    /// the register backend this target compiles.
     #[test]
     fn lane_operations_equal_the_scalar_ieee_operations_bit_for_bit() {
-        let mut s = 0x9e3779b97f4a7c15u64;
-        let mut next = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            s
-        };
-        let special = [0.0, -0.0, 1.0, -1.0, 5e-324, -2.2e-308, 1e300, 3.0];
-        let mut value = |k: usize| -> f64 {
-            match k % 4 {
-                0 => special[(next() >> 61) as usize],
-                // Any finite bit pattern.
-                1 => {
-                    let x = f64::from_bits(next());
-                    if x.is_finite() {
-                        x
-                    } else {
-                        1.5
-                    }
-                }
-                _ => ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1e-3,
-            }
-        };
-        let bits = |x: [f64; 2]| [x[0].to_bits(), x[1].to_bits()];
-        for k in 0..20000 {
-            let (a0, a1, b0, b1) = (value(k), value(k + 1), value(k + 2), value(k + 3));
-            let (a, b) = (F2::new(a0, a1), F2::new(b0, b1));
-            let cases: [(&str, [f64; 2], [f64; 2]); 7] = [
-                ("+", (a + b).to_array(), [a0 + b0, a1 + b1]),
-                ("-", (a - b).to_array(), [a0 - b0, a1 - b1]),
-                ("*", (a * b).to_array(), [a0 * b0, a1 * b1]),
-                ("/", (a / b).to_array(), [a0 / b0, a1 / b1]),
-                ("neg", (-a).to_array(), [-a0, -a1]),
-                ("abs", a.abs().to_array(), [a0.abs(), a1.abs()]),
-                (
-                    "sqrt",
-                    a.abs().sqrt().to_array(),
-                    [a0.abs().sqrt(), a1.abs().sqrt()],
-                ),
-            ];
-            for (op, lanes, scalar) in cases {
-                assert!(
-                    bits(lanes) == bits(scalar),
-                    "{op} of {a:?} and {b:?}: lanes {lanes:?}, scalar {scalar:?}"
-                );
-            }
-            let masks = [
-                ("<", a.lt(b).to_array(), [a0 < b0, a1 < b1]),
-                (">", a.gt(b).to_array(), [a0 > b0, a1 > b1]),
-                (">=", a.ge(b).to_array(), [a0 >= b0, a1 >= b1]),
-                ("!=", a.ne(b).to_array(), [a0 != b0, a1 != b1]),
-            ];
-            for (op, lanes, scalar) in masks {
-                assert_eq!(lanes, scalar, "{op} of {a:?} and {b:?}");
-            }
-            let m = a.lt(b);
-            let [m0, m1] = m.to_array();
-            let picked = m.select(a, b).to_array();
-            let expected = [if m0 { a0 } else { b0 }, if m1 { a1 } else { b1 }];
-            assert!(
-                bits(picked) == bits(expected),
-                "select: {picked:?} against {expected:?}"
-            );
-            assert_eq!(m.all(), m0 && m1, "all of {m:?}");
-            assert_eq!(m.any(), m0 || m1, "any of {m:?}");
-            assert_eq!(F2::splat(a0).to_array(), [a0, a0]);
-            assert_eq!([a.get(0), a.get(1)], [a0, a1]);
+        match check_against_scalar(20_000) {
+            Ok(n) => println!("{n} lane results equal to the scalar ones bit for bit"),
+            Err(e) => panic!("{e}"),
         }
     }
 }

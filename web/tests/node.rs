@@ -423,69 +423,8 @@ fn a_study_replay_gives_back_the_recorded_runs() {
 /// ones, so the contact kernel's lanes are the scalar kernel here as natively.
 #[wasm_bindgen_test]
 fn lane_registers_equal_the_scalar_ieee_operations() {
-    use tetherdem::lanes::F2;
-    let mut s = 0x9e3779b97f4a7c15u64;
-    let mut next = move || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        s
-    };
-    let special = [0.0, -0.0, 1.0, -1.0, 5e-324, -2.2e-308, 1e300, 3.0];
-    let mut value = |k: usize| -> f64 {
-        match k % 3 {
-            0 => special[(next() >> 61) as usize],
-            1 => Some(f64::from_bits(next()))
-                .filter(|x| x.is_finite())
-                .unwrap_or(1.5),
-            _ => ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1e-3,
-        }
-    };
-    let bits = |x: [f64; 2]| [x[0].to_bits(), x[1].to_bits()];
-    let mut checked = 0;
-    for k in 0..5000 {
-        let (a0, a1, b0, b1) = (value(k), value(k + 1), value(k + 2), value(k + 3));
-        let (a, b) = (F2::new(a0, a1), F2::new(b0, b1));
-        let ops: [(&str, [f64; 2], [f64; 2]); 7] = [
-            ("+", (a + b).to_array(), [a0 + b0, a1 + b1]),
-            ("-", (a - b).to_array(), [a0 - b0, a1 - b1]),
-            ("*", (a * b).to_array(), [a0 * b0, a1 * b1]),
-            ("/", (a / b).to_array(), [a0 / b0, a1 / b1]),
-            ("neg", (-a).to_array(), [-a0, -a1]),
-            ("abs", a.abs().to_array(), [a0.abs(), a1.abs()]),
-            (
-                "sqrt",
-                a.abs().sqrt().to_array(),
-                [a0.abs().sqrt(), a1.abs().sqrt()],
-            ),
-        ];
-        for (op, lanes, scalar) in ops {
-            assert!(
-                bits(lanes) == bits(scalar),
-                "{op} of {a:?} and {b:?}: lanes {lanes:?}, scalar {scalar:?}"
-            );
-            checked += 1;
-        }
-        let m = a.lt(b);
-        assert_eq!(m.to_array(), [a0 < b0, a1 < b1], "< of {a:?} and {b:?}");
-        assert_eq!(
-            a.ge(b).to_array(),
-            [a0 >= b0, a1 >= b1],
-            ">= of {a:?}, {b:?}"
-        );
-        assert_eq!(
-            a.ne(b).to_array(),
-            [a0 != b0, a1 != b1],
-            "!= of {a:?}, {b:?}"
-        );
-        let [m0, m1] = m.to_array();
-        let picked = m.select(a, b).to_array();
-        let expected = [if m0 { a0 } else { b0 }, if m1 { a1 } else { b1 }];
-        assert!(
-            bits(picked) == bits(expected),
-            "select: {picked:?} against {expected:?}"
-        );
-        assert_eq!((m.all(), m.any()), (m0 && m1, m0 || m1), "all/any of {m:?}");
+    match tetherdem::lanes::check_against_scalar(5000) {
+        Ok(n) => assert_eq!(n, 5000 * 16, "every case compared"),
+        Err(e) => panic!("{e}"),
     }
-    assert_eq!(checked, 35_000);
 }
