@@ -1,7 +1,8 @@
 //! Bounce and wall events of the detectors: each impact on the bed (incoming and
 //! outgoing velocity, effective normal restitution, horizontal speed kept, contact
-//! duration) and each contact with a groove wall (which, when, impulse), recorded
-//! step by step from the contact stages, with their per-detector summary.
+//! duration), each contact with a groove wall (which, when, impulse) and each spell
+//! of the tether touching the soil (when, the soil's impulse on it), recorded step by
+//! step from the contact stages, with their per-detector and tether summaries.
 //!
 //! An impact on the bed lasts from the first step in which a detector touches a
 //! grain to the last one before it flies free for at least [`MIN_FLIGHT_S`]; shorter
@@ -74,6 +75,40 @@ pub struct WallContact {
     pub(crate) impulse: DVec3,
 }
 
+/// One spell of the tether touching the soil: from the first step with a grain–rod
+/// contact to the last one before it is off the soil for at least [`MIN_FLIGHT_S`]
+/// (shorter gaps, a tether skittering over the grains, belong to the spell).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TetherSoilContact {
+    /// When the tether touched the soil (s).
+    pub t_start_s: f64,
+    /// When it left it (s); None while it lasts.
+    pub t_end_s: Option<f64>,
+    /// The soil's impulse on the tether over the spell, ∫ F dt (N·s).
+    pub impulse: DVec3,
+    /// Most grain–rod contacts at once.
+    pub max_contacts: usize,
+}
+
+/// The tether's contact with the soil over a run, in brief.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TetherSoil {
+    /// Share of the run's steps with any grain–rod contact (0–1).
+    pub contact_share: f64,
+    /// The soil's impulse on the tether over the run, ∫ F dt (N·s).
+    pub impulse: DVec3,
+    /// Its magnitude (N·s).
+    pub impulse_n_s: f64,
+    /// Largest magnitude of the soil's force on the tether in any step (N).
+    pub peak_force_n: f64,
+    /// When the tether first touched the soil (s).
+    pub first_touch_s: Option<f64>,
+    /// Spells of contact.
+    pub spells: usize,
+    /// Most grain–rod contacts at once.
+    pub max_contacts: usize,
+}
+
 /// A detector's events in brief.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DetectorEvents {
@@ -104,6 +139,17 @@ pub struct Events {
     last_vel: [DVec3; 2],
     /// Per detector and wall plane: its open contact in `walls`.
     open_wall: Vec<[Option<usize>; 2]>,
+    /// Spells of the tether touching the soil, in order.
+    pub tether_soil: Vec<TetherSoilContact>,
+    /// The soil's impulse on the tether so far (N·s).
+    tether_impulse: DVec3,
+    /// Largest soil force on the tether in a step so far (N).
+    tether_peak_n: f64,
+    /// Since when the tether has been off the soil within an open spell (s).
+    tether_free_since: Option<f64>,
+    /// Steps recorded, and those with a grain–rod contact.
+    steps: u64,
+    tether_steps: u64,
 }
 
 /// Column names of [`Events::csv`], with units.
@@ -202,6 +248,66 @@ impl Events {
             }
             self.last_vel[k] = v;
         }
+        self.steps += 1;
+        if let Some(t) = &w.tether {
+            self.record_tether(t.touching, t.soil_force, t_start, w.dt);
+        }
+    }
+
+    /// The tether's contact with the soil in the step from `t_start` (s) of length
+    /// `dt` (s): `touching` grain–rod contacts, the soil's force `force` (N).
+    fn record_tether(&mut self, touching: usize, force: DVec3, t_start: f64, dt: f64) {
+        self.tether_impulse += force * dt;
+        self.tether_peak_n = self.tether_peak_n.max(force.length());
+        let open = self.tether_soil.last_mut().filter(|c| c.t_end_s.is_none());
+        match (touching > 0, open) {
+            (true, Some(c)) => {
+                c.impulse += force * dt;
+                c.max_contacts = c.max_contacts.max(touching);
+                self.tether_free_since = None;
+            }
+            (true, None) => self.tether_soil.push(TetherSoilContact {
+                t_start_s: t_start,
+                t_end_s: None,
+                impulse: force * dt,
+                max_contacts: touching,
+            }),
+            // Free for less than MIN_FLIGHT_S: still the same spell, as for impacts.
+            (false, Some(c)) => match self.tether_free_since {
+                None => self.tether_free_since = Some(t_start),
+                Some(since) if t_start + dt - since >= MIN_FLIGHT_S => {
+                    c.t_end_s = Some(since);
+                    self.tether_free_since = None;
+                }
+                Some(_) => {}
+            },
+            (false, None) => {}
+        }
+        if touching > 0 {
+            self.tether_steps += 1;
+        }
+    }
+
+    /// The tether's contact with the soil so far, in brief.
+    pub fn tether_summary(&self) -> TetherSoil {
+        TetherSoil {
+            contact_share: if self.steps > 0 {
+                self.tether_steps as f64 / self.steps as f64
+            } else {
+                0.0
+            },
+            impulse: self.tether_impulse,
+            impulse_n_s: self.tether_impulse.length(),
+            peak_force_n: self.tether_peak_n,
+            first_touch_s: self.tether_soil.first().map(|c| c.t_start_s),
+            spells: self.tether_soil.len(),
+            max_contacts: self
+                .tether_soil
+                .iter()
+                .map(|c| c.max_contacts)
+                .max()
+                .unwrap_or(0),
+        }
     }
 
     /// Detector `k`'s events in brief.
@@ -221,8 +327,8 @@ impl Events {
         }
     }
 
-    /// The events as CSV text with the header: impacts on the bed, then wall
-    /// contacts, one row each (empty cells where a value does not apply or the
+    /// The events as CSV text with the header: impacts on the bed, wall contacts,
+    /// then the tether's spells on the soil (detector `tether`), one row each (empty cells where a value does not apply or the
     /// event still lasts).
     pub fn csv(&self) -> String {
         let mut out = String::from(EVENTS_CSV_HEADER);
@@ -256,6 +362,15 @@ impl Events {
                 opt(c.t_end_s, 6),
                 opt(c.t_end_s.map(|e| e - c.t_start_s), 6),
                 c.impulse_n_s
+            ));
+        }
+        for c in &self.tether_soil {
+            out.push_str(&format!(
+                "tether,soil,,{:.6},{},{},,,,,,,,,{:.6e}\n",
+                c.t_start_s,
+                opt(c.t_end_s, 6),
+                opt(c.t_end_s.map(|e| e - c.t_start_s), 6),
+                c.impulse.length()
             ));
         }
         out

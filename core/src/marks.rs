@@ -6,6 +6,7 @@
 use crate::events::{BedImpact, Events};
 use crate::params::WallName;
 use crate::run::Sample;
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 /// A connection force above this marks the tether jerking taut (N). A tether that
@@ -34,6 +35,8 @@ pub enum MarkKind {
     Taut,
     /// The largest connection force of the run so far.
     PeakForce,
+    /// The tether's first touch of the soil (a grain–rod contact).
+    TetherSoil,
 }
 
 /// One marked moment.
@@ -51,7 +54,8 @@ pub struct Mark {
     /// The wall, for a wall contact.
     pub wall: Option<WallName>,
     /// Its size: the height above the start (m) for a hop top, the wall's impulse
-    /// (N·s) for a wall contact, the connection force (N) for the tether's marks,
+    /// (N·s) for a wall contact, the connection force (N) for the tether's marks
+    /// (the soil's force on the tether at the nearest sample for its first touch),
     /// the incoming vertical speed (m/s, negative down) for a touchdown.
     pub value: f64,
 }
@@ -173,6 +177,17 @@ pub fn marks(events: &Events, samples: &[Sample]) -> Vec<Mark> {
         if f > 0.0 && peak.is_none_or(|j| f > s[j].peak_force_n) {
             peak = Some(i);
         }
+    }
+    if let Some(t) = events.tether_soil.first() {
+        let i = nearest(s, t.t_start_s);
+        out.push(Mark {
+            kind: MarkKind::TetherSoil,
+            detector: None,
+            t_s: t.t_start_s,
+            pos_m: middle(s, i),
+            wall: None,
+            value: DVec3::from_array(s[i].soil_force_n).length(),
+        });
     }
     if let Some(i) = peak {
         out.push(Mark {

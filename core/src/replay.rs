@@ -586,6 +586,7 @@ impl Bytes {
             MarkKind::Wall => 2,
             MarkKind::Taut => 3,
             MarkKind::PeakForce => 4,
+            MarkKind::TetherSoil => 5,
         });
         self.u8(m.detector.map_or(255, |d| d as u8));
         self.f64(m.t_s);
@@ -711,6 +712,7 @@ impl<'a> Reader<'a> {
             2 => MarkKind::Wall,
             3 => MarkKind::Taut,
             4 => MarkKind::PeakForce,
+            5 => MarkKind::TetherSoil,
             k => return Err(format!("unknown mark kind {k}")),
         };
         let detector = Some(self.u8()?).filter(|&d| d != 255).map(usize::from);

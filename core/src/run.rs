@@ -1,6 +1,7 @@
 //! One run of a scenario with detectors: steps the world and records a [`Sample`]
 //! every output interval (the rows of `oc{N}.csv`).
 
+use crate::drape::Drape;
 use crate::events::Events;
 use crate::grains::{ContactRecord, GrainRecord};
 use crate::params::{InvalidField, Scenario};
@@ -29,6 +30,17 @@ pub struct Sample {
     pub tether_length_m: f64,
     /// Kinetic energy of grains, detectors and tether (J).
     pub kinetic_energy_j: f64,
+    /// The soil's force on the tether, over its grain–rod contacts, averaged over
+    /// the last step (N); 0 untethered.
+    pub soil_force_n: [f64; 3],
+    /// The part of the connection force that the detectors pull on each other
+    /// through the tether, ½ |F_a − F_b| (N), with F_a, F_b the tether's forces on a
+    /// and b; without soil contact (and the tether's small inertia and weight) it is
+    /// the whole of each.
+    pub pull_between_n: f64,
+    /// The part that the tether passes on from the soil (with its inertia and
+    /// weight), ½ |F_a + F_b| (N): each detector's share of the net push.
+    pub soil_through_tether_n: f64,
 }
 
 /// How a sample's column is written: fixed decimals, scientific with decimals, or
@@ -87,7 +99,7 @@ macro_rules! field {
 /// Every field of a sample, in the order of the CSV's columns: the one declaration
 /// of the layout that the CSV writer and reader, the page's buffers and the page
 /// (by name, through its contract) use.
-pub const SAMPLE_FIELDS: [SampleField; 27] = [
+pub const SAMPLE_FIELDS: [SampleField; 33] = [
     field!("t_s", "s", Format::Fixed(6), |s| s.t_s, |s, v| s.t_s = v),
     field!("a_x_m", "m", Format::Fixed(9), |s| s.pos[0].x, |s, v| s
         .pos[0]
@@ -229,7 +241,53 @@ pub const SAMPLE_FIELDS: [SampleField; 27] = [
         |s| s.peak_force_n,
         |s, v| s.peak_force_n = v
     ),
+    field!(
+        "soil_tether_fx_n",
+        "N",
+        Format::Exp(6),
+        |s| s.soil_force_n[0],
+        |s, v| s.soil_force_n[0] = v
+    ),
+    field!(
+        "soil_tether_fy_n",
+        "N",
+        Format::Exp(6),
+        |s| s.soil_force_n[1],
+        |s, v| s.soil_force_n[1] = v
+    ),
+    field!(
+        "soil_tether_fz_n",
+        "N",
+        Format::Exp(6),
+        |s| s.soil_force_n[2],
+        |s, v| s.soil_force_n[2] = v
+    ),
+    field!(
+        "soil_tether_force_n",
+        "N",
+        Format::Exp(6),
+        |s| DVec3::from_array(s.soil_force_n).length(),
+        |_s, _v| {}
+    ),
+    field!(
+        "pull_between_n",
+        "N",
+        Format::Exp(6),
+        |s| s.pull_between_n,
+        |s, v| s.pull_between_n = v
+    ),
+    field!(
+        "soil_through_tether_n",
+        "N",
+        Format::Exp(6),
+        |s| s.soil_through_tether_n,
+        |s, v| s.soil_through_tether_n = v
+    ),
 ];
+
+/// The columns of time series written before the tether–soil columns: a reader
+/// takes those files too, with the later columns 0.
+pub const LEGACY_SAMPLE_FIELDS: usize = 27;
 
 /// The field named `name`, if a sample has one.
 pub fn sample_field(name: &str) -> Option<&'static SampleField> {
@@ -254,6 +312,9 @@ impl Sample {
             tether_contacts: 0,
             tether_length_m: 0.0,
             kinetic_energy_j: w.kinetic_energy(),
+            soil_force_n: [0.0; 3],
+            pull_between_n: 0.0,
+            soil_through_tether_n: 0.0,
         };
         for (k, d) in w.detectors.iter().take(2).enumerate() {
             s.pos[k] = d.position();
@@ -269,6 +330,10 @@ impl Sample {
             s.peak_force_n = s.force_n[0].max(s.force_n[1]);
             s.tether_contacts = t.touching;
             s.tether_length_m = t.length();
+            s.soil_force_n = t.soil_force.to_array();
+            let [fa, fb] = t.connection_force;
+            s.pull_between_n = 0.5 * (fa - fb).length();
+            s.soil_through_tether_n = 0.5 * (fa + fb).length();
         }
         s
     }
@@ -288,13 +353,20 @@ impl Sample {
     }
 
     /// Reads the samples of a time series written by [`Run::csv`] (its header is
-    /// checked). The values are those of the text, rounded as written. Errors name
-    /// the line and the column.
+    /// checked), or by a build before the tether–soil columns (its first
+    /// [`LEGACY_SAMPLE_FIELDS`] columns; the others are then 0). The values are those
+    /// of the text, rounded as written. Errors name the line and the column.
     pub fn parse_csv(text: &str) -> Result<Vec<Sample>, String> {
         let header = csv_header();
+        let legacy = SAMPLE_FIELDS[..LEGACY_SAMPLE_FIELDS]
+            .iter()
+            .map(|f| f.name)
+            .collect::<Vec<_>>()
+            .join(",");
         let mut lines = text.lines();
-        match lines.next() {
-            Some(h) if h.trim_end() == header => {}
+        let n = match lines.next() {
+            Some(h) if h.trim_end() == header => SAMPLE_FIELDS.len(),
+            Some(h) if h.trim_end() == legacy => LEGACY_SAMPLE_FIELDS,
             Some(h) => {
                 return Err(format!(
                     "line 1: header `{}` is not that of a tetherdem time series (`{header}`)",
@@ -302,8 +374,7 @@ impl Sample {
                 ))
             }
             None => return Err("empty file: no header".into()),
-        }
-        let n = SAMPLE_FIELDS.len();
+        };
         let mut out = Vec::new();
         for (k, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
             let cells: Vec<&str> = line.split(',').collect();
@@ -348,6 +419,8 @@ pub struct Run {
     pub events: Events,
     /// Square of the largest connection force (N²) over the steps since the last sample.
     peak_sq_since_sample: f64,
+    /// What draping the tether took, when the scenario drapes it.
+    pub drape: Option<Drape>,
 }
 
 impl Run {
@@ -363,11 +436,28 @@ impl Run {
         grains: &[GrainRecord],
         contacts: &[ContactRecord],
     ) -> Result<Run, InvalidField> {
+        Run::prepared(scenario, grains, contacts, &mut |_| {})
+    }
+
+    /// As [`Run::with_contacts`], calling `progress` with the simulated time (s) of
+    /// any preparation of the run itself (a draped tether settling, see
+    /// [`World::drape_tether`]).
+    pub fn prepared(
+        scenario: &Scenario,
+        grains: &[GrainRecord],
+        contacts: &[ContactRecord],
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Run, InvalidField> {
         let mut world = World::new(scenario, grains)?;
         world.restore_contacts(contacts).map_err(|e| InvalidField {
             field: "bed contacts".into(),
             value: e,
             allowed: "the contact histories saved with this bed".into(),
+        })?;
+        let drape = world.drape_tether(progress).map_err(|e| InvalidField {
+            field: "tether.initial_shape".into(),
+            value: "\"draped\"".into(),
+            allowed: format!("a tether that settles on this bed: {e}"),
         })?;
         let every = ((scenario.output_interval_s / world.dt).round() as u64).max(1);
         let total_steps = (scenario.duration_s / world.dt).round() as u64;
@@ -380,6 +470,7 @@ impl Run {
             every,
             total_steps,
             peak_sq_since_sample: 0.0,
+            drape,
         })
     }
 

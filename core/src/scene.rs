@@ -1,12 +1,13 @@
-//! Scene setup: the detectors placed just above the bed with the tether straight
-//! between them, the tether's substeps, and a bed's saved contact histories read out
+//! Scene setup: the detectors placed just above the bed with the tether between
+//! their attachment points (straight, or arched with its slack), the tether's substeps, and a bed's saved contact histories read out
 //! and put back.
 
 use crate::contact_constants::ContactConstants;
 use crate::grains::{ContactRecord, Grains};
-use crate::params::{Scenario, WallName};
+use crate::params::{Scenario, TetherShape, WallName};
 use crate::rigid_body::RigidBody;
 use crate::tether::{Anchor, Tether};
+use crate::tether_shape::arched_nodes;
 use crate::time_step;
 use crate::world::World;
 use glam::DVec3;
@@ -57,36 +58,54 @@ pub(crate) fn build_detectors(
         .collect();
     let t = &s.tether;
     let tether = t.enabled.then(|| {
-        let (pa, pb) = (
-            DVec3::new(0.0, 0.0, d.radius_m),
-            DVec3::new(0.0, 0.0, -d.radius_m),
-        );
-        let (va, vb) = (
-            bodies[0].point_velocity(bodies[0].position() + pa),
-            bodies[1].point_velocity(bodies[1].position() + pb),
-        );
-        let mut te = Tether::straight(
-            bodies[0].position() + pa,
-            bodies[1].position() + pb,
-            t.segments,
-            t.diameter_m,
-            t.material.youngs_modulus_pa,
-            t.material.density_kg_m3,
-            t.damping_s,
-            va,
-            [Anchor::Body(0, pa), Anchor::Body(1, pb)],
-        );
-        // Each node starts with the velocity interpolated along the tether
-        // between its two attachment points (the same everywhere when the
-        // detectors share their initial state).
-        let last = (te.vel.len() - 1).max(1) as f64;
-        for (k, v) in te.vel.iter_mut().enumerate() {
-            *v = va + (vb - va) * (k as f64 / last);
-        }
+        let [pa, pb] = s.attachment_points();
+        let (a, b) = (bodies[0].position() + pa, bodies[1].position() + pb);
+        let anchors = [Anchor::Body(0, pa), Anchor::Body(1, pb)];
+        let va = bodies[0].point_velocity(a);
+        let (e, rho) = (t.material.youngs_modulus_pa, t.material.density_kg_m3);
+        let mut te = match t.initial_shape {
+            TetherShape::Straight => Tether::straight(
+                a,
+                b,
+                t.segments,
+                t.diameter_m,
+                e,
+                rho,
+                t.damping_s,
+                va,
+                anchors,
+            ),
+            TetherShape::Arched | TetherShape::Draped => Tether::through(
+                arched_nodes(a, b, t.segments, t.length_m),
+                t.length_m / t.segments as f64,
+                t.diameter_m,
+                e,
+                rho,
+                t.damping_s,
+                va,
+                anchors,
+            ),
+        };
+        move_with_detectors(&mut te, &bodies);
         te.substeps = tether_substeps(s, g, c, &te, dt);
         te
     });
     (bodies, tether)
+}
+
+/// Gives each node of `te` the velocity interpolated along the tether between its
+/// two attachment points on `bodies` (the same everywhere when the detectors share
+/// their initial state), so that it starts moving with them.
+pub(crate) fn move_with_detectors(te: &mut Tether, bodies: &[RigidBody]) {
+    let end = |e: usize| match te.anchors[e] {
+        Anchor::Body(k, p) => bodies[k].point_velocity(bodies[k].position() + p),
+        _ => DVec3::ZERO,
+    };
+    let (va, vb) = (end(0), end(1));
+    let last = (te.vel.len() - 1).max(1) as f64;
+    for (k, v) in te.vel.iter_mut().enumerate() {
+        *v = va + (vb - va) * (k as f64 / last);
+    }
 }
 
 /// Substeps per world step so that a grain–rod contact at the largest speed spans

@@ -109,6 +109,11 @@ pub struct Tether {
     pub connection_force: [DVec3; 2],
     /// Grain–rod contacts touching at the end of the last step.
     pub touching: usize,
+    /// The soil's force on the tether, summed over its grain–rod contacts and
+    /// averaged over the last step (N).
+    pub soil_force: DVec3,
+    /// Grains touching each rod at the end of the last step.
+    pub rod_touching: Vec<u16>,
     contacts: Vec<RodContact>,
     attach: [DVec3; 2],
     attach_vel: [DVec3; 2],
@@ -204,6 +209,29 @@ impl Tether {
         anchors: [Anchor; 2],
     ) -> Tether {
         let rest = (end - start).length() / rods as f64;
+        let pos = (0..=rods)
+            .map(|k| start + (end - start) * (k as f64 / rods as f64))
+            .collect();
+        Tether::through(pos, rest, diameter, e, rho, damping_s, velocity, anchors)
+    }
+
+    /// A tether through the nodes `pos` (m, one more than its rods), each rod of rest
+    /// length `rest` (m); the other arguments as for [`Tether::straight`]. The caller
+    /// vouches that consecutive nodes lie `rest` apart, so that it starts free of
+    /// tension.
+    #[allow(clippy::too_many_arguments)]
+    pub fn through(
+        pos: Vec<DVec3>,
+        rest: f64,
+        diameter: f64,
+        e: f64,
+        rho: f64,
+        damping_s: f64,
+        velocity: DVec3,
+        anchors: [Anchor; 2],
+    ) -> Tether {
+        let rods = pos.len() - 1;
+        let (start, end) = (pos[0], pos[rods]);
         let area = core::f64::consts::PI * 0.25 * diameter * diameter;
         let m_rod = rho * area * rest;
         let mut inv_mass = vec![1.0 / m_rod; rods + 1];
@@ -219,9 +247,7 @@ impl Tether {
         };
         let stiffness = e * area / rest;
         Tether {
-            pos: (0..=rods)
-                .map(|k| start + (end - start) * (k as f64 / rods as f64))
-                .collect(),
+            pos,
             vel: vec![velocity; rods + 1],
             inv_mass,
             node_force: vec![DVec3::ZERO; rods + 1],
@@ -234,6 +260,8 @@ impl Tether {
             tension: vec![0.0; rods],
             connection_force: [DVec3::ZERO; 2],
             touching: 0,
+            soil_force: DVec3::ZERO,
+            rod_touching: vec![0; rods],
             contacts: Vec::new(),
             attach: [start, end],
             attach_vel: [velocity; 2],
@@ -344,6 +372,8 @@ impl Tether {
         self.gather_touching_grains(env.grains, env.gravity);
         let h = dt / self.substeps as f64;
         let mut joint = [DVec3::ZERO; 2];
+        self.soil_force = DVec3::ZERO;
+        self.rod_touching.resize(n, 0);
         let gamma = 1.0 / (h * (self.stiffness * h + self.damping));
         for _ in 0..self.substeps {
             self.scratch
@@ -413,6 +443,7 @@ impl Tether {
         let n = self.rods();
         let g = &mut *env.grains;
         let mut touching = 0;
+        self.rod_touching.iter_mut().for_each(|c| *c = 0);
         let end_w = [
             self.anchor_inv_mass(0, env.bodies),
             self.anchor_inv_mass(n, env.bodies),
@@ -440,6 +471,7 @@ impl Tether {
                 continue;
             }
             touching += 1;
+            self.rod_touching[r] = self.rod_touching[r].saturating_add(1);
             let dist = d2.sqrt();
             let nrm = d * (1.0 / dist);
             let overlap = reach - dist;
@@ -473,6 +505,7 @@ impl Tether {
             g.roll[i] += share * l.roll_a;
             self.scratch.node_acc[r] -= (1.0 - sig) * l.force;
             self.scratch.node_acc[r + 1] -= sig * l.force;
+            self.soil_force -= share * l.force;
             env.stats.record(overlap, ri, i);
             env.sleep.touch(i);
         }

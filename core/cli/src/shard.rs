@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use tetherdem::events::DetectorEvents;
+use tetherdem::events::{DetectorEvents, TetherSoil};
 use tetherdem::golden::PHYSICS_REVISION;
 use tetherdem::hash::StateHasher;
 use tetherdem::replay::Recorder;
@@ -30,8 +30,9 @@ pub const CHECKPOINT: &str = "checkpoint.bin";
 /// First bytes of a checkpoint file.
 const CHECKPOINT_MAGIC: &[u8] = b"tetherdem checkpoint\n";
 /// Version of the manifest and checkpoint layout (2: grain–wall candidates carry
-/// the planes they are near).
-const FORMAT: u32 = 2;
+/// the planes they are near; 3: the tether–soil columns of the samples, the
+/// tether's soil force and the run's drape).
+const FORMAT: u32 = 3;
 /// Environment variable (for tests): pause this many milliseconds between writing
 /// a checkpoint's temporary file and renaming it into place.
 pub const PAUSE_ENV: &str = "TETHERDEM_CHECKPOINT_PAUSE_MS";
@@ -191,6 +192,9 @@ pub struct Manifest {
     /// Each detector's bounces and wall contacts in brief (see `events.csv`).
     #[serde(default)]
     pub events: Option<[DetectorEvents; 2]>,
+    /// The tether's contact with the soil in brief, when tethered.
+    #[serde(default)]
+    pub tether_soil: Option<TetherSoil>,
     /// The last checkpoint written, if any.
     pub checkpoint: Option<CheckpointInfo>,
     /// Hash of the scenario (hex).
@@ -483,6 +487,7 @@ impl Manifest {
             awake_share: None,
             state_hash: None,
             events: None,
+            tether_soil: None,
             checkpoint: None,
             scenario_hash: scenario_hash(s),
             study_hash: study_hash(s),
@@ -518,6 +523,11 @@ impl Manifest {
         self.steps = run.world.steps();
         self.awake_share = run.world.sleep().rule.enabled.then(|| run.awake_summary());
         self.events = Some([run.events.summary(0), run.events.summary(1)]);
+        self.tether_soil = run
+            .world
+            .tether()
+            .is_some()
+            .then(|| run.events.tether_summary());
     }
 }
 
@@ -551,7 +561,7 @@ fn start_run(
         mp,
         &format!("bed seed {}", shard.seed),
     )?;
-    Ok(Run::with_contacts(s, &grains, &contacts).map_err(|e| e.to_string()))
+    Ok(crate::commands::run::prepared_run(s, &grains, &contacts, mp))
 }
 
 /// The shard's rows and events so far, each file replaced whole.

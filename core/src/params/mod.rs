@@ -389,6 +389,52 @@ pub struct TetherParams {
     /// Stiffness-proportional damping time (s): axial damping force = this × EA/L ×
     /// elongation rate (default: `1e-4`).
     pub damping_s: f64,
+    /// Where both ends attach on their detectors, as an angle below the equator
+    /// (degrees): 0 is the point of each sphere facing the other detector (the
+    /// study's tether, straight between the equators), 90 the sphere's lowest point
+    /// (default: `0`; allowed 0 to 90). An assumption: the study does not say.
+    pub attach_below_equator_deg: f64,
+    /// Initial slack (m): the tether's length less the straight distance between its
+    /// two attachment points at the start, which sets the detectors' centre distance
+    /// (default: `0`, a straight tether; allowed 0 to below `length_m`, with the
+    /// detectors apart). An assumption: the study does not say.
+    pub slack_m: f64,
+    /// The tether's shape at the start (default: `"straight"`, see [`TetherShape`]).
+    pub initial_shape: TetherShape,
+    /// Draped shape only: artificial viscous damping of the tether's nodes while it
+    /// settles (1/s) (default: `0.5`; allowed 0 to 100).
+    pub drape_damping_per_s: f64,
+    /// Draped shape only: the longest the tether may take to come to rest on the bed
+    /// before the run is refused (s) (default: `60`; allowed > 0 and ≤ 1000).
+    pub drape_max_time_s: f64,
+}
+
+/// The tether's shape at the start of a run. Every shape starts each rod at its rest
+/// length, so the tether starts free of tension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TetherShape {
+    /// Straight between the attachment points; needs `slack_m = 0`.
+    Straight,
+    /// A circular arc bowed upward in the vertical plane through the attachment
+    /// points, its rods as equal chords: the slack held above the attachments.
+    Arched,
+    /// The arched tether settled onto the bed under the run's gravity before the run
+    /// starts, with the detectors held in place and its nodes damped by
+    /// `drape_damping_per_s`, until every node is slower than `bed.rest_speed_m_s`
+    /// for a second; then it moves with the detectors, as a straight tether does.
+    Draped,
+}
+
+impl TetherShape {
+    /// Its name, as in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            TetherShape::Straight => "straight",
+            TetherShape::Arched => "arched",
+            TetherShape::Draped => "draped",
+        }
+    }
 }
 
 impl Default for TimeStepParams {
@@ -488,6 +534,11 @@ impl Default for TetherParams {
             diameter_m: 0.004,
             material: Material::STEEL,
             damping_s: 1e-4,
+            attach_below_equator_deg: 0.0,
+            slack_m: 0.0,
+            initial_shape: TetherShape::Straight,
+            drape_damping_per_s: 0.5,
+            drape_max_time_s: 60.0,
         }
     }
 }

@@ -427,13 +427,15 @@ impl Scenario {
                 ),
             ]);
             if gr.walls {
-                // Both detectors and the straight tether between them must fit.
+                // Both detectors and the tether between them must fit.
                 let span = self.detector_centre_distance() + 2.0 * d.radius_m;
                 v.row(
                     "groove.width_z_m",
                     gr.width_z_m,
-                    Bound::within(span, 100.0, "m")
-                        .named(Some("tether.length_m + 4 × detectors.radius_m"), None),
+                    Bound::within(span, 100.0, "m").named(
+                        Some("the detectors' centre distance + 2 × detectors.radius_m"),
+                        None,
+                    ),
                 );
             }
         }
@@ -465,11 +467,47 @@ impl Scenario {
                 ),
             ]);
             v.material("tether.material", &te.material);
-            v.rows(&[(
-                "tether.damping_s",
-                te.damping_s,
-                Bound::within(0.0, 1.0, "s"),
-            )]);
+            v.rows(&[
+                (
+                    "tether.damping_s",
+                    te.damping_s,
+                    Bound::within(0.0, 1.0, "s"),
+                ),
+                (
+                    "tether.attach_below_equator_deg",
+                    te.attach_below_equator_deg,
+                    Bound::within(0.0, 90.0, "°"),
+                ),
+                (
+                    "tether.drape_damping_per_s",
+                    te.drape_damping_per_s,
+                    Bound::within(0.0, 100.0, "1/s"),
+                ),
+                (
+                    "tether.drape_max_time_s",
+                    te.drape_max_time_s,
+                    Bound::above(0.0, 1000.0, "s"),
+                ),
+            ]);
+            // The detectors must start apart: the centre distance above 2 r.
+            let cos = self.attachment_points()[0].z / d.radius_m;
+            v.row(
+                "tether.slack_m",
+                te.slack_m,
+                Bound::within(0.0, te.length_m - 2.0 * d.radius_m * (1.0 - cos), "m")
+                    .below_hi()
+                    .named(
+                        None,
+                        Some("tether.length_m − 2 × detectors.radius_m × (1 − cos attach_below_equator_deg), detectors apart"),
+                    ),
+            );
+            if te.initial_shape == TetherShape::Straight && te.slack_m > 0.0 {
+                v.fail(
+                    "tether.initial_shape",
+                    "\"straight\"",
+                    "\"arched\" or \"draped\" when tether.slack_m > 0 (a straight tether has no slack)".into(),
+                );
+            }
         }
     }
 

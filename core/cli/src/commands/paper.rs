@@ -4,6 +4,7 @@
 //! With one condition and `--seed`, it runs that shard alone, as a cluster job.
 
 use crate::common::CliResult;
+use crate::overrides::parse_sets;
 use crate::shard::Shard;
 use crate::shard::StudyOptions;
 use crate::signals;
@@ -40,6 +41,11 @@ pub struct PaperArgs {
     /// done are kept). Its options come from its manifests; --jobs still applies.
     #[arg(long, value_name = "DIR")]
     resume: Option<PathBuf>,
+    /// Set a scenario key in every condition's scenario, KEY=VALUE (repeatable), e.g.
+    /// `--set tether.attach_below_equator_deg=90`; recorded in the manifests, so a
+    /// resume keeps it.
+    #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "resume")]
+    sets: Vec<String>,
 }
 
 /// Runs the selected conditions and writes every output.
@@ -64,6 +70,7 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
     let options = StudyOptions {
         vtk_every_s: a.vtk_every,
         record: a.record,
+        overrides: parse_sets(&a.sets)?,
         ..a.study.options()?
     };
     // Validate every condition before anything is written.

@@ -10,6 +10,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
 use tetherdem::run::Run;
+use tetherdem::params::TetherShape;
 use tetherdem::{ContactRecord, GrainRecord, Scenario, World};
 
 /// Arguments of `tetherdem run`.
@@ -50,7 +51,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     let (grains, contacts, fixed) = starting_bed(&s)?;
     // Through `Run`, so detectors.csv and events.csv mean what `paper`'s outputs
     // mean (the peak force is the peak since the last row).
-    let mut run = Run::with_contacts(&s, &grains, &contacts).map_err(|e| e.to_string())?;
+    let mut run = prepared_run(&s, &grains, &contacts, None)?;
     run.world.fix_grains(&fixed);
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
     let mut ts = TimeSeries::create(&a.out)?;
@@ -106,7 +107,58 @@ pub fn run(a: RunArgs) -> CliResult<()> {
             a.out.join("events.csv").display()
         );
     }
+    if w.tether().is_some() {
+        println!("  {}", tether_soil_line(&run));
+    }
     Ok(())
+}
+
+/// The run of `s` on its bed, with a progress bar while a draped tether settles.
+pub fn prepared_run(
+    s: &Scenario,
+    grains: &[GrainRecord],
+    contacts: &[ContactRecord],
+    mp: Option<&indicatif::MultiProgress>,
+) -> CliResult<Run> {
+    let draped = s.tether.enabled && s.tether.initial_shape == TetherShape::Draped;
+    let mut pb = draped.then(|| Progress::new(mp, s.tether.drape_max_time_s, "drape"));
+    let run = Run::prepared(s, grains, contacts, &mut |t| {
+        if let Some(pb) = &mut pb {
+            pb.set(t, None);
+        }
+    });
+    if let Some(pb) = &pb {
+        pb.finish();
+    }
+    let run = run.map_err(|e| e.to_string())?;
+    if let Some(d) = &run.drape {
+        eprintln!(
+            "draped the tether in {:.2} s simulated ({} steps): {} grain–rod contacts, lowest node {:.1} mm above the floor",
+            d.time_s,
+            d.steps,
+            d.contacts,
+            1e3 * d.lowest_node_y_m
+        );
+    }
+    Ok(run)
+}
+
+/// The tether's contact with the soil over `run`, in one line.
+pub fn tether_soil_line(run: &Run) -> String {
+    let t = run.events.tether_summary();
+    format!(
+        "tether on the soil {:.1} % of the run ({} spells, first at {}), soil impulse on it {:.3e} N·s, peak soil force {:.3} N, peak connection force {:.3} N",
+        100.0 * t.contact_share,
+        t.spells,
+        t.first_touch_s
+            .map_or("never".to_string(), |t| format!("{t:.3} s")),
+        t.impulse_n_s,
+        t.peak_force_n,
+        run.samples
+            .iter()
+            .map(|s| s.peak_force_n)
+            .fold(0.0, f64::max)
+    )
 }
 
 /// The scenario of `a`: its file (or the reduced preset), the `--set` keys, then

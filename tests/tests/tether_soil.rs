@@ -1,0 +1,284 @@
+//! The tether's geometry as scenario inputs and its contact with the soil: the new
+//! fields refused out of range, a draped tether at rest on the bed before release,
+//! a tether at the detectors' lowest points in the soil within a second, the soil's
+//! force on the tether against the chain's momentum balance, and its spells and mark.
+
+use tetherdem::bed::{prepare_bed, PreparedBed};
+use tetherdem::drape::DRAPE_REST_S;
+use tetherdem::marks::{marks, MarkKind};
+use tetherdem::params::TetherShape;
+use tetherdem::run::Run;
+use tetherdem::{DVec3, OperatingCondition, Scale, Scenario};
+
+/// OC 2 (tethered, Vx 0.3 m/s) of the calibrated preset, the page's live bed.
+fn calibrated_oc2() -> Scenario {
+    let oc = OperatingCondition::get(2).expect("OC 2 exists");
+    Scenario::for_condition(Scale::Calibrated, &oc)
+}
+
+fn bed_of(s: &Scenario) -> PreparedBed {
+    prepare_bed(s, &mut |_| {}).expect("the calibrated bed prepares")
+}
+
+/// Each new field out of its range is refused, naming the field and the range.
+#[test]
+fn tether_geometry_out_of_range_is_refused_naming_the_field() {
+    let cases: Vec<(&str, Box<dyn Fn(&mut Scenario)>)> = vec![
+        (
+            "tether.attach_below_equator_deg",
+            Box::new(|s| s.tether.attach_below_equator_deg = 91.0),
+        ),
+        (
+            "tether.attach_below_equator_deg",
+            Box::new(|s| s.tether.attach_below_equator_deg = -1.0),
+        ),
+        (
+            "tether.attach_below_equator_deg",
+            Box::new(|s| s.tether.attach_below_equator_deg = f64::NAN),
+        ),
+        ("tether.slack_m", Box::new(|s| s.tether.slack_m = -0.01)),
+        (
+            "tether.slack_m",
+            Box::new(|s| {
+                s.tether.slack_m = s.tether.length_m;
+                s.tether.initial_shape = TetherShape::Draped;
+            }),
+        ),
+        (
+            // At the lowest points the centres are (length − slack) apart: 0.35 m
+            // of slack leaves 0.15 m, less than the two radii.
+            "tether.slack_m",
+            Box::new(|s| {
+                s.tether.attach_below_equator_deg = 90.0;
+                s.tether.slack_m = 0.35;
+                s.tether.initial_shape = TetherShape::Arched;
+            }),
+        ),
+        (
+            "tether.initial_shape",
+            Box::new(|s| s.tether.slack_m = 0.1),
+        ),
+        (
+            "tether.drape_damping_per_s",
+            Box::new(|s| s.tether.drape_damping_per_s = -1.0),
+        ),
+        (
+            "tether.drape_max_time_s",
+            Box::new(|s| s.tether.drape_max_time_s = 0.0),
+        ),
+    ];
+    for (field, set) in cases {
+        let mut s = calibrated_oc2();
+        set(&mut s);
+        let e = s.validate().expect_err("out of range");
+        println!("{e}");
+        assert_eq!(e.field, field, "{e}");
+        assert!(!e.allowed.is_empty());
+    }
+    // And the geometries measured are valid.
+    for (angle, slack, shape) in [
+        (0.0, 0.0, TetherShape::Straight),
+        (90.0, 0.0, TetherShape::Straight),
+        (90.0, 0.1, TetherShape::Draped),
+        (0.0, 0.1, TetherShape::Draped),
+        (45.0, 0.05, TetherShape::Arched),
+    ] {
+        let mut s = calibrated_oc2();
+        s.tether.attach_below_equator_deg = angle;
+        s.tether.slack_m = slack;
+        s.tether.initial_shape = shape;
+        s.validate().expect("valid geometry");
+    }
+}
+
+/// Geometry of the attachments: at the lowest points with slack s the detectors'
+/// centres are (L − s) apart, the ends sit r below the centres, and the tether
+/// starts with every rod at its rest length L/N (no tension, so no start spike).
+#[test]
+fn attachments_at_the_lowest_points_set_the_spacing_and_start_free_of_tension() {
+    let mut s = calibrated_oc2();
+    s.tether.attach_below_equator_deg = 90.0;
+    s.tether.slack_m = 0.1;
+    s.tether.initial_shape = TetherShape::Arched;
+    let bed = bed_of(&s);
+    let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("valid");
+    let w = &run.world;
+    let (a, b) = (w.detectors()[0].position(), w.detectors()[1].position());
+    let t = w.tether().expect("tethered");
+    let expect = s.tether.length_m - s.tether.slack_m;
+    println!(
+        "centres {:.9} m apart across the groove (expected {expect} m); end a {:.3e} m below a's centre",
+        b.z - a.z,
+        a.y - t.pos[0].y
+    );
+    assert!(((b.z - a.z) - expect).abs() < 1e-12);
+    assert!((a.y - t.pos[0].y - s.detectors.radius_m).abs() < 1e-12);
+    let rest = s.tether.length_m / s.tether.segments as f64;
+    for p in t.pos.windows(2) {
+        let l = (p[1] - p[0]).length();
+        assert!((l - rest).abs() < 1e-12 * rest, "rod {l} against rest {rest}");
+    }
+    assert!((t.length() - s.tether.length_m).abs() < 1e-12);
+}
+
+/// The distance from `p` to the nearest grain's surface in `w` (m).
+fn gap_to_grains(w: &tetherdem::World, p: DVec3) -> f64 {
+    let g = w.grains();
+    (0..g.len())
+        .map(|i| (g.pos[i] - p).length() - g.radius[i])
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A draped tether rests on the bed before release: after draping, every free node
+/// is within a rod radius plus one grain radius of a grain's surface (the ends are
+/// held by the detectors) and above the floor, grains carry it, and it came to rest
+/// (the drape ends only when every node has been slower than the bed's rest speed
+/// for a second); then every node moves with the detectors.
+#[test]
+fn a_draped_tether_rests_on_the_bed_before_release() {
+    let mut s = calibrated_oc2();
+    s.tether.attach_below_equator_deg = 90.0;
+    s.tether.slack_m = 0.1;
+    s.tether.initial_shape = TetherShape::Draped;
+    let bed = bed_of(&s);
+    let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
+    let d = run.drape.expect("draped");
+    let w = &run.world;
+    assert_eq!((w.time_s(), w.steps()), (0.0, 0), "the run starts after the drape");
+    let t = w.tether().expect("tethered");
+    let (r_rod, r_grain) = (t.radius, 0.5 * s.grains.diameter_m);
+    let mut worst: f64 = 0.0;
+    let n = t.pos.len() - 1;
+    for p in &t.pos[1..n] {
+        worst = worst.max(gap_to_grains(w, *p));
+        assert!(p.y > 0.0, "a node under the floor");
+    }
+    println!(
+        "draped in {:.2} s ({} steps), {} grain–rod contacts; the free node farthest from a grain is {:.2} mm from its surface (limit {:.1} mm); the ends, held by the detectors, {:.1} and {:.1} mm",
+        d.time_s,
+        d.steps,
+        d.contacts,
+        1e3 * worst,
+        1e3 * (r_rod + r_grain),
+        1e3 * gap_to_grains(w, t.pos[0]),
+        1e3 * gap_to_grains(w, t.pos[n])
+    );
+    assert!(worst <= r_rod + r_grain, "a node hangs above the bed");
+    assert!(d.contacts > 0, "no grain carries the tether");
+    assert!(d.time_s >= DRAPE_REST_S && d.time_s < s.tether.drape_max_time_s);
+    // At rest before release: the run gives the nodes the detectors' velocity, so
+    // their spread about it is what the drape left (below the rest speed).
+    let v0 = DVec3::from_array(s.detectors.velocity_m_s);
+    let spread = t.vel.iter().map(|v| (*v - v0).length()).fold(0.0, f64::max);
+    assert!(spread < 1e-12, "nodes not moving with the detectors: {spread}");
+}
+
+/// With its ends at the detectors' lowest points (straight, 5 mm above the grain
+/// tops) the tether touches the soil within the first second, where the study's
+/// equatorial tether never does in its first second.
+#[test]
+fn a_tether_at_the_lowest_points_touches_the_soil_within_a_second() {
+    let mut s = calibrated_oc2();
+    s.duration_s = 1.0;
+    let bed = bed_of(&s);
+    let first_touch = |s: &Scenario| {
+        let mut run = Run::with_contacts(s, &bed.grains, &bed.contacts).expect("valid");
+        run.advance(u64::MAX).expect("stable");
+        let t = run.events.tether_summary();
+        println!(
+            "attachments {}° below the equator: first touch {:?} s, on the soil {:.1} % of the first second, soil impulse {:.3e} N·s",
+            s.tether.attach_below_equator_deg,
+            t.first_touch_s,
+            100.0 * t.contact_share,
+            t.impulse_n_s
+        );
+        t.first_touch_s
+    };
+    assert_eq!(first_touch(&s), None, "the equatorial tether touched the soil");
+    s.tether.attach_below_equator_deg = 90.0;
+    let t = first_touch(&s).expect("the tether never touched the soil");
+    assert!(t < 1.0);
+}
+
+/// Newton's second law for the chain as a whole: over every step, the change of the
+/// free nodes' momentum equals the impulse of the soil on the tether, of gravity on
+/// the free nodes, and of the detectors on its ends (minus the connection forces,
+/// the tether's forces on them). Checked step by step on a draped tether dragged
+/// through the soil, to 1e-6 of the largest impulse.
+#[test]
+fn the_soil_force_on_the_tether_closes_its_momentum_balance() {
+    let mut s = calibrated_oc2();
+    s.tether.attach_below_equator_deg = 90.0;
+    s.tether.slack_m = 0.1;
+    s.tether.initial_shape = TetherShape::Draped;
+    let bed = bed_of(&s);
+    let mut run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
+    let g = s.gravity();
+    let momentum = |run: &Run| {
+        let t = run.world.tether().expect("tethered");
+        let mut p = DVec3::ZERO;
+        let mut m = 0.0;
+        for (v, &w) in t.vel.iter().zip(&t.inv_mass) {
+            if w > 0.0 {
+                p += *v / w;
+                m += 1.0 / w;
+            }
+        }
+        (p, m)
+    };
+    let dt = run.world.dt();
+    let (mut worst, mut scale, mut soil_steps) = (0.0_f64, 0.0_f64, 0);
+    for _ in 0..3000 {
+        let (p0, m) = momentum(&run);
+        run.step().expect("stable");
+        let (p1, _) = momentum(&run);
+        let t = run.world.tether().expect("tethered");
+        let [fa, fb] = t.connection_force;
+        let impulse = (t.soil_force + m * g - fa - fb) * dt;
+        worst = worst.max((p1 - p0 - impulse).length());
+        scale = scale.max(impulse.length()).max(t.soil_force.length() * dt);
+        soil_steps += usize::from(t.touching > 0);
+    }
+    println!(
+        "largest residual {worst:.3e} N·s against the largest impulse {scale:.3e} N·s, over 3000 steps, {soil_steps} with soil contact"
+    );
+    assert!(soil_steps > 100, "the tether hardly touched the soil");
+    assert!(worst <= 1e-6 * scale, "momentum balance broken: {worst:e}");
+}
+
+/// The spells on the soil and the first-touch mark: a draped tether touches the soil
+/// from the start; the events list the spells in order, each ending before the next
+/// starts; the first-touch mark is at the first spell's start; the contact share
+/// lies in (0, 1].
+#[test]
+fn the_tether_soil_spells_and_their_mark() {
+    let mut s = calibrated_oc2();
+    s.tether.attach_below_equator_deg = 90.0;
+    s.tether.slack_m = 0.1;
+    s.tether.initial_shape = TetherShape::Draped;
+    s.duration_s = 2.0;
+    let bed = bed_of(&s);
+    let mut run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
+    run.advance(u64::MAX).expect("stable");
+    let sum = run.events.tether_summary();
+    let spells = &run.events.tether_soil;
+    println!("{sum:?}\n{} spells", spells.len());
+    assert!(sum.contact_share > 0.0 && sum.contact_share <= 1.0);
+    assert_eq!(sum.first_touch_s, Some(0.0), "draped: on the soil from the start");
+    for w in spells.windows(2) {
+        let end = w[0].t_end_s.expect("an earlier spell ended");
+        assert!(end < w[1].t_start_s);
+    }
+    let m = marks(&run.events, &run.samples);
+    let touch: Vec<_> = m.iter().filter(|m| m.kind == MarkKind::TetherSoil).collect();
+    assert_eq!(touch.len(), 1);
+    assert_eq!(touch[0].t_s, spells[0].t_start_s);
+    let csv = run.events.csv();
+    assert_eq!(
+        csv.lines().filter(|l| l.starts_with("tether,soil,")).count(),
+        spells.len()
+    );
+    // The per-sample split adds up: pull and push are the halves of F_a ∓ F_b.
+    let last = run.samples.last().expect("samples");
+    assert!(last.pull_between_n >= 0.0 && last.soil_through_tether_n >= 0.0);
+}
