@@ -7,11 +7,12 @@
 //! sleeping), with the detectors out of it, and the tether's nodes are damped by
 //! `tether.drape_damping_per_s`, until every node has been slower than
 //! `bed.rest_speed_m_s` for [`DRAPE_REST_S`]. The ends are then given back to the
-//! detectors, the clock is set to zero, and the nodes are given the velocity
-//! interpolated between their attachment points, so the whole pair with its tether
-//! comes in at the landing velocity, as with a straight tether.
+//! detectors and the clock is set to zero. With `tether.initial_velocity =
+//! "detectors"` the nodes are given the velocity interpolated between their
+//! attachment points, so the whole pair with its tether comes in at the landing
+//! velocity, as with a straight tether; with `"rest"` the tether lies still.
 
-use crate::params::TetherShape;
+use crate::params::{TetherShape, TetherStart};
 use crate::scene::move_with_detectors;
 use crate::step_error::StepError;
 use crate::tether::Anchor;
@@ -93,7 +94,9 @@ impl World {
         self.time_s = 0.0;
         let t = self.tether.as_mut().expect("the tether is still there");
         t.anchors = anchors;
-        move_with_detectors(t, &self.detectors);
+        if self.scenario.tether.initial_velocity == TetherStart::Detectors {
+            move_with_detectors(t, &self.detectors);
+        }
         outcome?;
         Ok(Some(Drape {
             time_s: steps as f64 * self.dt,

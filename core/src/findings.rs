@@ -177,6 +177,7 @@ mod tests {
             tether_contacts: 0,
             tether_length_m: 0.0,
             kinetic_energy_j: 0.0,
+            ..Sample::default()
         }
     }
 

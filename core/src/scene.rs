@@ -4,9 +4,9 @@
 
 use crate::contact_constants::ContactConstants;
 use crate::grains::{ContactRecord, Grains};
-use crate::params::{Scenario, TetherShape, WallName};
+use crate::params::{Scenario, TetherShape, TetherStart, WallName};
 use crate::rigid_body::RigidBody;
-use crate::tether::{Anchor, Tether};
+use crate::tether::{closest_on_segment, Anchor, Tether};
 use crate::tether_shape::arched_nodes;
 use crate::time_step;
 use crate::world::World;
@@ -56,14 +56,66 @@ pub(crate) fn build_detectors(
             b
         })
         .collect();
+    let mut bodies = bodies;
     let t = &s.tether;
     let tether = t.enabled.then(|| {
+        let mut te = initial_tether(s, &bodies);
+        // Lift the pair until every rod clears the grains by the start gap.
+        let lift = clearance_lift(&te, g, d.start_gap_m);
+        if lift > 0.0 {
+            for b in &mut bodies {
+                b.translate(DVec3::new(0.0, lift, 0.0));
+            }
+            te = initial_tether(s, &bodies);
+        }
+        if t.initial_velocity == TetherStart::Detectors {
+            move_with_detectors(&mut te, &bodies);
+        }
+        te.substeps = tether_substeps(s, g, c, &te, dt);
+        te
+    });
+    (bodies, tether)
+}
+
+/// How far up the detectors must move (m) for every rod of `te` to clear every
+/// grain by `gap` (m): 0 when it does. A rod over a grain clears it by the lift
+/// itself; one beside it by less, so the lift is repeated until nothing is short.
+fn clearance_lift(te: &Tether, g: &Grains, gap: f64) -> f64 {
+    let mut lift = 0.0;
+    for _ in 0..50 {
+        let up = DVec3::new(0.0, lift, 0.0);
+        let mut short: f64 = 0.0;
+        for w in te.pos.windows(2) {
+            let (a, b) = (w[0] + up, w[1] + up);
+            for i in 0..g.len() {
+                let want = g.radius[i] + te.radius + gap;
+                let (_, q) = closest_on_segment(a, b, g.pos[i]);
+                let d2 = (g.pos[i] - q).length_squared();
+                if d2 < want * want {
+                    short = short.max(want - d2.sqrt());
+                }
+            }
+        }
+        if short <= 0.0 {
+            break;
+        }
+        // A little over, so that rounding cannot leave it a hair short.
+        lift += short * (1.0 + 1e-9) + 1e-12;
+    }
+    lift
+}
+
+/// The tether of `s` between its attachment points on `bodies`, in its initial shape
+/// and at rest.
+fn initial_tether(s: &Scenario, bodies: &[RigidBody]) -> Tether {
+    let t = &s.tether;
+    {
         let [pa, pb] = s.attachment_points();
         let (a, b) = (bodies[0].position() + pa, bodies[1].position() + pb);
         let anchors = [Anchor::Body(0, pa), Anchor::Body(1, pb)];
         let va = bodies[0].point_velocity(a);
         let (e, rho) = (t.material.youngs_modulus_pa, t.material.density_kg_m3);
-        let mut te = match t.initial_shape {
+        let te = match t.initial_shape {
             TetherShape::Straight => Tether::straight(
                 a,
                 b,
@@ -86,11 +138,8 @@ pub(crate) fn build_detectors(
                 anchors,
             ),
         };
-        move_with_detectors(&mut te, &bodies);
-        te.substeps = tether_substeps(s, g, c, &te, dt);
         te
-    });
-    (bodies, tether)
+    }
 }
 
 /// Gives each node of `te` the velocity interpolated along the tether between its

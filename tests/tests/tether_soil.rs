@@ -282,3 +282,65 @@ fn the_tether_soil_spells_and_their_mark() {
     let last = run.samples.last().expect("samples");
     assert!(last.pull_between_n >= 0.0 && last.soil_through_tether_n >= 0.0);
 }
+
+/// A straight tether at the lowest points starts clear of the grains: the pair is
+/// lifted until every rod is at least the start gap from every grain's surface (on
+/// the reduced bed of seed 3, where a rod 5 mm over the grain under each detector
+/// cut into a grain between them, a 29 % overlap at step 0), and the first steps run;
+/// the study's tether needs no lift.
+#[test]
+fn a_tether_at_the_lowest_points_starts_clear_of_the_grains() {
+    let oc = OperatingCondition::get(2).expect("OC 2 exists");
+    let mut s = Scenario::for_condition(Scale::Reduced, &oc);
+    s.bed.seed = 3;
+    let bed = prepare_bed(&s, &mut |_| {}).expect("the reduced bed prepares");
+    let clearance = |s: &Scenario| {
+        let run = Run::with_contacts(s, &bed.grains, &bed.contacts).expect("valid");
+        let t = run.world.tether().expect("tethered").clone();
+        let worst = bed
+            .grains
+            .iter()
+            .flat_map(|g| {
+                t.pos.windows(2).map(move |w| {
+                    let (_, q) = tetherdem::tether::closest_on_segment(w[0], w[1], g.pos);
+                    (g.pos - q).length() - g.radius - t.radius
+                })
+            })
+            .fold(f64::INFINITY, f64::min);
+        (run, worst)
+    };
+    let (_, equator) = clearance(&s);
+    s.tether.attach_below_equator_deg = 90.0;
+    let (mut run, worst) = clearance(&s);
+    let gap = s.detectors.start_gap_m;
+    println!(
+        "closest grain surface to the rods: {:.2} mm at the equators, {:.4} mm at the lowest points (start gap {:.1} mm)",
+        1e3 * equator,
+        1e3 * worst,
+        1e3 * gap
+    );
+    assert!(equator > gap);
+    assert!(worst >= gap * (1.0 - 1e-6), "a rod starts within the gap of a grain");
+    assert!(worst < gap * 1.01, "lifted more than needed");
+    run.advance(200).expect("the first steps run");
+}
+
+/// `tether.initial_velocity = "rest"`: a draped tether lies still at the start while
+/// the detectors come in at their initial velocity.
+#[test]
+fn a_tether_can_start_at_rest() {
+    let mut s = calibrated_oc2();
+    s.tether.attach_below_equator_deg = 90.0;
+    s.tether.slack_m = 0.1;
+    s.tether.initial_shape = TetherShape::Draped;
+    s.tether.initial_velocity = tetherdem::params::TetherStart::Rest;
+    let bed = bed_of(&s);
+    let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
+    let t = run.world.tether().expect("tethered");
+    let n = t.pos.len() - 1;
+    let fastest = t.vel[1..n].iter().map(|v| v.length()).fold(0.0, f64::max);
+    println!("fastest free node at the start: {fastest:.3e} m/s");
+    assert!(fastest < s.bed.rest_speed_m_s);
+    let v = run.world.detectors()[0].velocity();
+    assert_eq!(v, DVec3::from_array(s.detectors.velocity_m_s));
+}

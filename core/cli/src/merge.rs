@@ -624,6 +624,7 @@ fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool])
             "seed": r.m.seed,
             "status": r.m.status.name(),
             "detectors": r.m.events,
+            "tether_soil": r.m.tether_soil,
         })).collect::<Vec<_>>(),
         "not_compared": study.problems,
     });
@@ -634,6 +635,56 @@ fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool])
         serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?,
     )
     .map_err(|e| format!("{}: {e}", jp.display()))
+}
+
+/// The tethered runs' contact with the soil, one row per condition over its seeds
+/// (mean ± sd): share of the run on the soil, first touch, the soil's impulse on the
+/// tether, its peak force, and the peak connection force; empty without such runs.
+fn tether_soil_table(study: &Shards) -> String {
+    let mut rows = String::new();
+    for &oc in &study.ocs {
+        let done: Vec<&LoadedRun> = study
+            .seeds
+            .iter()
+            .filter_map(|&seed| study.done(oc, seed))
+            .collect();
+        let soil: Vec<_> = done.iter().filter_map(|r| r.m.tether_soil).collect();
+        if soil.is_empty() {
+            continue;
+        }
+        let cell = |v: Vec<f64>, prec: usize| match mean_sd(&v) {
+            (m, Some(sd)) => format!("{m:.prec$} ± {sd:.prec$}"),
+            (m, None) => format!("{m:.prec$}"),
+        };
+        let touched: Vec<f64> = soil.iter().filter_map(|t| t.first_touch_s).collect();
+        let first = if touched.is_empty() {
+            "never".to_string()
+        } else {
+            format!("{} ({} of {})", cell(touched.clone(), 2), touched.len(), soil.len())
+        };
+        let peak = done
+            .iter()
+            .map(|r| r.samples.iter().map(|s| s.peak_force_n).fold(0.0, f64::max))
+            .collect();
+        rows.push_str(&format!(
+            "| OC{oc} | {} | {first} | {} | {} | {} | {} |\n",
+            cell(soil.iter().map(|t| 100.0 * t.contact_share).collect(), 1),
+            cell(soil.iter().map(|t| t.impulse_n_s).collect(), 4),
+            cell(soil.iter().map(|t| t.peak_force_n).collect(), 3),
+            cell(soil.iter().map(|t| t.max_contacts as f64).collect(), 1),
+            cell(peak, 3),
+        ));
+    }
+    if rows.is_empty() {
+        return String::new();
+    }
+    format!(
+        "The tether on the soil (tethered runs, over seeds; the spells are in \
+         `oc{{N}}_events.csv`, the soil's force on the tether in the `soil_tether_*` \
+         columns of `oc{{N}}.csv`):\n\n\
+         | run | on the soil (% of the run) | first touch (s) | soil impulse on the tether (N·s) | peak soil force on it (N) | most grain–rod contacts | peak connection force (N) |\n\
+         |---|---|---|---|---|---|---|\n{rows}\n"
+    )
 }
 
 /// Writes `comparison.md`: the metrics' table, the same up to the first wall
@@ -734,6 +785,7 @@ fn write_markdown(
             })
         })
         .collect();
+    let tether = tether_soil_table(study);
     let missing = if study.problems.is_empty() {
         String::new()
     } else {
@@ -761,6 +813,7 @@ fn write_markdown(
          Bounces and walls (first seed; each run's events are in `oc{{N}}_events.csv`):\n\n\
          | run | detector | first impact: normal restitution | horizontal speed kept | hops | first wall contact |\n\
          |---|---|---|---|---|---|\n{bounces}\n\
+         {tether}\
          Runs: {run_list}\n{missing}",
         study.scale.name(),
         seeds.len(),

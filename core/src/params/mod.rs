@@ -400,7 +400,13 @@ pub struct TetherParams {
     /// detectors apart). An assumption: the study does not say.
     pub slack_m: f64,
     /// The tether's shape at the start (default: `"straight"`, see [`TetherShape`]).
+    /// Whatever the shape, the detectors start higher than `detectors.start_gap_m`
+    /// above the bed where that is needed for every rod to clear the grains by the
+    /// same gap (never with the study's tether, 0.1 m above the bed).
     pub initial_shape: TetherShape,
+    /// How the tether's nodes move at the start (default: `"detectors"`, see
+    /// [`TetherStart`]).
+    pub initial_velocity: TetherStart,
     /// Draped shape only: artificial viscous damping of the tether's nodes while it
     /// settles (1/s) (default: `0.5`; allowed 0 to 100).
     pub drape_damping_per_s: f64,
@@ -422,8 +428,20 @@ pub enum TetherShape {
     /// The arched tether settled onto the bed under the run's gravity before the run
     /// starts, with the detectors held in place and its nodes damped by
     /// `drape_damping_per_s`, until every node is slower than `bed.rest_speed_m_s`
-    /// for a second; then it moves with the detectors, as a straight tether does.
+    /// for a second; then its nodes start as `tether.initial_velocity` says.
     Draped,
+}
+
+/// How the tether's nodes move at the start of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TetherStart {
+    /// With the detectors: each node with the velocity interpolated between its two
+    /// attachment points, so the pair and its tether come in together.
+    Detectors,
+    /// At rest: the tether lies still (on the bed, when draped) while the detectors
+    /// come in at their initial velocity.
+    Rest,
 }
 
 impl TetherShape {
@@ -537,6 +555,7 @@ impl Default for TetherParams {
             attach_below_equator_deg: 0.0,
             slack_m: 0.0,
             initial_shape: TetherShape::Straight,
+            initial_velocity: TetherStart::Detectors,
             drape_damping_per_s: 0.5,
             drape_max_time_s: 60.0,
         }
