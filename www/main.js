@@ -113,7 +113,7 @@ function showMessage(text) {
 
 /** The settings of the main run and of the twin. */
 function runParams() {
-  const p = { vx_mm_s: settings.vx, vy_mm_s: settings.vy, sleep: settings.sleep, preset: settings.preset };
+  const p = { vx_mm_s: settings.vx, vy_mm_s: settings.vy, sleep: settings.sleep, preset: settings.preset, tether_geometry: settings.geometry };
   return [{ ...p, tethered: settings.tether || settings.compare }, { ...p, tethered: false }];
 }
 
@@ -269,6 +269,7 @@ function markWords(m, untethered) {
     case 'hop_top': return `${d} topped a hop ${(m.value * 1000).toFixed(0)} mm above its start ${at}`;
     case 'wall': return `${d} hit the ${m.wall} wall ${at}`;
     case 'taut': return `the tether jerked taut ${at} (${m.value.toFixed(1)} N)`;
+    case 'tether_soil': return `the tether first touched the soil ${at}`;
     case 'peak_force': return `the tether's largest pull so far, ${m.value.toFixed(1)} N, came ${at}`;
     default: return '';
   }
@@ -418,7 +419,7 @@ function onFrame(sim, m) {
   // A light record for scrubbing: a frame every HISTORY_DT_S of simulated time.
   const h = sim.history;
   if (!h.length || m.time - h[h.length - 1].time >= HISTORY_DT_S - 1e-9) {
-    h.push({ time: m.time, frame: m.frame, detectors: m.detectors, tether: m.tether });
+    h.push({ time: m.time, frame: m.frame, detectors: m.detectors, tether: m.tether, touching: m.touching });
     if (h.length > HISTORY_MAX) sim.history = h.filter((_, i) => i % 2 === 0 || i === h.length - 1);
   }
   sim.queue.push(m);
@@ -619,8 +620,8 @@ function tick(now) {
       tethered: settings.tether || runCompare, marks: shownMarks(main), twinMarks: runCompare ? shownMarks(twin) : [],
       now: tShown, scrubbing: scrub !== null,
     };
-    drawTop($('top-view'), view, mf.frame, mf.detectors, mf.tether);
-    drawOblique($('oblique-view'), view, mf.frame, mf.detectors, mf.tether);
+    drawTop($('top-view'), view, mf.frame, mf.detectors, mf.tether, mf.touching);
+    drawOblique($('oblique-view'), view, mf.frame, mf.detectors, mf.tether, mf.touching);
     // The plots change slowly: ten times a second is enough, and leaves the cores
     // to the simulation (every plot redraw is also a canvas for the compositor).
     const plotted = forced || now - perf.plotted >= PLOT_MS || !running || atEnd();
@@ -841,6 +842,12 @@ function bindControls() {
     settings.preset = $('preset').value;
     writeUrl(settings);
     location.reload();
+  });
+  // Another tether geometry restarts both runs on the same bed.
+  $('geometry').addEventListener('change', () => {
+    settings.geometry = $('geometry').value;
+    writeUrl(settings);
+    restart();
   });
   $('reset-all').addEventListener('click', () => {
     const d = defaults(contract);

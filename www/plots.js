@@ -7,7 +7,7 @@
 // The run's marked moments are vertical lines (glyphs on each figure's top chart),
 // the time shown while scrubbing a white line, and the cursor reads out the values.
 
-import { COLOR_A, COLOR_B, MARK_STYLE, glyph, markColour } from './views.js';
+import { COLOR_A, COLOR_B, COLOR_SOIL, MARK_STYLE, glyph, markColour } from './views.js';
 
 const uPlot = window.uPlot;
 const AXIS = { stroke: '#9aa7b4', grid: { stroke: '#223041', width: 1 }, ticks: { stroke: '#35506b', width: 1, size: 4 }, font: '11px system-ui', size: 44 };
@@ -226,14 +226,20 @@ export function drawPlots(view) {
   // Connection force, on a log axis from FORCE_FLOOR_N to the decade above the peak.
   const force = document.getElementById('plot-force');
   let peak = 0, peakT = 0;
-  for (const s of samples) if (s[F.peak_force_n] > peak) { peak = s[F.peak_force_n]; peakT = s[F.t_s]; }
-  forceTop = 10 ** Math.max(0, Math.ceil(Math.log10(Math.max(peak, 1))));
-  const fkey = tethered ? 'f' : 'none';
+  let soilPeak = 0;
+  for (const s of samples) {
+    if (s[F.peak_force_n] > peak) { peak = s[F.peak_force_n]; peakT = s[F.t_s]; }
+    soilPeak = Math.max(soilPeak, s[F.soil_tether_force_n]);
+  }
+  forceTop = 10 ** Math.max(0, Math.ceil(Math.log10(Math.max(peak, soilPeak, 1))));
+  // The connection force on a and b, and beside it the soil's force on the tether.
+  const fkey = tethered ? 'f+soil' : 'none';
   clear(force, fkey);
-  const u = chart(force, fkey, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, undefined, 'b')],
+  const u = chart(force, fkey, [A('a', COLOR_A, undefined, 'a'), A('b', COLOR_B, undefined, 'b'), A('soil on tether', COLOR_SOIL, undefined, 'soil')],
     tethered ? 'force (N)' : 'no tether', { distr: 3, log: 10, range: () => [FORCE_FLOOR_N, forceTop] }, 't (s)', 'N', true);
   const floor = (v) => Math.max(FORCE_FLOOR_N, v);
-  u.setData([t, samples.map((s) => floor(s[F.force_a_n])), samples.map((s) => floor(s[F.force_b_n]))]);
+  u.setData([t, samples.map((s) => floor(s[F.force_a_n])), samples.map((s) => floor(s[F.force_b_n])),
+    samples.map((s) => (s[F.soil_tether_force_n] > 0 ? floor(s[F.soil_tether_force_n]) : null))]);
   document.getElementById('force-peak').textContent = tethered && peak > 0
     ? `: peak ${peak.toFixed(2)} N at ${peakT.toFixed(2)} s` : '';
 }

@@ -39,7 +39,7 @@ function sendFrame() {
   sent = replay.sample_count_until(run, time);
   postMessage({
     type: 'frame', runId, steps: at, time, frame, samples,
-    detectors: replay.detectors(run, at), tether: replay.tether(run, at),
+    detectors: replay.detectors(run, at), tether: replay.tether(run, at), touching: [],
     params: { oc: replay.oc(run), tethered: info.tethered, recorded: true }, failed: null,
     stateHash: '', hashSteps: -1, awake: null, dt: info.dt, studySteps: info.studySteps,
     busyMs: 0, marks: replay.marks_until(run, time),

@@ -3,12 +3,14 @@
 // defaults come from the core's contract (the wasm `contract()`), not from here.
 
 export const SPEEDS = [0.25, 0.5, 1, 2, 4];
+/** The study's tether geometry, the contract's first (left out of the address). */
+let contract_geometry_default = 'equator';
 const $ = (id) => document.getElementById(id);
 
 /** The default settings of `contract`. */
 export function defaults(contract) {
   const d = contract.defaults;
-  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1, sleep: true, shade: 'height', preset: d.preset };
+  return { vx: d.vx_mm_s, vy: d.vy_mm_s, tether: d.tethered, compare: d.compare, speed: 1, sleep: true, shade: 'height', preset: d.preset, geometry: contract.tether_geometries[0][0] };
 }
 
 /** Reads the settings from the URL; invalid values are clamped or refused, with a message. */
@@ -57,6 +59,12 @@ export function settingsFromUrl(contract) {
     if (t === '0' || t === 'false') s.sleep = false;
     else if (t !== '1' && t !== 'true') notes.push(`sleep=${t} is not 0 or 1; grains at rest sleep.`);
   }
+  // Where the tether attaches and how it starts: one of the contract's geometries.
+  if (q.has('geometry')) {
+    const t = q.get('geometry').slice(0, 24);
+    if (contract.tether_geometries.some(([name]) => name === t)) s.geometry = t;
+    else notes.push(`geometry=${t} is not one of ${contract.tether_geometries.map(([n]) => n).join(', ')}; using the study's (${s.geometry}).`);
+  }
   // The live bed: one of the contract's presets (`preset=reduced` for the old one).
   if (q.has('preset')) {
     const t = q.get('preset').slice(0, 24);
@@ -88,12 +96,20 @@ export function writeUrl(settings) {
   });
   if (!settings.sleep) q.set('sleep', '0');
   q.set('preset', settings.preset);
+  if (settings.geometry !== contract_geometry_default) q.set('geometry', settings.geometry);
   if (settings.replay) q.set('replay', settings.replay);
   history.replaceState(null, '', `${location.pathname}?${q}`);
 }
 
 /** Gives the sliders the contract's ranges and step, and the captions its numbers. */
 export function applyLimits(contract) {
+  contract_geometry_default = contract.tether_geometries[0][0];
+  $('geometry').replaceChildren(...contract.tether_geometries.map(([name, label]) => {
+    const o = document.createElement('option');
+    o.value = name;
+    o.textContent = label;
+    return o;
+  }));
   $('preset').replaceChildren(...contract.presets.map((p) => {
     const o = document.createElement('option');
     o.value = p.name;
@@ -121,8 +137,9 @@ export function syncControls(settings) {
   $('tethered').checked = settings.compare || settings.tether;
   $('tethered').disabled = settings.compare;
   // A recording has its own settings: the controls show them, fixed.
-  for (const id of ['vx', 'vy', 'compare', 'preset']) $(id).disabled = Boolean(settings.replay);
+  for (const id of ['vx', 'vy', 'compare', 'preset', 'geometry']) $(id).disabled = Boolean(settings.replay);
   $('preset').value = settings.preset;
+  $('geometry').value = settings.geometry;
   $('tethered-row').classList.toggle('dimmed', settings.compare);
   $('tethered-note').textContent = settings.compare ? '(both shown)' : '(single run)';
   $('metrics-panel').hidden = !settings.compare;

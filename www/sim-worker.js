@@ -54,7 +54,8 @@ function sendFrame() {
   }
   postMessage({
     type: 'frame', runId, steps: demo.steps(), time: demo.time_s(), frame, samples,
-    detectors: demo.detectors(), tether: demo.tether(), params: demo.params(), failed,
+    detectors: demo.detectors(), tether: demo.tether(), touching: Array.from(demo.tether_touching()),
+    params: demo.params(), failed,
     stateHash: hash, hashSteps, awake: demo.awake_fraction(), dt: demo.dt_s(),
     studySteps: demo.study_steps(), busyMs, marks: demo.marks(),
   }, [frame.buffer, samples.buffer]);

@@ -12,6 +12,8 @@ import { Raster } from './raster.js';
 // deficiencies), and away from the grains' blue-teal-yellow ramp.
 export const COLOR_A = '#8cc8ff';
 export const COLOR_B = '#f26b52';
+/** The tether's rods where they touch grains, and the soil's force on the tether. */
+export const COLOR_SOIL = '#e05cff';
 /** Track older than this before the time shown is drawn faint (s). */
 export const TRACK_WINDOW_S = 5;
 
@@ -103,11 +105,11 @@ const colourOf = (t) => RAMP[Math.max(0, Math.min(BUCKETS - 1, Math.floor(t * BU
 
 /** '#rrggbb' as [r, g, b]. */
 const hexRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-const RGB_A = hexRgb(COLOR_A), RGB_B = hexRgb(COLOR_B), RGB_TETHER = [236, 236, 236];
+const RGB_A = hexRgb(COLOR_A), RGB_B = hexRgb(COLOR_B), RGB_TETHER = [236, 236, 236], RGB_SOIL = hexRgb(COLOR_SOIL);
 
 const topRaster = new Raster(), obliqueRaster = new Raster();
 
-export function drawTop(cv, view, frame, det, tether) {
+export function drawTop(cv, view, frame, det, tether, touching = []) {
   const { g, w: W, h: H, dpr } = fit(cv);
   const { groove, samples, contract, F } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
@@ -185,14 +187,16 @@ export function drawTop(cv, view, frame, det, tether) {
     g.restore();
   }
   // Tether and detectors.
-  if (tether.length) {
-    g.strokeStyle = '#f5f5f5';
-    g.lineWidth = 2;
+  // Rods touching grains are drawn thicker, in the soil's colour.
+  for (let j = 0; j + 3 < tether.length; j += 3) {
+    const [x0, z0] = P(tether[j], tether[j + 2]);
+    const [x1, z1] = P(tether[j + 3], tether[j + 5]);
+    const onSoil = touching[j / 3] > 0;
+    g.strokeStyle = onSoil ? COLOR_SOIL : '#f5f5f5';
+    g.lineWidth = onSoil ? 4 : 2;
     g.beginPath();
-    for (let j = 0; j < tether.length; j += 3) {
-      const [x, z] = P(tether[j], tether[j + 2]);
-      if (j === 0) g.moveTo(x, z); else g.lineTo(x, z);
-    }
+    g.moveTo(x0, z0);
+    g.lineTo(x1, z1);
     g.stroke();
   }
   for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
@@ -240,10 +244,12 @@ export const MARK_STYLE = {
   wall: { glyph: 'square', label: 'wall' },
   taut: { glyph: 'diamond', label: 'taut' },
   peak_force: { glyph: 'diamond', label: 'peak' },
+  tether_soil: { glyph: 'square', label: 'soil' },
 };
 
-/** The colour of a mark: its detector's, white for the tether's. */
+/** The colour of a mark: its detector's, white for the tether's, the soil's colour for the tether's first touch of the soil. */
 export function markColour(m) {
+  if (m.kind === 'tether_soil') return COLOR_SOIL;
   return m.detector === 0 ? COLOR_A : m.detector === 1 ? COLOR_B : '#f5f5f5';
 }
 
@@ -367,7 +373,7 @@ export function bindCamera(cv, redraw) {
   cv.addEventListener('dblclick', () => { Object.assign(camera, CAMERA_HOME); redraw(); });
 }
 
-export function drawOblique(cv, view, frame, det, tether) {
+export function drawOblique(cv, view, frame, det, tether, touching = []) {
   const { g, w: W, h: H, dpr } = fit(cv);
   const { groove, contract } = view;
   const STRIDE = contract.frame_stride, L = contract.detectors;
@@ -424,7 +430,8 @@ export function drawOblique(cv, view, frame, det, tether) {
   for (let j = 0; j + 3 < tether.length; j += 3) {
     const [a0, b0, d0] = dev(tether[j], tether[j + 1], tether[j + 2]);
     const [a1, b1, d1] = dev(tether[j + 3], tether[j + 4], tether[j + 5]);
-    obliqueRaster.capsule(a0, b0, d0, a1, b1, d1, 1.4 * dpr, RGB_TETHER);
+    const onSoil = touching[j / 3] > 0;
+    obliqueRaster.capsule(a0, b0, d0, a1, b1, d1, (onSoil ? 2.2 : 1.4) * dpr, onSoil ? RGB_SOIL : RGB_TETHER);
   }
   obliqueRaster.end(g);
   centres.forEach(([a, b], i) => label(g, i, a / dpr, b / dpr));

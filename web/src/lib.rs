@@ -22,6 +22,7 @@ use tetherdem::marks::{marks, Mark, TAUT_FORCE_N};
 use tetherdem::metrics::METRIC_INFO;
 use tetherdem::replay::{Player, Replay};
 use tetherdem::run::{csv_header, sample_field, Run, Sample, SampleField};
+use tetherdem::params::TetherGeometry;
 use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
 
@@ -50,6 +51,10 @@ pub struct DemoParams {
     /// bed (see [`PAGE_PRESETS`]).
     #[serde(default = "preset_by_default")]
     pub preset: Scale,
+    /// Where the tether attaches and how it starts (default: the study's, at the
+    /// equators, straight; see [`TetherGeometry`]).
+    #[serde(default)]
+    pub tether_geometry: TetherGeometry,
 }
 
 fn sleep_by_default() -> bool {
@@ -122,6 +127,7 @@ impl Default for DemoParams {
             tethered: true,
             sleep: true,
             preset: preset_by_default(),
+            tether_geometry: TetherGeometry::default(),
         }
     }
 }
@@ -178,6 +184,7 @@ impl DemoParams {
         // The preset's duration (20 s) stays: the runs record their last sample there,
         // as `tetherdem paper`'s, and go on when the visitor keeps them running.
         let mut s = Scenario::for_condition(self.preset, &oc);
+        self.tether_geometry.apply(&mut s.tether);
         s.name = "demo".into();
         s.sleep.enabled = self.sleep;
         s
@@ -194,7 +201,7 @@ pub const FRAME_STRIDE: usize = 5;
 /// The fields of one sample of [`Demo::samples_since`], in order, by their names in
 /// the core's declaration ([`tetherdem::run::SAMPLE_FIELDS`]): the page reads them by
 /// name from the contract.
-pub const PAGE_FIELDS: [&str; 10] = [
+pub const PAGE_FIELDS: [&str; 12] = [
     "t_s",
     "a_x_m",
     "a_y_m",
@@ -205,10 +212,12 @@ pub const PAGE_FIELDS: [&str; 10] = [
     "force_a_n",
     "force_b_n",
     "peak_force_n",
+    "soil_tether_force_n",
+    "tether_contacts",
 ];
 
 /// The core's declaration of each of [`PAGE_FIELDS`].
-fn page_fields() -> [&'static SampleField; 10] {
+fn page_fields() -> [&'static SampleField; 12] {
     // Every name is the core's (a test holds them together).
     PAGE_FIELDS.map(|n| sample_field(n).unwrap_or(&tetherdem::run::SAMPLE_FIELDS[0]))
 }
@@ -273,6 +282,8 @@ pub struct Contract {
     pub metric_info: Vec<MetricHelp>,
     /// A connection force above this marks the tether jerking taut (N).
     pub taut_force_n: f64,
+    /// The tether geometries the page offers, the study's first: (name, label).
+    pub tether_geometries: Vec<(String, String)>,
 }
 
 /// One metric's description (see [`tetherdem::metrics::MetricInfo`]).
@@ -312,6 +323,10 @@ pub fn page_contract() -> Contract {
             preset: d.preset.name().into(),
         },
         presets: page_presets(),
+        tether_geometries: TetherGeometry::ALL
+            .iter()
+            .map(|g| (g.name().to_string(), g.label().to_string()))
+            .collect(),
         mark_interval_s: MARK_INTERVAL_S,
         tether_rods: s.tether.segments,
         output_interval_s: s.output_interval_s,
@@ -559,21 +574,31 @@ impl Demo {
         })
     }
 
+    /// Grains touching each rod of the tether at the end of the last step (0 for a
+    /// rod off the soil); empty when untethered.
+    pub fn tether_touching(&self) -> Vec<u16> {
+        self.run
+            .world
+            .tether()
+            .map_or_else(Vec::new, |t| t.rod_touching.clone())
+    }
+
     /// Number of samples recorded (one per 0.05 s).
     pub fn sample_count(&self) -> usize {
         self.run.samples.len()
     }
 
     /// Samples from index `from` on, [`PAGE_FIELDS`] each: t (s), a x y z,
-    /// b x y z (m), connection force on a and b (N), and the largest connection
-    /// force at either end since the previous sample (N).
+    /// b x y z (m), connection force on a and b (N), the largest connection
+    /// force at either end since the previous sample (N), the soil's force on the
+    /// tether (N) and its grain–rod contacts.
     pub fn samples_since(&self, from: usize) -> Vec<f64> {
         sample_values(&self.run, from)
     }
 
     /// The run's marked moments so far, in time order (see [`tetherdem::marks`]):
     /// `[{kind, detector, t_s, pos_m, wall, value}]`, `kind` one of "touchdown",
-    /// "hop_top", "wall", "taut", "peak_force".
+    /// "hop_top", "wall", "taut", "peak_force", "tether_soil".
     pub fn marks(&self) -> Result<JsValue, JsValue> {
         serde_wasm_bindgen::to_value(&marks(&self.run.events, &self.run.samples)).map_err(js_err)
     }

@@ -85,3 +85,17 @@ fn wall_material_forms() {
         "{err}"
     );
 }
+
+/// Each `tether-*.toml` is the full preset with the named tether geometry of
+/// `core/docs/tether-soil.md` (the page's and the report's).
+#[test]
+fn tether_geometry_scenarios_are_the_named_geometries() {
+    use tetherdem::params::TetherGeometry;
+    for g in &TetherGeometry::ALL[1..] {
+        let s = load(&format!("tether-{}.toml", g.name()));
+        let mut want = Scenario::preset(Scale::Full);
+        g.apply(&mut want.tether);
+        want.name = format!("full, tether {}", g.name());
+        assert_eq!(s, want, "tether-{}.toml", g.name());
+    }
+}

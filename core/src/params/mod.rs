@@ -432,6 +432,67 @@ pub enum TetherShape {
     Draped,
 }
 
+/// The tether geometries measured in `core/docs/tether-soil.md`, by name: what the
+/// page offers and the `core/scenarios/tether-*.toml` files set.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TetherGeometry {
+    /// The study's: attached at the equators, straight (0.1 m above the bed).
+    #[default]
+    Equator,
+    /// Attached at the detectors' lowest points, straight, just clear of the grains.
+    Lowest,
+    /// At the lowest points with 0.1 m of slack, draped on the bed, moving with the
+    /// detectors at the start.
+    DrapedLowest,
+    /// At the equators with 0.1 m of slack, draped (hanging down onto the bed).
+    DrapedEquator,
+}
+
+impl TetherGeometry {
+    /// Every geometry, the study's first.
+    pub const ALL: [TetherGeometry; 4] = [
+        TetherGeometry::Equator,
+        TetherGeometry::Lowest,
+        TetherGeometry::DrapedLowest,
+        TetherGeometry::DrapedEquator,
+    ];
+
+    /// Its name, as in scenario files and the page's address.
+    pub fn name(self) -> &'static str {
+        match self {
+            TetherGeometry::Equator => "equator",
+            TetherGeometry::Lowest => "lowest",
+            TetherGeometry::DrapedLowest => "draped-lowest",
+            TetherGeometry::DrapedEquator => "draped-equator",
+        }
+    }
+
+    /// In words, for a reader.
+    pub fn label(self) -> &'static str {
+        match self {
+            TetherGeometry::Equator => "the study's: at the equators, straight",
+            TetherGeometry::Lowest => "at the lowest points, straight",
+            TetherGeometry::DrapedLowest => "at the lowest points, 0.1 m slack, draped on the bed",
+            TetherGeometry::DrapedEquator => "at the equators, 0.1 m slack, draped on the bed",
+        }
+    }
+
+    /// Sets the attachment angle, slack and shape of `t` to this geometry's (the
+    /// other keys stay).
+    pub fn apply(self, t: &mut TetherParams) {
+        let (angle, slack, shape) = match self {
+            TetherGeometry::Equator => (0.0, 0.0, TetherShape::Straight),
+            TetherGeometry::Lowest => (90.0, 0.0, TetherShape::Straight),
+            TetherGeometry::DrapedLowest => (90.0, 0.1, TetherShape::Draped),
+            TetherGeometry::DrapedEquator => (0.0, 0.1, TetherShape::Draped),
+        };
+        t.attach_below_equator_deg = angle;
+        t.slack_m = slack;
+        t.initial_shape = shape;
+    }
+}
+
 /// How the tether's nodes move at the start of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
