@@ -448,3 +448,76 @@ fn paper_refuses_bad_conditions() {
     }
     assert!(!d.join("x").exists(), "nothing may be written");
 }
+
+/// `paper --set` puts a tether geometry into every condition's scenario (its
+/// manifests record it, a resume keeps it), its comparison reports the tether on the
+/// soil, and a value out of range is refused naming the field before anything is
+/// written; `run` prints the tether's contact with the soil.
+#[test]
+fn paper_and_run_take_the_tether_geometry() {
+    let d = tmp("cli_geometry");
+    let cache = d.join("cache");
+    let bad = d.join("bad");
+    let res = tetherdem(&[
+        w("paper"),
+        w("--scale"),
+        w("calibrated"),
+        w("--oc"),
+        w("1,2"),
+        w("--duration"),
+        w("0.3"),
+        w("--set"),
+        w("tether.attach_below_equator_deg=120"),
+        w("--out"),
+        bad.as_os_str(),
+        w("--cache"),
+        cache.as_os_str(),
+    ]);
+    assert!(!res.ok);
+    assert!(
+        res.stderr.contains("tether.attach_below_equator_deg") && res.stderr.contains("0 to 90"),
+        "{}",
+        res.stderr
+    );
+    assert!(!bad.exists(), "a refused study wrote {}", bad.display());
+    let out = d.join("paper");
+    let res = tetherdem(&[
+        w("paper"),
+        w("--scale"),
+        w("calibrated"),
+        w("--oc"),
+        w("1,2"),
+        w("--duration"),
+        w("0.3"),
+        w("--set"),
+        w("tether.attach_below_equator_deg=90"),
+        w("--out"),
+        out.as_os_str(),
+        w("--cache"),
+        cache.as_os_str(),
+    ]);
+    assert!(res.ok, "paper: {}", res.stderr);
+    let manifest =
+        std::fs::read_to_string(out.join("runs/oc2-seed1/manifest.json")).expect("manifest");
+    assert!(
+        manifest.contains("tether.attach_below_equator_deg") && manifest.contains("tether_soil"),
+        "{manifest}"
+    );
+    let md = std::fs::read_to_string(out.join("comparison.md")).expect("comparison.md");
+    assert!(md.contains("The tether on the soil"), "{md}");
+    let header = std::fs::read_to_string(out.join("oc2.csv")).expect("oc2.csv");
+    assert!(header
+        .lines()
+        .next()
+        .is_some_and(|h| h.ends_with("soil_tether_force_n,pull_between_n,soil_through_tether_n")));
+    let scen = d.join("lowest.toml");
+    std::fs::write(
+        &scen,
+        "preset = \"calibrated\"\nduration_s = 0.3\n[tether]\nattach_below_equator_deg = 90.0\n",
+    )
+    .expect("scenario");
+    let res = tetherdem(&[w("run"), scen.as_os_str(), w("--out"), d.join("run").as_os_str()]);
+    assert!(res.ok, "run: {}", res.stderr);
+    println!("{}", res.stdout);
+    assert!(res.stdout.contains("tether on the soil"), "{}", res.stdout);
+}
