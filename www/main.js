@@ -1015,6 +1015,9 @@ window.tetherdem = {
       running,
       grains: grainCount,
       tether_nodes: latest ? latest.tether.length / 3 : 0,
+      tether_geometry: latest && latest.params ? latest.params.tether_geometry : null,
+      // Grains touching each rod, as drawn (rods on the soil are violet).
+      tether_touching: latest && latest.touching ? latest.touching : [],
       realtime_factor: perf.rtf,
       fps: perf.fps,
       draw_ms: perf.drawMs,

@@ -62,8 +62,12 @@ mod tests {
     /// the tether's length.
     #[test]
     fn an_arch_keeps_every_rod_at_its_rest_length() {
-        for (rods, chord, length) in [(10, 0.4, 0.5), (10, 0.45, 0.5), (7, 0.1, 0.5), (2, 0.3, 0.5)]
-        {
+        for (rods, chord, length) in [
+            (10, 0.4, 0.5),
+            (10, 0.45, 0.5),
+            (7, 0.1, 0.5),
+            (2, 0.3, 0.5),
+        ] {
             let a = DVec3::new(0.3, 0.1, 0.75);
             let b = a + DVec3::new(0.0, 0.0, chord);
             let p = arched_nodes(a, b, rods, length);

@@ -626,6 +626,35 @@ async function main() {
       }
     });
 
+    // The tether's geometry from the URL: at the lowest points it meets the soil
+    // within the first second; its rods on the soil are drawn in the soil's colour,
+    // its first touch is a mark, and the force plot traces the soil's force on it.
+    await check('URL geometry=lowest: the tether meets the soil, drawn, marked and plotted', 40_000, async () => {
+      const p2 = await context.newPage();
+      watch(p2, 'geometry');
+      try {
+        await p2.goto(pageUrl('?geometry=lowest&compare=0&tether=1&speed=4'), { waitUntil: 'load' });
+        await waitReady(p2, 15_000);
+        assert((await p2.locator('#geometry').inputValue()) === 'lowest', 'the Tether control does not show lowest');
+        const s = await waitForState(p2, (x) => x.marks.some((m) => m.kind === 'tether_soil'), 30_000,
+          'a first-touch mark');
+        assert(s.tether_geometry === 'lowest', `the run's geometry is ${s.tether_geometry}`);
+        assert(s.tether_touching.length === s.tether_nodes - 1, `${s.tether_touching.length} rod flags for ${s.tether_nodes} nodes`);
+        const touch = s.marks.find((m) => m.kind === 'tether_soil');
+        assert(touch.t_s < 1, `first touch at ${touch.t_s} s`);
+        const series = await p2.evaluate(() => [...document.querySelectorAll('#plot-force .chart')].length);
+        assert(series >= 1, 'no force plot');
+        await p2.goto(pageUrl('?geometry=sideways'), { waitUntil: 'load' });
+        await waitReady(p2, 15_000);
+        const text = (await p2.locator('#message').innerText()).trim();
+        assert(text.includes('geometry=sideways'), `message: ${text}`);
+        const d = await state(p2);
+        assert(d.tether_geometry === 'equator', `fell back to ${d.tether_geometry}`);
+      } finally {
+        await p2.close().catch(() => {});
+      }
+    });
+
     // h2. Numbers in the URL are plain decimals, rounded to the sliders' step.
     await check('URL vx=0x10 is refused, vy=-123.456 is rounded to -120 (with a message)', 25_000, async () => {
       const p4 = await context.newPage();

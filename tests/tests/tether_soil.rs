@@ -54,10 +54,7 @@ fn tether_geometry_out_of_range_is_refused_naming_the_field() {
                 s.tether.initial_shape = TetherShape::Arched;
             }),
         ),
-        (
-            "tether.initial_shape",
-            Box::new(|s| s.tether.slack_m = 0.1),
-        ),
+        ("tether.initial_shape", Box::new(|s| s.tether.slack_m = 0.1)),
         (
             "tether.drape_damping_per_s",
             Box::new(|s| s.tether.drape_damping_per_s = -1.0),
@@ -116,7 +113,10 @@ fn attachments_at_the_lowest_points_set_the_spacing_and_start_free_of_tension() 
     let rest = s.tether.length_m / s.tether.segments as f64;
     for p in t.pos.windows(2) {
         let l = (p[1] - p[0]).length();
-        assert!((l - rest).abs() < 1e-12 * rest, "rod {l} against rest {rest}");
+        assert!(
+            (l - rest).abs() < 1e-12 * rest,
+            "rod {l} against rest {rest}"
+        );
     }
     assert!((t.length() - s.tether.length_m).abs() < 1e-12);
 }
@@ -144,7 +144,11 @@ fn a_draped_tether_rests_on_the_bed_before_release() {
     let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
     let d = run.drape.expect("draped");
     let w = &run.world;
-    assert_eq!((w.time_s(), w.steps()), (0.0, 0), "the run starts after the drape");
+    assert_eq!(
+        (w.time_s(), w.steps()),
+        (0.0, 0),
+        "the run starts after the drape"
+    );
     let t = w.tether().expect("tethered");
     let (r_rod, r_grain) = (t.radius, 0.5 * s.grains.diameter_m);
     let mut worst: f64 = 0.0;
@@ -170,7 +174,10 @@ fn a_draped_tether_rests_on_the_bed_before_release() {
     // their spread about it is what the drape left (below the rest speed).
     let v0 = DVec3::from_array(s.detectors.velocity_m_s);
     let spread = t.vel.iter().map(|v| (*v - v0).length()).fold(0.0, f64::max);
-    assert!(spread < 1e-12, "nodes not moving with the detectors: {spread}");
+    assert!(
+        spread < 1e-12,
+        "nodes not moving with the detectors: {spread}"
+    );
 }
 
 /// With its ends at the detectors' lowest points (straight, 5 mm above the grain
@@ -194,7 +201,11 @@ fn a_tether_at_the_lowest_points_touches_the_soil_within_a_second() {
         );
         t.first_touch_s
     };
-    assert_eq!(first_touch(&s), None, "the equatorial tether touched the soil");
+    assert_eq!(
+        first_touch(&s),
+        None,
+        "the equatorial tether touched the soil"
+    );
     s.tether.attach_below_equator_deg = 90.0;
     let t = first_touch(&s).expect("the tether never touched the soil");
     assert!(t < 1.0);
@@ -264,18 +275,27 @@ fn the_tether_soil_spells_and_their_mark() {
     let spells = &run.events.tether_soil;
     println!("{sum:?}\n{} spells", spells.len());
     assert!(sum.contact_share > 0.0 && sum.contact_share <= 1.0);
-    assert_eq!(sum.first_touch_s, Some(0.0), "draped: on the soil from the start");
+    assert_eq!(
+        sum.first_touch_s,
+        Some(0.0),
+        "draped: on the soil from the start"
+    );
     for w in spells.windows(2) {
         let end = w[0].t_end_s.expect("an earlier spell ended");
         assert!(end < w[1].t_start_s);
     }
     let m = marks(&run.events, &run.samples);
-    let touch: Vec<_> = m.iter().filter(|m| m.kind == MarkKind::TetherSoil).collect();
+    let touch: Vec<_> = m
+        .iter()
+        .filter(|m| m.kind == MarkKind::TetherSoil)
+        .collect();
     assert_eq!(touch.len(), 1);
     assert_eq!(touch[0].t_s, spells[0].t_start_s);
     let csv = run.events.csv();
     assert_eq!(
-        csv.lines().filter(|l| l.starts_with("tether,soil,")).count(),
+        csv.lines()
+            .filter(|l| l.starts_with("tether,soil,"))
+            .count(),
         spells.len()
     );
     // The per-sample split adds up: pull and push are the halves of F_a ∓ F_b.
@@ -320,7 +340,10 @@ fn a_tether_at_the_lowest_points_starts_clear_of_the_grains() {
         1e3 * gap
     );
     assert!(equator > gap);
-    assert!(worst >= gap * (1.0 - 1e-6), "a rod starts within the gap of a grain");
+    assert!(
+        worst >= gap * (1.0 - 1e-6),
+        "a rod starts within the gap of a grain"
+    );
     assert!(worst < gap * 1.01, "lifted more than needed");
     run.advance(200).expect("the first steps run");
 }

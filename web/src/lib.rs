@@ -20,9 +20,9 @@ use tetherdem::bed_csv::{parse_bed, parse_contacts};
 use tetherdem::comparison::PairComparison;
 use tetherdem::marks::{marks, Mark, TAUT_FORCE_N};
 use tetherdem::metrics::METRIC_INFO;
+use tetherdem::params::TetherGeometry;
 use tetherdem::replay::{Player, Replay};
 use tetherdem::run::{csv_header, sample_field, Run, Sample, SampleField};
-use tetherdem::params::TetherGeometry;
 use tetherdem::{ContactRecord, GrainRecord, OperatingCondition, Scale, Scenario};
 use wasm_bindgen::prelude::*;
 

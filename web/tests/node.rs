@@ -6,6 +6,7 @@ use tetherdem::comparison::PairComparison;
 use tetherdem::golden::REDUCED_OC2_HASH;
 use tetherdem::marks::{marks, Mark};
 use tetherdem::metrics::Metrics;
+use tetherdem::params::TetherGeometry;
 use tetherdem::run::Run;
 use tetherdem::{GrainRecord, Scale};
 use tetherdem_web::{
@@ -36,6 +37,7 @@ fn params(vx: f64, vy: f64, tethered: bool) -> JsValue {
         tethered,
         sleep: true,
         preset: Scale::Reduced,
+        tether_geometry: TetherGeometry::Equator,
     })
     .expect("serialises")
 }
@@ -127,6 +129,7 @@ fn set_params_restarts_and_refuses_bad_values() {
             tethered: false,
             sleep: true,
             preset: Scale::Reduced,
+            tether_geometry: TetherGeometry::Equator,
         }
     );
     // The preset is the bed's: another preset needs a new demo on its bed, and the
@@ -239,6 +242,7 @@ fn compare_metrics_of_two_demos_equal_the_core_comparison() {
             tethered,
             sleep: true,
             preset: Scale::Reduced,
+            tether_geometry: TetherGeometry::Equator,
         };
         let mut r = Run::with_contacts(&p.scenario(), &grains, &[]).expect("run");
         for _ in 0..n {
@@ -320,6 +324,7 @@ fn a_study_replay_gives_back_the_recorded_runs() {
             tethered,
             sleep: true,
             preset: Scale::Reduced,
+            tether_geometry: TetherGeometry::Equator,
         };
         let mut s = p.scenario();
         s.duration_s = 0.6;
@@ -427,4 +432,36 @@ fn lane_registers_equal_the_scalar_ieee_operations() {
         Ok(n) => assert_eq!(n, 5000 * 16, "every case compared"),
         Err(e) => panic!("{e}"),
     }
+}
+
+/// The tether geometry reaches the run through the page's settings: at the lowest
+/// points the tether's ends sit a radius below the detectors' centres (on the small
+/// loose bed, whose grains it clears), the per-rod contact flags have one entry per
+/// rod, and the soil's force on the tether is a page field.
+#[wasm_bindgen_test]
+fn the_tether_geometry_reaches_the_run() {
+    let p = serde_wasm_bindgen::to_value(&DemoParams {
+        vx_mm_s: 300.0,
+        vy_mm_s: -100.0,
+        tethered: true,
+        sleep: true,
+        preset: Scale::Reduced,
+        tether_geometry: TetherGeometry::Lowest,
+    })
+    .expect("serialises");
+    let mut d = Demo::new(&bed(), "", p).expect("demo");
+    let det = d.detectors();
+    let t = d.tether();
+    let r = det[DETECTOR_LAYOUT.radius];
+    assert!(
+        (det[1] - t[1] - r).abs() < 1e-12,
+        "end a {} below a's centre",
+        det[1] - t[1]
+    );
+    assert_eq!(d.tether_touching().len(), t.len() / 3 - 1);
+    assert!(PAGE_FIELDS.contains(&"soil_tether_force_n"));
+    d.advance(50).expect("steps");
+    let c = page_contract();
+    assert_eq!(c.tether_geometries.len(), TetherGeometry::ALL.len());
+    assert_eq!(c.tether_geometries[0].0, "equator");
 }

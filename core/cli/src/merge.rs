@@ -660,7 +660,12 @@ fn tether_soil_table(study: &Shards) -> String {
         let first = if touched.is_empty() {
             "never".to_string()
         } else {
-            format!("{} ({} of {})", cell(touched.clone(), 2), touched.len(), soil.len())
+            format!(
+                "{} ({} of {})",
+                cell(touched.clone(), 2),
+                touched.len(),
+                soil.len()
+            )
         };
         let peak = done
             .iter()

@@ -7,9 +7,13 @@ use std::path::{Path, PathBuf};
 use tetherdem::metrics::{delta, displacement};
 use tetherdem::run::Sample;
 
-/// Detector a blue, b vermillion (Okabe & Ito's palette: distinct for colour-blind
-/// readers and on white).
-const COLORS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];
+/// Detector a blue, b vermillion, the soil's force on the tether reddish purple
+/// (Okabe & Ito's palette: distinct for colour-blind readers and on white).
+const COLORS: [RGBColor; 3] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(204, 121, 167),
+];
 /// The grid: light lines at the labelled ticks only.
 const GRID: RGBColor = RGBColor(225, 225, 225);
 const NAMES: [&str; 2] = ["a", "b"];
@@ -283,8 +287,8 @@ pub fn comparison_plots(
         panels,
     )?;
 
-    // Connection force against time.
-    let lines = (0..2)
+    // Connection force against time, and the soil's force on the tether beside it.
+    let mut lines: Vec<Line> = (0..2)
         .map(|k| {
             Line::new(
                 t.iter().map(|s| (s.t_s, s.force_n[k])).collect(),
@@ -294,10 +298,21 @@ pub fn comparison_plots(
             )
         })
         .collect();
+    lines.push(Line::new(
+        t.iter()
+            .map(|s| (s.t_s, glam::DVec3::from_array(s.soil_force_n).length()))
+            .collect(),
+        2,
+        false,
+        "soil on the tether".into(),
+    ));
     figure(
         &path("connection_force"),
         (1000, 420),
-        &format!("comparison {id}: OC{} connection force", ocs.1),
+        &format!(
+            "comparison {id}: OC{} connection force and the soil's force on the tether",
+            ocs.1
+        ),
         (1, 1),
         vec![("t (s)".into(), "connection force (N)".into(), lines)],
     )?;

@@ -516,7 +516,12 @@ fn paper_and_run_take_the_tether_geometry() {
         "preset = \"calibrated\"\nduration_s = 0.3\n[tether]\nattach_below_equator_deg = 90.0\n",
     )
     .expect("scenario");
-    let res = tetherdem(&[w("run"), scen.as_os_str(), w("--out"), d.join("run").as_os_str()]);
+    let res = tetherdem(&[
+        w("run"),
+        scen.as_os_str(),
+        w("--out"),
+        d.join("run").as_os_str(),
+    ]);
     assert!(res.ok, "run: {}", res.stderr);
     println!("{}", res.stdout);
     assert!(res.stdout.contains("tether on the soil"), "{}", res.stdout);

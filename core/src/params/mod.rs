@@ -468,13 +468,13 @@ impl TetherGeometry {
         }
     }
 
-    /// In words, for a reader.
+    /// In a few words, for a control's option (the slack of the draped ones is 0.1 m).
     pub fn label(self) -> &'static str {
         match self {
-            TetherGeometry::Equator => "the study's: at the equators, straight",
-            TetherGeometry::Lowest => "at the lowest points, straight",
-            TetherGeometry::DrapedLowest => "at the lowest points, 0.1 m slack, draped on the bed",
-            TetherGeometry::DrapedEquator => "at the equators, 0.1 m slack, draped on the bed",
+            TetherGeometry::Equator => "study: equators, straight",
+            TetherGeometry::Lowest => "lowest points, straight",
+            TetherGeometry::DrapedLowest => "lowest points, draped",
+            TetherGeometry::DrapedEquator => "equators, draped",
         }
     }
 

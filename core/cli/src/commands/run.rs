@@ -9,8 +9,8 @@ use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
-use tetherdem::run::Run;
 use tetherdem::params::TetherShape;
+use tetherdem::run::Run;
 use tetherdem::{ContactRecord, GrainRecord, Scenario, World};
 
 /// Arguments of `tetherdem run`.
