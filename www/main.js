@@ -337,7 +337,7 @@ function describeRun(now, force) {
   if (last) {
     const d = (k) => ['X', 'Y', 'Z'].map((a, i) => `${a} ${movedMm(s, k, i).toFixed(0)}`).join(', ');
     $('plot-disp').setAttribute('aria-label', `Displacement from the start at ${last[F.t_s].toFixed(2)} s: a ${d(0)} mm; b ${d(1)} mm`);
-    $('plot-force').setAttribute('aria-label', `Tether connection force at ${last[F.t_s].toFixed(2)} s: a ${last[F.force_a_n].toFixed(3)} N, b ${last[F.force_b_n].toFixed(3)} N`);
+    $('plot-force').setAttribute('aria-label', `Tether connection force at ${last[F.t_s].toFixed(2)} s: a ${last[F.force_a_n].toFixed(3)} N, b ${last[F.force_b_n].toFixed(3)} N; the soil's force on the tether ${last[F.soil_tether_force_n].toFixed(3)} N`);
   }
 }
 
