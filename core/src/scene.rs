@@ -58,16 +58,17 @@ pub(crate) fn build_detectors(
         .collect();
     let mut bodies = bodies;
     let t = &s.tether;
+    // Lift the pair until every rod clears the grains by the start gap: from the
+    // tether's geometry whether or not it is there, so that an untethered twin
+    // starts where its tethered run does.
+    let lift = clearance_lift(&initial_tether(s, &bodies), g, d.start_gap_m);
+    if lift > 0.0 {
+        for b in &mut bodies {
+            b.translate(DVec3::new(0.0, lift, 0.0));
+        }
+    }
     let tether = t.enabled.then(|| {
         let mut te = initial_tether(s, &bodies);
-        // Lift the pair until every rod clears the grains by the start gap.
-        let lift = clearance_lift(&te, g, d.start_gap_m);
-        if lift > 0.0 {
-            for b in &mut bodies {
-                b.translate(DVec3::new(0.0, lift, 0.0));
-            }
-            te = initial_tether(s, &bodies);
-        }
         if t.initial_velocity == TetherStart::Detectors {
             move_with_detectors(&mut te, &bodies);
         }

@@ -367,3 +367,30 @@ fn a_tether_can_start_at_rest() {
     let v = run.world.detectors()[0].velocity();
     assert_eq!(v, DVec3::from_array(s.detectors.velocity_m_s));
 }
+
+/// The untethered twin of a run starts where the tethered run does, lift included:
+/// the pair's start is set by the tether's geometry whether or not it is there.
+#[test]
+fn the_untethered_twin_starts_where_the_tethered_run_does() {
+    let oc = OperatingCondition::get(2).expect("OC 2 exists");
+    let mut s = Scenario::for_condition(Scale::Reduced, &oc);
+    s.bed.seed = 3;
+    s.tether.attach_below_equator_deg = 90.0;
+    let bed = prepare_bed(&s, &mut |_| {}).expect("the reduced bed prepares");
+    let start = |s: &Scenario| {
+        let run = Run::with_contacts(s, &bed.grains, &bed.contacts).expect("valid");
+        let d = run.world.detectors();
+        [d[0].position(), d[1].position()]
+    };
+    let tethered = start(&s);
+    s.tether.enabled = false;
+    let untethered = start(&s);
+    s.tether.attach_below_equator_deg = 0.0;
+    let study = start(&s);
+    println!(
+        "start heights: tethered {:.4}/{:.4} m, untethered {:.4}/{:.4} m, the study's {:.4}/{:.4} m",
+        tethered[0].y, tethered[1].y, untethered[0].y, untethered[1].y, study[0].y, study[1].y
+    );
+    assert_eq!(tethered, untethered);
+    assert!(tethered[0].y > study[0].y, "the lowest-point tether needed a lift here");
+}

@@ -151,9 +151,10 @@ COLOURS = {'equator': '#444444', 'lowest': '#1f77b4', 'draped-lowest': '#d62728'
 def full_table():
     """Comparison 1 on the full bed, seed 1, first 3 s; the study's geometry from the
     committed full-scale run."""
-    text = ('| geometry | tethered run on the soil (% of samples) | most grain–rod contacts in a sample '
-            '| peak soil force on the tether (N, samples) | peak connection force (N) | max ΔX/ΔY/ΔZ (mm) |\n'
-            '|---|---|---|---|---|---|\n')
+    text = ('| geometry | tethered run on the soil (% of steps; of samples) | first touch (s) | most grain–rod contacts '
+            '| soil impulse on the tether (N·s) | peak soil force on it (N) | peak connection force (N) '
+            '| max ΔX/ΔY/ΔZ (mm) | tethered a/b less forward | closer in Z | largest / smallest deviation |\n'
+            '|---|---|---|---|---|---|---|---|---|---|---|\n')
     force, soil = [], []
     for g, label in GEOMETRIES:
         if g == 'equator':
@@ -173,14 +174,30 @@ def full_table():
         for ax in 'xyz':
             dev[ax] = max(abs((t[i][f'{k}_{ax}_m'] - t[0][f'{k}_{ax}_m']) - (u[i][f'{k}_{ax}_m'] - u[0][f'{k}_{ax}_m']))
                           for i in range(n) for k in 'ab') * 1000
+        # The study's signed findings at 3 s: forward travel, final Z gap, axes.
+        dx = [(t[n - 1][f'{k}_x_m'] - t[0][f'{k}_x_m']) - (u[n - 1][f'{k}_x_m'] - u[0][f'{k}_x_m']) for k in 'ab']
+        gap = lambda r, i: abs(r[i]['b_z_m'] - r[i]['a_z_m'])
+        closer = gap(t, n - 1) < gap(u, n - 1)
+        largest = max('xyz', key=lambda a: dev[a]).upper()
+        smallest = min('xyz', key=lambda a: dev[a]).upper()
         share = 100 * sum(r['tether_contacts'] > 0 for r in t) / len(t)
         most = max(r['tether_contacts'] for r in t)
-        sp = max(r.get('soil_tether_force_n', 0.0) for r in t) if 'soil_tether_force_n' in t[0] else None
         peak = max(r['peak_force_n'] for r in t)
-        text += (f"| {label} | {share:.1f} | {most:.0f} | {'–' if sp is None else f'{sp:.2f}'} | {peak:.2f} "
-                 f"| {dev['x']:.1f}/{dev['y']:.1f}/{dev['z']:.1f} |\n")
+        mpath = os.path.join(out, 'full', g, 'runs', 'oc2-seed1', 'manifest.json')
+        soil_m = json.load(open(mpath)).get('tether_soil') if os.path.exists(mpath) else None
+        if soil_m:
+            share_cell = f"{100 * soil_m['contact_share']:.1f}; {share:.1f}"
+            touch = '–' if soil_m['first_touch_s'] is None else f"{soil_m['first_touch_s']:.2f}"
+            imp, sp, most = f"{soil_m['impulse_n_s']:.3f}", f"{soil_m['peak_force_n']:.2f}", soil_m['max_contacts']
+        else:
+            first = next((r['t_s'] for r in t if r['tether_contacts'] > 0), None)
+            share_cell, touch, imp, sp = f'–; {share:.1f}', '–' if first is None else f'{first:.2f}', '–', '–'
+        text += (f"| {label} | {share_cell} | {touch} | {most:.0f} | {imp} | {sp} | {peak:.2f} "
+                 f"| {dev['x']:.1f}/{dev['y']:.1f}/{dev['z']:.1f} "
+                 f"| {'yes' if dx[0] < 0 else 'no'}/{'yes' if dx[1] < 0 else 'no'} ({dx[0]*1000:+.1f}/{dx[1]*1000:+.1f} mm) "
+                 f"| {'yes' if closer else 'no'} | {largest} / {smallest} |\n")
         force.append((g, COLOURS[g], [(r['t_s'], r['peak_force_n']) for r in t]))
-        if sp is not None:
+        if 'soil_tether_force_n' in t[0]:
             soil.append((g, COLOURS[g], [(r['t_s'], r['soil_tether_force_n']) for r in t]))
     os.makedirs(docs, exist_ok=True)
     svg_plot(os.path.join(docs, 'full_connection_force.svg'),
