@@ -77,10 +77,9 @@ impl World {
         };
         // The ends held as fixed points, the detectors out of the world meanwhile.
         let anchors = t.anchors;
-        for e in 0..2 {
-            if let Anchor::Body(k, local) = anchors[e] {
-                let d = &self.detectors[k];
-                t.anchors[e] = Anchor::Fixed(d.pose.transform_point(local));
+        for (held, anchor) in t.anchors.iter_mut().zip(anchors) {
+            if let Anchor::Body(k, local) = anchor {
+                *held = Anchor::Fixed(self.detectors[k].pose.transform_point(local));
             }
         }
         t.vel.iter_mut().for_each(|v| *v = glam::DVec3::ZERO);

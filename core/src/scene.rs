@@ -110,36 +110,33 @@ fn clearance_lift(te: &Tether, g: &Grains, gap: f64) -> f64 {
 /// and at rest.
 fn initial_tether(s: &Scenario, bodies: &[RigidBody]) -> Tether {
     let t = &s.tether;
-    {
-        let [pa, pb] = s.attachment_points();
-        let (a, b) = (bodies[0].position() + pa, bodies[1].position() + pb);
-        let anchors = [Anchor::Body(0, pa), Anchor::Body(1, pb)];
-        let va = bodies[0].point_velocity(a);
-        let (e, rho) = (t.material.youngs_modulus_pa, t.material.density_kg_m3);
-        let te = match t.initial_shape {
-            TetherShape::Straight => Tether::straight(
-                a,
-                b,
-                t.segments,
-                t.diameter_m,
-                e,
-                rho,
-                t.damping_s,
-                va,
-                anchors,
-            ),
-            TetherShape::Arched | TetherShape::Draped => Tether::through(
-                arched_nodes(a, b, t.segments, t.length_m),
-                t.length_m / t.segments as f64,
-                t.diameter_m,
-                e,
-                rho,
-                t.damping_s,
-                va,
-                anchors,
-            ),
-        };
-        te
+    let [pa, pb] = s.attachment_points();
+    let (a, b) = (bodies[0].position() + pa, bodies[1].position() + pb);
+    let anchors = [Anchor::Body(0, pa), Anchor::Body(1, pb)];
+    let va = bodies[0].point_velocity(a);
+    let (e, rho) = (t.material.youngs_modulus_pa, t.material.density_kg_m3);
+    match t.initial_shape {
+        TetherShape::Straight => Tether::straight(
+            a,
+            b,
+            t.segments,
+            t.diameter_m,
+            e,
+            rho,
+            t.damping_s,
+            va,
+            anchors,
+        ),
+        TetherShape::Arched | TetherShape::Draped => Tether::through(
+            arched_nodes(a, b, t.segments, t.length_m),
+            t.length_m / t.segments as f64,
+            t.diameter_m,
+            e,
+            rho,
+            t.damping_s,
+            va,
+            anchors,
+        ),
     }
 }
 

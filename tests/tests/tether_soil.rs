@@ -20,10 +20,13 @@ fn bed_of(s: &Scenario) -> PreparedBed {
     prepare_bed(s, &mut |_| {}).expect("the calibrated bed prepares")
 }
 
+/// A change to a scenario.
+type Change = Box<dyn Fn(&mut Scenario)>;
+
 /// Each new field out of its range is refused, naming the field and the range.
 #[test]
 fn tether_geometry_out_of_range_is_refused_naming_the_field() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut Scenario)>)> = vec![
+    let cases: Vec<(&str, Change)> = vec![
         (
             "tether.attach_below_equator_deg",
             Box::new(|s| s.tether.attach_below_equator_deg = 91.0),
@@ -392,5 +395,8 @@ fn the_untethered_twin_starts_where_the_tethered_run_does() {
         tethered[0].y, tethered[1].y, untethered[0].y, untethered[1].y, study[0].y, study[1].y
     );
     assert_eq!(tethered, untethered);
-    assert!(tethered[0].y > study[0].y, "the lowest-point tether needed a lift here");
+    assert!(
+        tethered[0].y > study[0].y,
+        "the lowest-point tether needed a lift here"
+    );
 }

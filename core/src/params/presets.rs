@@ -211,7 +211,7 @@ impl Scenario {
         match self.tether.attach_below_equator_deg {
             // Out of range (refused by validation, which names it): the equator.
             a if a == 0.0 || !(0.0..=90.0).contains(&a) => 1.0,
-            a if a == 90.0 => 0.0,
+            90.0 => 0.0,
             a => libm::cos(a.to_radians()),
         }
     }
@@ -220,7 +220,7 @@ impl Scenario {
     fn attach_sin(&self) -> f64 {
         match self.tether.attach_below_equator_deg {
             a if a == 0.0 || !(0.0..=90.0).contains(&a) => 0.0,
-            a if a == 90.0 => 1.0,
+            90.0 => 1.0,
             a => libm::sin(a.to_radians()),
         }
     }
