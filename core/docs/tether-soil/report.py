@@ -136,7 +136,8 @@ def svg_plot(path, title, series, y_label, t_max, log=False):
         s.append(f'<line x1="{L-4}" y1="{Y(v)}" x2="{W-R}" y2="{Y(v)}" stroke="#ddd"/>')
         s.append(f'<text x="{L-6}" y="{Y(v)+4}" text-anchor="end">{v:g}</text>')
     for i, (label, colour, pts) in enumerate(series):
-        d = ' '.join(f'{X(t):.1f},{Y(y):.1f}' for t, y in pts if y is not None and (y > 0 or not log))
+        # On a log axis a zero sits on the floor, so a line never bridges a gap.
+        d = ' '.join(f'{X(t):.1f},{Y(y):.1f}' for t, y in pts if y is not None)
         s.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.5" points="{d}"/>')
         s.append(f'<line x1="{W-R+10}" y1="{T+16*i}" x2="{W-R+30}" y2="{T+16*i}" stroke="{colour}" stroke-width="2"/>')
         s.append(f'<text x="{W-R+34}" y="{T+16*i+4}">{label}</text>')
@@ -203,7 +204,7 @@ def full_table():
     svg_plot(os.path.join(docs, 'full_connection_force.svg'),
              'Full bed, Vx 300 mm/s, tethered: largest connection force between samples', force, 'force (N)', 3.0, log=True)
     svg_plot(os.path.join(docs, 'full_soil_force.svg'),
-             "Full bed, Vx 300 mm/s, tethered: the soil's force on the tether", soil, 'force (N)', 3.0, log=True)
+             "Full bed, Vx 300 mm/s, tethered: the soil's force on the tether at the samples", soil, 'force (N)', 3.0, log=True)
     return text
 
 
