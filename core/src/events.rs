@@ -328,8 +328,8 @@ impl Events {
     }
 
     /// The events as CSV text with the header: impacts on the bed, wall contacts,
-    /// then the tether's spells on the soil (detector `tether`), one row each (empty cells where a value does not apply or the
-    /// event still lasts).
+    /// then the tether's spells on the soil (detector `tether`), one row each (empty
+    /// cells where a value does not apply or the event still lasts).
     pub fn csv(&self) -> String {
         let mut out = String::from(EVENTS_CSV_HEADER);
         out.push('\n');

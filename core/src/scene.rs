@@ -1,5 +1,6 @@
 //! Scene setup: the detectors placed just above the bed with the tether between
-//! their attachment points (straight, or arched with its slack), the tether's substeps, and a bed's saved contact histories read out
+//! their attachment points (straight, or arched with its slack), the tether's
+//! substeps, and a bed's saved contact histories read out
 //! and put back.
 
 use crate::contact_constants::ContactConstants;
@@ -61,7 +62,12 @@ pub(crate) fn build_detectors(
     // Lift the pair until every rod clears the grains by the start gap: from the
     // tether's geometry whether or not it is there, so that an untethered twin
     // starts where its tethered run does.
-    let lift = clearance_lift(&initial_tether(s, &bodies), g, d.start_gap_m);
+    // (A disabled tether's keys are not validated: without rods there is no lift.)
+    let lift = if t.segments >= 1 && t.length_m > 0.0 && t.length_m.is_finite() {
+        clearance_lift(&initial_tether(s, &bodies), g, d.start_gap_m)
+    } else {
+        0.0
+    };
     if lift > 0.0 {
         for b in &mut bodies {
             b.translate(DVec3::new(0.0, lift, 0.0));

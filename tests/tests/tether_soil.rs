@@ -6,7 +6,7 @@
 use tetherdem::bed::{prepare_bed, PreparedBed};
 use tetherdem::drape::DRAPE_REST_S;
 use tetherdem::marks::{marks, MarkKind};
-use tetherdem::params::TetherShape;
+use tetherdem::params::{TetherGeometry, TetherShape};
 use tetherdem::run::Run;
 use tetherdem::{DVec3, OperatingCondition, Scale, Scenario};
 
@@ -140,9 +140,7 @@ fn gap_to_grains(w: &tetherdem::World, p: DVec3) -> f64 {
 #[test]
 fn a_draped_tether_rests_on_the_bed_before_release() {
     let mut s = calibrated_oc2();
-    s.tether.attach_below_equator_deg = 90.0;
-    s.tether.slack_m = 0.1;
-    s.tether.initial_shape = TetherShape::Draped;
+    TetherGeometry::DrapedLowest.apply(&mut s.tether);
     let bed = bed_of(&s);
     let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
     let d = run.drape.expect("draped");
@@ -222,9 +220,7 @@ fn a_tether_at_the_lowest_points_touches_the_soil_within_a_second() {
 #[test]
 fn the_soil_force_on_the_tether_closes_its_momentum_balance() {
     let mut s = calibrated_oc2();
-    s.tether.attach_below_equator_deg = 90.0;
-    s.tether.slack_m = 0.1;
-    s.tether.initial_shape = TetherShape::Draped;
+    TetherGeometry::DrapedLowest.apply(&mut s.tether);
     let bed = bed_of(&s);
     let mut run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
     let g = s.gravity();
@@ -267,9 +263,7 @@ fn the_soil_force_on_the_tether_closes_its_momentum_balance() {
 #[test]
 fn the_tether_soil_spells_and_their_mark() {
     let mut s = calibrated_oc2();
-    s.tether.attach_below_equator_deg = 90.0;
-    s.tether.slack_m = 0.1;
-    s.tether.initial_shape = TetherShape::Draped;
+    TetherGeometry::DrapedLowest.apply(&mut s.tether);
     s.duration_s = 2.0;
     let bed = bed_of(&s);
     let mut run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");
@@ -356,9 +350,7 @@ fn a_tether_at_the_lowest_points_starts_clear_of_the_grains() {
 #[test]
 fn a_tether_can_start_at_rest() {
     let mut s = calibrated_oc2();
-    s.tether.attach_below_equator_deg = 90.0;
-    s.tether.slack_m = 0.1;
-    s.tether.initial_shape = TetherShape::Draped;
+    TetherGeometry::DrapedLowest.apply(&mut s.tether);
     s.tether.initial_velocity = tetherdem::params::TetherStart::Rest;
     let bed = bed_of(&s);
     let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("drapes");

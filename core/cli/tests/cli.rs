@@ -457,22 +457,25 @@ fn paper_refuses_bad_conditions() {
 fn paper_and_run_take_the_tether_geometry() {
     let d = tmp("cli_geometry");
     let cache = d.join("cache");
+    let paper = |set: &str, out: &std::path::Path| {
+        tetherdem(&[
+            w("paper"),
+            w("--scale"),
+            w("calibrated"),
+            w("--oc"),
+            w("1,2"),
+            w("--duration"),
+            w("0.3"),
+            w("--set"),
+            w(set),
+            w("--out"),
+            out.as_os_str(),
+            w("--cache"),
+            cache.as_os_str(),
+        ])
+    };
     let bad = d.join("bad");
-    let res = tetherdem(&[
-        w("paper"),
-        w("--scale"),
-        w("calibrated"),
-        w("--oc"),
-        w("1,2"),
-        w("--duration"),
-        w("0.3"),
-        w("--set"),
-        w("tether.attach_below_equator_deg=120"),
-        w("--out"),
-        bad.as_os_str(),
-        w("--cache"),
-        cache.as_os_str(),
-    ]);
+    let res = paper("tether.attach_below_equator_deg=120", &bad);
     assert!(!res.ok);
     assert!(
         res.stderr.contains("tether.attach_below_equator_deg") && res.stderr.contains("0 to 90"),
@@ -481,21 +484,7 @@ fn paper_and_run_take_the_tether_geometry() {
     );
     assert!(!bad.exists(), "a refused study wrote {}", bad.display());
     let out = d.join("paper");
-    let res = tetherdem(&[
-        w("paper"),
-        w("--scale"),
-        w("calibrated"),
-        w("--oc"),
-        w("1,2"),
-        w("--duration"),
-        w("0.3"),
-        w("--set"),
-        w("tether.attach_below_equator_deg=90"),
-        w("--out"),
-        out.as_os_str(),
-        w("--cache"),
-        cache.as_os_str(),
-    ]);
+    let res = paper("tether.attach_below_equator_deg=90", &out);
     assert!(res.ok, "paper: {}", res.stderr);
     let manifest =
         std::fs::read_to_string(out.join("runs/oc2-seed1/manifest.json")).expect("manifest");
