@@ -12,8 +12,8 @@
 //! attachment points, so the whole pair with its tether comes in at the landing
 //! velocity, as with a straight tether; with `"rest"` the tether lies still.
 
-use crate::params::{TetherShape, TetherStart};
-use crate::scene::move_with_detectors;
+use crate::params::TetherShape;
+use crate::scene::start_nodes;
 use crate::step_error::StepError;
 use crate::tether::Anchor;
 use crate::world::World;
@@ -93,9 +93,7 @@ impl World {
         self.time_s = 0.0;
         let t = self.tether.as_mut().expect("the tether is still there");
         t.anchors = anchors;
-        if self.scenario.tether.initial_velocity == TetherStart::Detectors {
-            move_with_detectors(t, &self.detectors);
-        }
+        start_nodes(t, &self.detectors, self.scenario.tether.initial_velocity);
         outcome?;
         Ok(Some(Drape {
             time_s: steps as f64 * self.dt,

@@ -289,6 +289,12 @@ pub const SAMPLE_FIELDS: [SampleField; 33] = [
 /// takes those files too, with the later columns 0.
 pub const LEGACY_SAMPLE_FIELDS: usize = 27;
 
+/// The largest connection force at either end over the samples' steps (N): the
+/// largest of their `peak_force_n`, 0 without samples.
+pub fn peak_force_n(samples: &[Sample]) -> f64 {
+    samples.iter().map(|s| s.peak_force_n).fold(0.0, f64::max)
+}
+
 /// The field named `name`, if a sample has one.
 pub fn sample_field(name: &str) -> Option<&'static SampleField> {
     SAMPLE_FIELDS.iter().find(|f| f.name == name)

@@ -40,7 +40,7 @@ pub(crate) fn build_detectors(
             })
             .fold(d.radius_m, f64::max)
     };
-    let bodies: Vec<RigidBody> = [zc - half, zc + half]
+    let mut bodies: Vec<RigidBody> = [zc - half, zc + half]
         .iter()
         .enumerate()
         .map(|(k, &z)| {
@@ -57,7 +57,6 @@ pub(crate) fn build_detectors(
             b
         })
         .collect();
-    let mut bodies = bodies;
     let t = &s.tether;
     // Lift the pair until every rod clears the grains by the start gap: from the
     // tether's geometry whether or not it is there, so that an untethered twin
@@ -75,9 +74,7 @@ pub(crate) fn build_detectors(
     }
     let tether = t.enabled.then(|| {
         let mut te = initial_tether(s, &bodies);
-        if t.initial_velocity == TetherStart::Detectors {
-            move_with_detectors(&mut te, &bodies);
-        }
+        start_nodes(&mut te, &bodies, t.initial_velocity);
         te.substeps = tether_substeps(s, g, c, &te, dt);
         te
     });
@@ -146,10 +143,18 @@ fn initial_tether(s: &Scenario, bodies: &[RigidBody]) -> Tether {
     }
 }
 
+/// Starts the nodes of `te` as `start` says: with the detectors (see
+/// [`move_with_detectors`]), or as they are (at rest, or as a drape left them).
+pub(crate) fn start_nodes(te: &mut Tether, bodies: &[RigidBody], start: TetherStart) {
+    if start == TetherStart::Detectors {
+        move_with_detectors(te, bodies);
+    }
+}
+
 /// Gives each node of `te` the velocity interpolated along the tether between its
 /// two attachment points on `bodies` (the same everywhere when the detectors share
 /// their initial state), so that it starts moving with them.
-pub(crate) fn move_with_detectors(te: &mut Tether, bodies: &[RigidBody]) {
+fn move_with_detectors(te: &mut Tether, bodies: &[RigidBody]) {
     let end = |e: usize| match te.anchors[e] {
         Anchor::Body(k, p) => bodies[k].point_velocity(bodies[k].position() + p),
         _ => DVec3::ZERO,

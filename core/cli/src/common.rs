@@ -5,7 +5,9 @@ use std::io::IsTerminal;
 use std::path::Path;
 use std::time::Instant;
 use tetherdem::bed::PreparedBed;
-use tetherdem::Scenario;
+use tetherdem::params::TetherShape;
+use tetherdem::run::Run;
+use tetherdem::{ContactRecord, GrainRecord, Scenario};
 
 /// A user-facing error: one readable message.
 pub type CliResult<T> = Result<T, String>;
@@ -140,4 +142,34 @@ pub fn peak_rss_bytes() -> Option<u64> {
     let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
+}
+
+/// The run of `s` on its bed, with a progress bar while a draped tether settles.
+pub fn prepared_run(
+    s: &Scenario,
+    grains: &[GrainRecord],
+    contacts: &[ContactRecord],
+    mp: Option<&MultiProgress>,
+) -> CliResult<Run> {
+    let draped = s.tether.enabled && s.tether.initial_shape == TetherShape::Draped;
+    let mut pb = draped.then(|| Progress::new(mp, s.tether.drape_max_time_s, "drape"));
+    let run = Run::prepared(s, grains, contacts, &mut |t| {
+        if let Some(pb) = &mut pb {
+            pb.set(t, None);
+        }
+    });
+    if let Some(pb) = &pb {
+        pb.finish();
+    }
+    let run = run.map_err(|e| e.to_string())?;
+    if let Some(d) = &run.drape {
+        eprintln!(
+            "draped the tether in {:.2} s simulated ({} steps): {} grain–rod contacts, lowest node {:.1} mm above the floor",
+            d.time_s,
+            d.steps,
+            d.contacts,
+            1e3 * d.lowest_node_y_m
+        );
+    }
+    Ok(run)
 }

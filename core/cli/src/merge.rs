@@ -669,7 +669,7 @@ fn tether_soil_table(study: &Shards) -> String {
         };
         let peak = done
             .iter()
-            .map(|r| r.samples.iter().map(|s| s.peak_force_n).fold(0.0, f64::max))
+            .map(|r| tetherdem::run::peak_force_n(&r.samples))
             .collect();
         rows.push_str(&format!(
             "| OC{oc} | {} | {first} | {} | {} | {} | {} |\n",

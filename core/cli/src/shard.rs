@@ -561,9 +561,7 @@ fn start_run(
         mp,
         &format!("bed seed {}", shard.seed),
     )?;
-    Ok(crate::commands::run::prepared_run(
-        s, &grains, &contacts, mp,
-    ))
+    Ok(crate::common::prepared_run(s, &grains, &contacts, mp))
 }
 
 /// The shard's rows and events so far, each file replaced whole.

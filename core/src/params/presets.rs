@@ -191,7 +191,7 @@ impl Scenario {
     /// 2 radii for the study's tether.
     pub fn detector_centre_distance(&self) -> f64 {
         let t = &self.tether;
-        (t.length_m - t.slack_m) + 2.0 * self.detectors.radius_m * self.attach_cos()
+        (t.length_m - t.slack_m) + 2.0 * self.detectors.radius_m * self.attach_cos_sin().0
     }
 
     /// The attachment points on detectors a and b, body frame (m): below the equator
@@ -199,29 +199,24 @@ impl Scenario {
     /// (a's faces +Z, b's −Z). At 0° these are (0, 0, ±r) exactly.
     pub fn attachment_points(&self) -> [glam::DVec3; 2] {
         let r = self.detectors.radius_m;
-        let (c, s) = (self.attach_cos(), self.attach_sin());
+        let (c, s) = self.attach_cos_sin();
         [
             glam::DVec3::new(0.0, -r * s, r * c),
             glam::DVec3::new(0.0, -r * s, -r * c),
         ]
     }
 
-    /// cos θ of the attachment angle θ below the equator, exactly 1 at 0° and 0 at 90°.
-    fn attach_cos(&self) -> f64 {
+    /// (cos θ, sin θ) of the attachment angle θ below the equator, exactly (1, 0) at
+    /// 0° and (0, 1) at 90°; an angle out of range (refused by validation, which
+    /// names it) counts as the equator.
+    pub fn attach_cos_sin(&self) -> (f64, f64) {
         match self.tether.attach_below_equator_deg {
-            // Out of range (refused by validation, which names it): the equator.
-            a if a == 0.0 || !(0.0..=90.0).contains(&a) => 1.0,
-            90.0 => 0.0,
-            a => libm::cos(a.to_radians()),
-        }
-    }
-
-    /// sin θ of the attachment angle, exactly 0 at 0° and 1 at 90°.
-    fn attach_sin(&self) -> f64 {
-        match self.tether.attach_below_equator_deg {
-            a if a == 0.0 || !(0.0..=90.0).contains(&a) => 0.0,
-            90.0 => 1.0,
-            a => libm::sin(a.to_radians()),
+            a if a == 0.0 || !(0.0..=90.0).contains(&a) => (1.0, 0.0),
+            90.0 => (0.0, 1.0),
+            a => {
+                let r = a.to_radians();
+                (libm::cos(r), libm::sin(r))
+            }
         }
     }
 }

@@ -490,7 +490,7 @@ impl Scenario {
                 ),
             ]);
             // The detectors must start apart: the centre distance above 2 r.
-            let cos = self.attachment_points()[0].z / d.radius_m;
+            let (cos, _) = self.attach_cos_sin();
             v.row(
                 "tether.slack_m",
                 te.slack_m,

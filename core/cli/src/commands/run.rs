@@ -1,6 +1,6 @@
 //! `tetherdem run`: one scenario, its final grains and its time series.
 
-use crate::common::{check_settled, load_scenario, CliResult, Progress};
+use crate::common::{check_settled, load_scenario, prepared_run, CliResult, Progress};
 use crate::files::{
     contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
 };
@@ -9,7 +9,6 @@ use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
-use tetherdem::params::TetherShape;
 use tetherdem::run::Run;
 use tetherdem::{ContactRecord, GrainRecord, Scenario, World};
 
@@ -113,36 +112,6 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// The run of `s` on its bed, with a progress bar while a draped tether settles.
-pub fn prepared_run(
-    s: &Scenario,
-    grains: &[GrainRecord],
-    contacts: &[ContactRecord],
-    mp: Option<&indicatif::MultiProgress>,
-) -> CliResult<Run> {
-    let draped = s.tether.enabled && s.tether.initial_shape == TetherShape::Draped;
-    let mut pb = draped.then(|| Progress::new(mp, s.tether.drape_max_time_s, "drape"));
-    let run = Run::prepared(s, grains, contacts, &mut |t| {
-        if let Some(pb) = &mut pb {
-            pb.set(t, None);
-        }
-    });
-    if let Some(pb) = &pb {
-        pb.finish();
-    }
-    let run = run.map_err(|e| e.to_string())?;
-    if let Some(d) = &run.drape {
-        eprintln!(
-            "draped the tether in {:.2} s simulated ({} steps): {} grain–rod contacts, lowest node {:.1} mm above the floor",
-            d.time_s,
-            d.steps,
-            d.contacts,
-            1e3 * d.lowest_node_y_m
-        );
-    }
-    Ok(run)
-}
-
 /// The tether's contact with the soil over `run`, in one line.
 pub fn tether_soil_line(run: &Run) -> String {
     let t = run.events.tether_summary();
@@ -154,10 +123,7 @@ pub fn tether_soil_line(run: &Run) -> String {
             .map_or("never".to_string(), |t| format!("{t:.3} s")),
         t.impulse_n_s,
         t.peak_force_n,
-        run.samples
-            .iter()
-            .map(|s| s.peak_force_n)
-            .fold(0.0, f64::max)
+        tetherdem::run::peak_force_n(&run.samples)
     )
 }
 
