@@ -116,7 +116,6 @@ fn initial_tether(s: &Scenario, bodies: &[RigidBody]) -> Tether {
     let [pa, pb] = s.attachment_points();
     let (a, b) = (bodies[0].position() + pa, bodies[1].position() + pb);
     let anchors = [Anchor::Body(0, pa), Anchor::Body(1, pb)];
-    let va = bodies[0].point_velocity(a);
     let (e, rho) = (t.material.youngs_modulus_pa, t.material.density_kg_m3);
     match t.initial_shape {
         TetherShape::Straight => Tether::straight(
@@ -127,7 +126,7 @@ fn initial_tether(s: &Scenario, bodies: &[RigidBody]) -> Tether {
             e,
             rho,
             t.damping_s,
-            va,
+            DVec3::ZERO,
             anchors,
         ),
         TetherShape::Arched | TetherShape::Draped => Tether::through(
@@ -137,7 +136,7 @@ fn initial_tether(s: &Scenario, bodies: &[RigidBody]) -> Tether {
             e,
             rho,
             t.damping_s,
-            va,
+            DVec3::ZERO,
             anchors,
         ),
     }

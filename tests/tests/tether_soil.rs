@@ -346,7 +346,7 @@ fn a_tether_at_the_lowest_points_starts_clear_of_the_grains() {
 }
 
 /// `tether.initial_velocity = "rest"`: a draped tether lies still at the start while
-/// the detectors come in at their initial velocity.
+/// the detectors come in at their initial velocity, and so does a straight one.
 #[test]
 fn a_tether_can_start_at_rest() {
     let mut s = calibrated_oc2();
@@ -361,6 +361,23 @@ fn a_tether_can_start_at_rest() {
     assert!(fastest < s.bed.rest_speed_m_s);
     let v = run.world.detectors()[0].velocity();
     assert_eq!(v, DVec3::from_array(s.detectors.velocity_m_s));
+    // A straight tether at rest too: every node still, the detectors moving.
+    for angle in [0.0, 90.0] {
+        let mut s = calibrated_oc2();
+        s.tether.attach_below_equator_deg = angle;
+        s.tether.initial_velocity = tetherdem::params::TetherStart::Rest;
+        let run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("valid");
+        let t = run.world.tether().expect("tethered");
+        assert!(
+            t.vel.iter().all(|v| *v == DVec3::ZERO),
+            "straight at {angle}°: {:?}",
+            t.vel[1]
+        );
+        assert_eq!(
+            run.world.detectors()[1].velocity(),
+            DVec3::from_array(s.detectors.velocity_m_s)
+        );
+    }
 }
 
 /// The untethered twin of a run starts where the tethered run does, lift included:
