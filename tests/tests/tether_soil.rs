@@ -295,9 +295,17 @@ fn the_tether_soil_spells_and_their_mark() {
             .count(),
         spells.len()
     );
-    // The per-sample split adds up: pull and push are the halves of F_a ∓ F_b.
+    // The last sample's split is that of the last step's connection forces: pull
+    // ½|F_a − F_b| and push ½|F_a + F_b|, and F_a is their vector sum, so |F_a|
+    // lies between their difference and their sum.
     let last = run.samples.last().expect("samples");
-    assert!(last.pull_between_n >= 0.0 && last.soil_through_tether_n >= 0.0);
+    let [fa, fb] = run.world.tether().expect("tethered").connection_force;
+    assert_eq!(last.pull_between_n, 0.5 * (fa - fb).length());
+    assert_eq!(last.soil_through_tether_n, 0.5 * (fa + fb).length());
+    let (pull, push) = (last.pull_between_n, last.soil_through_tether_n);
+    assert!((pull - push).abs() <= fa.length() * (1.0 + 1e-12) + 1e-15);
+    assert!(fa.length() <= (pull + push) * (1.0 + 1e-12) + 1e-15);
+    assert_eq!(last.force_n[0], fa.length());
 }
 
 /// A straight tether at the lowest points starts clear of the grains: the pair is
