@@ -137,6 +137,8 @@ fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
     let mut p = s.clone();
     p.detectors.enabled = false;
     p.tether.enabled = false;
+    // Every grain settles: there is no body to keep a zone around.
+    p.active_zone.enabled = false;
     // The bed is made in the closed box; a run may remove walls afterwards.
     p.groove.walls = true;
     p.groove.removed_walls.clear();

@@ -7,6 +7,7 @@
 //! transcendental goes through `libm`), so native and wasm runs of one scenario are
 //! bit-identical.
 
+pub mod active_zone;
 pub mod bed;
 pub mod bed_csv;
 pub mod comparison;

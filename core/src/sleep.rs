@@ -50,6 +50,11 @@ use crate::params::SleepParams;
 use crate::rolling_friction::static_rolling;
 use glam::DVec3;
 
+/// `SleepState::fixed` of a grain fixed for good (the bed CSV's `fixed` column).
+pub const FIXED: u8 = 1;
+/// `SleepState::fixed` of a grain frozen by the active zone until it thaws.
+pub const FROZEN: u8 = 2;
+
 /// When a grain falls asleep and when it wakes: the scenario's `[sleep]` settings
 /// turned into the step's numbers.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -73,7 +78,9 @@ pub struct SleepRule {
 /// The per-grain sleep state carried from one step to the next.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SleepState {
-    /// 1 for a fixed grain (see [`Sleep::fix`]): asleep for good, whatever pushes it.
+    /// [`FIXED`] for a fixed grain (see [`Sleep::fix`]): asleep for good, whatever
+    /// pushes it; [`FROZEN`] for a grain frozen by the active zone (see
+    /// [`crate::active_zone`]): asleep until it thaws; 0 otherwise.
     pub fixed: Vec<u8>,
     /// 1 while grain i is awake.
     pub awake: Vec<u8>,
@@ -298,13 +305,50 @@ impl Sleep {
     /// so it is neither integrated nor moved, while the grains around it still feel
     /// its contacts (a rough, glued ground), with sleeping on or off.
     pub fn fix(&mut self, i: usize) {
-        self.state.fixed[i] = 1;
+        self.state.fixed[i] = FIXED;
         self.state.awake[i] = 0;
         self.state.quiet[i] = 0;
         self.state.awake_list.retain(|&k| k as usize != i);
     }
 
-    /// Wakes every grain (but the fixed ones).
+    /// Whether grain `i` is fixed for good.
+    pub fn is_fixed(&self, i: usize) -> bool {
+        self.state.fixed[i] == FIXED
+    }
+
+    /// Whether grain `i` is frozen by the active zone.
+    pub fn is_frozen(&self, i: usize) -> bool {
+        self.state.fixed[i] == FROZEN
+    }
+
+    /// Freezes grain `i` (the active zone): it sleeps and cannot wake until it
+    /// thaws. An awake grain is noted as just asleep (the caller zeroes its velocity
+    /// and spin, and then calls [`Sleep::drop_frozen_from_awake_list`]).
+    pub fn freeze(&mut self, i: usize) {
+        if self.state.awake[i] != 0 {
+            self.state.awake[i] = 0;
+            self.state.just_slept.push(i as u32);
+        }
+        self.state.quiet[i] = 0;
+        self.state.fixed[i] = FROZEN;
+    }
+
+    /// Thaws frozen grain `i`: it sleeps as any sleeping grain, and wakes when a
+    /// force reaches it.
+    pub fn thaw(&mut self, i: usize) {
+        if self.state.fixed[i] == FROZEN {
+            self.state.fixed[i] = 0;
+        }
+    }
+
+    /// Takes the grains frozen since the last call out of the awake list (its order
+    /// is kept).
+    pub fn drop_frozen_from_awake_list(&mut self) {
+        let awake = &self.state.awake;
+        self.state.awake_list.retain(|&i| awake[i as usize] != 0);
+    }
+
+    /// Wakes every grain (but the fixed and frozen ones).
     pub fn wake_all(&mut self) {
         for i in 0..self.state.awake.len() {
             self.wake(i);

@@ -1,6 +1,7 @@
 //! The world: grains, walls, detectors and tether, and [`World::step`], which reads as
 //! the list of its stages.
 
+use crate::active_zone::{self, Bodies, ZoneRule};
 use crate::contact_site::ContactStats;
 use crate::detector_contacts::{
     detector_detector_contact, detector_wall_contacts, grain_detector_contacts, DetectorHistory,
@@ -245,6 +246,7 @@ impl World {
         self.integrate()?;
         self.drift_detectors()?;
         self.fall_asleep();
+        self.update_active_zone();
         self.stats = stats;
         self.steps += 1;
         self.time_s = self.steps as f64 * self.dt;
@@ -391,6 +393,23 @@ impl World {
     fn fall_asleep(&mut self) {
         let g = &mut self.grains;
         self.sleep.fall_asleep(&g.pos, &mut g.vel, &mut g.omega);
+    }
+
+    /// Stage 11, active zone (when on): every `active_zone.update_interval_s`, slow
+    /// grains far from every body freeze and frozen grains near one thaw (see
+    /// [`crate::active_zone`]).
+    fn update_active_zone(&mut self) {
+        let z = &self.scenario.active_zone;
+        if !z.enabled {
+            return;
+        }
+        let Some(rule) = ZoneRule::new(z, self.dt, self.grains.max_radius()) else {
+            return;
+        };
+        if self.steps % rule.steps_between == 0 {
+            let bodies = Bodies::of(&self.detectors, self.tether.as_ref());
+            active_zone::update(&rule, &bodies, &mut self.grains, &mut self.sleep);
+        }
     }
 
     /// Stage 9, rigid bodies: the detectors' poses.

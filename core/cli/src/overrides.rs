@@ -37,6 +37,11 @@ pub fn with_overrides(
         return Ok(s.clone());
     }
     let mut v = serde_json::to_value(s).map_err(|e| e.to_string())?;
+    // A scenario leaves its active zone out while it is off: its keys are keys all
+    // the same.
+    if let (Value::Object(m), Ok(zone)) = (&mut v, serde_json::to_value(&s.active_zone)) {
+        m.entry("active_zone").or_insert(zone);
+    }
     for (key, value) in overrides {
         let mut at = &mut v;
         for part in key.split('.') {

@@ -61,6 +61,10 @@ pub struct Scenario {
     pub tether: TetherParams,
     /// Sleeping of grains at rest (see [`crate::sleep`]).
     pub sleep: SleepParams,
+    /// The frozen far field (see [`crate::active_zone`]): off by default, and then
+    /// left out of the scenario's text, so that scenarios without it hash as before.
+    #[serde(skip_serializing_if = "ActiveZoneParams::is_off")]
+    pub active_zone: ActiveZoneParams,
     /// Contact-law conventions where published codes differ (defaults: the model's).
     pub conventions: Conventions,
 }
@@ -93,6 +97,44 @@ impl Default for SleepParams {
             time_s: 0.2,
             wake_acceleration_m_s2: 0.005,
         }
+    }
+}
+
+/// The frozen far field: grains far from every body are held as static obstacles
+/// (see [`crate::active_zone`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ActiveZoneParams {
+    /// Whether grains far from the detectors and the tether freeze (default: `false`).
+    pub enabled: bool,
+    /// Grains within this distance of a detector's surface or of a tether rod are
+    /// live (m) (default: `0.3`; allowed > 0 and ≤ 10). Frozen grains inside it thaw
+    /// (they sleep and wake as usual); live grains beyond it by more than a grain
+    /// diameter freeze.
+    pub radius_m: f64,
+    /// Only grains slower than this freeze (m/s) (default: `0.01`; allowed > 0 and
+    /// ≤ 10): a grain thrown out of the zone flies on until it comes to rest.
+    pub freeze_speed_m_s: f64,
+    /// Time between updates of the zone (s) (default: `0.01`; allowed > 0 and ≤ 1).
+    pub update_interval_s: f64,
+}
+
+impl Default for ActiveZoneParams {
+    fn default() -> Self {
+        ActiveZoneParams {
+            enabled: false,
+            radius_m: 0.3,
+            freeze_speed_m_s: 0.01,
+            update_interval_s: 0.01,
+        }
+    }
+}
+
+impl ActiveZoneParams {
+    /// True when the zone is off and its settings are the defaults (it is then left
+    /// out of the scenario's text).
+    pub fn is_off(&self) -> bool {
+        *self == ActiveZoneParams::default()
     }
 }
 

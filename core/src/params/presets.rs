@@ -131,6 +131,7 @@ impl Scenario {
             detectors: DetectorParams::default(),
             tether: TetherParams::default(),
             sleep: SleepParams::default(),
+            active_zone: ActiveZoneParams::default(),
             conventions: Conventions::default(),
         };
         if scale != Scale::Full {

@@ -210,6 +210,7 @@ impl Scenario {
         self.check_detectors(&mut v);
         self.check_tether(&mut v);
         self.check_sleep(&mut v);
+        self.check_active_zone(&mut v);
         v.done()
     }
 
@@ -525,6 +526,30 @@ impl Scenario {
                 "sleep.wake_acceleration_m_s2",
                 sl.wake_acceleration_m_s2,
                 Bound::above(0.0, 1e3, "m/s²"),
+            ),
+        ]);
+    }
+}
+
+impl Scenario {
+    /// The frozen far field.
+    fn check_active_zone(&self, v: &mut Table) {
+        let z = &self.active_zone;
+        v.rows(&[
+            (
+                "active_zone.radius_m",
+                z.radius_m,
+                Bound::above(0.0, 10.0, "m"),
+            ),
+            (
+                "active_zone.freeze_speed_m_s",
+                z.freeze_speed_m_s,
+                Bound::above(0.0, 10.0, "m/s"),
+            ),
+            (
+                "active_zone.update_interval_s",
+                z.update_interval_s,
+                Bound::above(0.0, 1.0, "s"),
             ),
         ]);
     }

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Runs the surrogate candidates of core/docs/surrogate.md as `tetherdem paper` shards,
+# one (condition, seed) per shard, each timed (CPU s in OUT/<candidate>/ocN-seedK.time).
+# Usage:
+#   bash core/docs/surrogate/run.sh CANDIDATE "OCS" "SEEDS" DURATION [OUT]
+# e.g. bash core/docs/surrogate/run.sh d10-soft10 "1 2" "1 2 3" 3
+# A shard already done is kept; a stopped one resumes from its last checkpoint.
+set -euo pipefail
+cd "$(dirname "$0")/../../.."
+cand=$1; ocs=$2; seeds=$3; dur=$4; out=${5:-out/surrogate}
+bin=target/release/tetherdem
+declare -A keys=(
+  [full]=""
+  [d10]="--set bed.depth_m=0.1"
+  [d15]="--set bed.depth_m=0.15"
+  [d06-soft10]="--set bed.depth_m=0.06 --set grains.material.youngs_modulus_pa=2.6e6"
+  [d10-soft10]="--set bed.depth_m=0.1 --set grains.material.youngs_modulus_pa=2.6e6"
+  [d15-soft10]="--set bed.depth_m=0.15 --set grains.material.youngs_modulus_pa=2.6e6"
+  [d10-soft30]="--set bed.depth_m=0.1 --set grains.material.youngs_modulus_pa=8.67e5"
+  [d30-soft10]="--set grains.material.youngs_modulus_pa=2.6e6"
+  [d30-soft100]="--set grains.material.youngs_modulus_pa=2.6e5"
+  [zone30]="--set active_zone.enabled=true --set active_zone.radius_m=0.3"
+  [zone25]="--set active_zone.enabled=true --set active_zone.radius_m=0.25"
+  [zone20]="--set active_zone.enabled=true --set active_zone.radius_m=0.2"
+  [zone15]="--set active_zone.enabled=true --set active_zone.radius_m=0.15"
+  [zone20-d15]="--set active_zone.enabled=true --set active_zone.radius_m=0.2 --set bed.depth_m=0.15"
+)
+[ -n "${keys[$cand]+x}" ] || { echo "unknown candidate $cand (known: ${!keys[*]})" >&2; exit 2; }
+for seed in $seeds; do
+  for oc in $ocs; do
+    dir="$out/$cand/oc$oc-seed$seed"
+    if [ -f "$dir/manifest.json" ] && grep -q '"status": *"done"' "$dir/manifest.json"; then
+      echo "$dir: done"; continue
+    fi
+    if [ -f "$dir/manifest.json" ]; then
+      run=("$bin" paper --resume "$dir" --jobs 1)
+    else
+      # shellcheck disable=SC2086
+      run=("$bin" paper --scale full --oc "$oc" --seed "$seed" --duration "$dur" ${keys[$cand]} \
+        --jobs 1 --cache out/bed-cache --out "$dir")
+    fi
+    mkdir -p "$dir"
+    /usr/bin/time -f "%U %S %e %M" -a -o "$out/$cand/oc$oc-seed$seed.time" "${run[@]}" \
+      > "$out/$cand/oc$oc-seed$seed.log" 2>&1 || echo "$dir: failed (see its log)"
+  done
+done
