@@ -362,19 +362,28 @@ impl Sleep {
     /// in that order); it wakes, keeping the load, when the net force with `gravity`
     /// (m/s²) would accelerate it by more than `wake_acceleration_m_s2`, or the torque
     /// spin it up past the same at its surface over step `dt` (s). The others, and
-    /// fixed grains, drop what they gathered.
+    /// fixed grains, drop what they gathered. A grain frozen by the active zone wakes
+    /// (and thaws) the same way against `frozen_wake_m_s2` (m/s²) instead, when given;
+    /// without it, it never wakes.
     pub fn wake_check(
         &mut self,
         g: &mut Grains,
         gravity: DVec3,
         dt: f64,
+        frozen_wake_m_s2: Option<f64>,
         frozen: impl Fn(&Grains, &Sleep, usize) -> [(DVec3, DVec3, f64); 2],
     ) {
         let boundary = self.take_boundary();
-        let a2 = self.rule.wake_acceleration_m_s2 * self.rule.wake_acceleration_m_s2;
+        let a2_sleeping = self.rule.wake_acceleration_m_s2 * self.rule.wake_acceleration_m_s2;
+        let a2_frozen = frozen_wake_m_s2.map(|a| a * a);
         for &k in &boundary {
             let k = k as usize;
-            if self.state.fixed[k] != 0 {
+            let a2 = match (self.state.fixed[k], a2_frozen) {
+                (0, _) => a2_sleeping,
+                (FROZEN, Some(a2)) => a2,
+                _ => f64::INFINITY,
+            };
+            if a2 == f64::INFINITY {
                 // Fixed grains never wake: drop what they gathered.
                 g.force[k] = DVec3::ZERO;
                 g.torque[k] = DVec3::ZERO;
@@ -393,6 +402,7 @@ impl Sleep {
                 g.force[k] = f;
                 g.torque[k] = t;
                 g.roll[k] = roll;
+                self.thaw(k);
                 self.wake(k);
             } else {
                 g.force[k] = DVec3::ZERO;

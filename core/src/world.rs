@@ -380,13 +380,20 @@ impl World {
     /// `sleep.wake_acceleration_m_s2`. The others drop the gathered load.
     fn wake_check(&mut self) {
         let (dt, nb, walls, c) = (self.dt, &self.neighbours, &self.walls, &self.constants);
-        self.sleep
-            .wake_check(&mut self.grains, self.gravity, dt, |g, sleep, k| {
+        let zone = &self.scenario.active_zone;
+        let frozen_wake = zone.wake_acceleration_m_s2.filter(|_| zone.enabled);
+        self.sleep.wake_check(
+            &mut self.grains,
+            self.gravity,
+            dt,
+            frozen_wake,
+            |g, sleep, k| {
                 [
                     frozen_grain_load(g, nb, &c.grain_grain, dt, sleep, k),
                     frozen_wall_load(g, walls, &c.grain_wall, dt, k),
                 ]
-            });
+            },
+        );
     }
 
     /// Stage 10, sleeping: grains quiet for `sleep.time_s` fall asleep.

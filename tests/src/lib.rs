@@ -3,6 +3,8 @@
 
 use tetherdem::{DVec3, GrainRecord, Scale, Scenario, World};
 
+pub mod landing_figures;
+
 /// The full-scale grain scenario with no detectors, no tether, no walls and no
 /// gravity; tests switch on what they need.
 pub fn bare_scenario() -> Scenario {

@@ -162,7 +162,7 @@ pub fn read_contacts(bed_path: &Path) -> Result<Option<Vec<ContactRecord>>, BedF
 }
 
 /// Parses a scenario: the optional top-level key `preset` ("reduced", the default,
-/// "full" or "calibrated") picks the base, and every key given replaces the preset's value.
+/// "full", "calibrated" or "surrogate") picks the base, and every key given replaces the preset's value.
 /// Unknown keys are errors.
 pub fn scenario_from_toml(text: &str) -> Result<Scenario, String> {
     let mut user: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
@@ -171,9 +171,10 @@ pub fn scenario_from_toml(text: &str) -> Result<Scenario, String> {
         Some(toml::Value::String(s)) if s == "reduced" => Scale::Reduced,
         Some(toml::Value::String(s)) if s == "full" => Scale::Full,
         Some(toml::Value::String(s)) if s == "calibrated" => Scale::Calibrated,
+        Some(toml::Value::String(s)) if s == "surrogate" => Scale::Surrogate,
         Some(v) => {
             return Err(format!(
-                "invalid scenario: `preset` = {v}; allowed: \"reduced\", \"full\" or \"calibrated\""
+                "invalid scenario: `preset` = {v}; allowed: \"reduced\", \"full\", \"calibrated\" or \"surrogate\""
             ))
         }
     };

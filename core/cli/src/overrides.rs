@@ -40,7 +40,10 @@ pub fn with_overrides(
     // A scenario leaves its active zone out while it is off: its keys are keys all
     // the same.
     if let (Value::Object(m), Ok(zone)) = (&mut v, serde_json::to_value(&s.active_zone)) {
-        m.entry("active_zone").or_insert(zone);
+        let zone = m.entry("active_zone").or_insert(zone);
+        if let Value::Object(z) = zone {
+            z.entry("wake_acceleration_m_s2").or_insert(Value::Null);
+        }
     }
     for (key, value) in overrides {
         let mut at = &mut v;

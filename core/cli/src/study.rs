@@ -24,6 +24,9 @@ pub enum ScaleArg {
     /// The page's live default: the reduced groove with a bed of 45 mm grains
     /// calibrated against the full bed's landing (core/docs/coarse-graining.md).
     Calibrated,
+    /// The full bed at a tenth of the cost: grains far from the detectors and the
+    /// tether are frozen (core/docs/surrogate.md).
+    Surrogate,
 }
 
 impl From<ScaleArg> for Scale {
@@ -32,6 +35,7 @@ impl From<ScaleArg> for Scale {
             ScaleArg::Reduced => Scale::Reduced,
             ScaleArg::Full => Scale::Full,
             ScaleArg::Calibrated => Scale::Calibrated,
+            ScaleArg::Surrogate => Scale::Surrogate,
         }
     }
 }
@@ -45,10 +49,10 @@ pub fn check_seeds(k: u64) -> CliResult<()> {
 }
 
 /// The simulated time between checkpoints: `--checkpoint-every` if given (checked),
-/// else 0.5 s at full scale and 5 s at the reduced and calibrated scales.
+/// else 0.5 s at full scale (and the surrogate's) and 5 s at the reduced and calibrated scales.
 pub fn checkpoint_every(scale: Scale, given: Option<f64>) -> CliResult<f64> {
     let t = given.unwrap_or(match scale {
-        Scale::Full => 0.5,
+        Scale::Full | Scale::Surrogate => 0.5,
         Scale::Reduced | Scale::Calibrated => 5.0,
     });
     if !(t.is_finite() && t >= 0.0) {

@@ -1,5 +1,5 @@
 //! The example scenarios in `core/scenarios/` parse, validate, and the commented
-//! `reduced.toml`, `paper.toml` and `calibrated.toml` are exactly the presets they
+//! `reduced.toml`, `paper.toml`, `calibrated.toml` and `surrogate.toml` are exactly the presets they
 //! document.
 
 use tetherdem::{Scale, Scenario};
@@ -17,12 +17,14 @@ fn load(name: &str) -> Scenario {
 }
 
 /// Every key of `reduced.toml` states the reduced preset's value, `paper.toml` is the
-/// full preset, and `calibrated.toml` the calibrated one.
+/// full preset, `calibrated.toml` the calibrated one and `surrogate.toml` the
+/// surrogate.
 #[test]
 fn example_scenarios_are_the_presets() {
     assert_eq!(load("reduced.toml"), Scenario::preset(Scale::Reduced));
     assert_eq!(load("paper.toml"), Scenario::preset(Scale::Full));
     assert_eq!(load("calibrated.toml"), Scenario::preset(Scale::Calibrated));
+    assert_eq!(load("surrogate.toml"), Scenario::preset(Scale::Surrogate));
     let small = load("small.toml");
     assert!(
         !small.detectors.enabled && small.duration_s == 1.0,

@@ -11,7 +11,7 @@
 #   OUT        the study folder (default: out/study)
 #   OCS        conditions, space-separated (default: "1 2 3 4 5 6")
 #   SEEDS      number of bed seeds, 1..K (default: 1)
-#   SCALE      reduced or full (default: full)
+#   SCALE      reduced, calibrated, full or surrogate (default: full)
 #   DURATION   simulated seconds (default: the preset's 20 s)
 #   CACHE      shared bed cache (default: $OUT/bed-cache)
 #   EXTRA      further `tetherdem paper` options, e.g. "--checkpoint-every 1"

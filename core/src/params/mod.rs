@@ -117,6 +117,12 @@ pub struct ActiveZoneParams {
     pub freeze_speed_m_s: f64,
     /// Time between updates of the zone (s) (default: `0.01`; allowed > 0 and ≤ 1).
     pub update_interval_s: f64,
+    /// A frozen grain wakes (and thaws) when the net force on it would accelerate it
+    /// by more than this (m/s²), as a sleeping grain does against
+    /// `sleep.wake_acceleration_m_s2` (default: none, it never wakes; allowed > 0 and
+    /// ≤ 1e6): a push reaches beyond the zone, a tremor does not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wake_acceleration_m_s2: Option<f64>,
 }
 
 impl Default for ActiveZoneParams {
@@ -126,6 +132,7 @@ impl Default for ActiveZoneParams {
             radius_m: 0.3,
             freeze_speed_m_s: 0.01,
             update_interval_s: 0.01,
+            wake_acceleration_m_s2: None,
         }
     }
 }

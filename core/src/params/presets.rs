@@ -16,6 +16,10 @@ pub enum Scale {
     /// sweep that lands closest to the full bed within the page's budget (see
     /// [`Scenario::preset`] and `core/docs/coarse-graining.md`).
     Calibrated,
+    /// The full bed at a tenth of the cost: the full preset with the frozen far field
+    /// (an active zone of [`SURROGATE_ZONE_RADIUS_M`] around the detectors and the
+    /// tether; see `core/docs/surrogate.md`). Its beds are the full preset's.
+    Surrogate,
 }
 
 impl Scale {
@@ -25,9 +29,22 @@ impl Scale {
             Scale::Reduced => "reduced",
             Scale::Full => "full",
             Scale::Calibrated => "calibrated",
+            Scale::Surrogate => "surrogate",
+        }
+    }
+
+    /// The scale whose beds this one uses (the surrogate lands on the full bed).
+    pub fn bed_scale(self) -> Scale {
+        match self {
+            Scale::Surrogate => Scale::Full,
+            s => s,
         }
     }
 }
+
+/// The surrogate's active zone: grains farther than this from every detector's and
+/// rod's surface freeze (m); see `core/docs/surrogate.md` for how it was chosen.
+pub const SURROGATE_ZONE_RADIUS_M: f64 = 0.2;
 
 /// The calibrated preset's grain diameter (m): see [`Scenario::preset`].
 pub const CALIBRATED_GRAIN_DIAMETER_M: f64 = 0.045;
@@ -134,7 +151,11 @@ impl Scenario {
             active_zone: ActiveZoneParams::default(),
             conventions: Conventions::default(),
         };
-        if scale != Scale::Full {
+        if scale == Scale::Surrogate {
+            s.active_zone.enabled = true;
+            s.active_zone.radius_m = SURROGATE_ZONE_RADIUS_M;
+        }
+        if !matches!(scale, Scale::Full | Scale::Surrogate) {
             s.grains.diameter_m = 0.05;
             s.groove.length_x_m = 1.4;
             s.groove.width_z_m = 1.1;

@@ -552,6 +552,13 @@ impl Scenario {
                 Bound::above(0.0, 1.0, "s"),
             ),
         ]);
+        if let Some(a) = z.wake_acceleration_m_s2 {
+            v.rows(&[(
+                "active_zone.wake_acceleration_m_s2",
+                a,
+                Bound::above(0.0, 1e6, "m/s²"),
+            )]);
+        }
     }
 }
 
