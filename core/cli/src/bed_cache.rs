@@ -14,7 +14,7 @@ use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{prep_time_bound, prepare_bed};
 use tetherdem::hash::StateHasher;
-use tetherdem::{ContactRecord, GrainRecord, Scale, Scenario};
+use tetherdem::{ContactRecord, GrainRecord, Scenario};
 
 /// A bed's grains and the tangential histories of their contacts.
 pub type Bed = (Vec<GrainRecord>, Vec<ContactRecord>);
@@ -34,14 +34,12 @@ pub fn bed_key(s: &Scenario) -> String {
     .unwrap_or_default();
     let mut h = StateHasher::new();
     h.bytes(parts.as_bytes());
-    let name = s.name.split_whitespace().next().unwrap_or("bed");
-    // The surrogate lands on the full bed: its beds are the full preset's files.
-    let name = if name == Scale::Surrogate.name() {
-        Scale::Full.name()
-    } else {
-        name
-    };
-    format!("bed_{}_seed{}_{:016x}", name, s.bed.seed, h.finish())
+    format!(
+        "bed_{}_seed{}_{:016x}",
+        s.name.split_whitespace().next().unwrap_or("bed"),
+        s.bed.seed,
+        h.finish()
+    )
 }
 
 /// The cached bed file of scenario `s` in `cache`.
@@ -164,30 +162,4 @@ pub fn load_or_prepare(
     write_bed(&path, &b.grains).map_err(|e| e.to_string())?;
     write_check(&path, b.grains.len(), b.contacts.len())?;
     Ok((b.grains, b.contacts))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use tetherdem::OperatingCondition;
-
-    /// The surrogate lands on the full bed: every condition's bed key is the full
-    /// preset's, seed by seed, and the calibrated preset's differs.
-    #[test]
-    fn the_surrogate_uses_the_full_beds() {
-        for oc in 1..=6 {
-            let oc = OperatingCondition::get(oc).expect("an OC");
-            for seed in [1, 2] {
-                let key = |scale| {
-                    let mut s = Scenario::for_condition(scale, &oc);
-                    s.bed.seed = seed;
-                    bed_key(&s)
-                };
-                let (full, surrogate) = (key(Scale::Full), key(Scale::Surrogate));
-                println!("OC{} seed {seed}: {surrogate}", oc.id);
-                assert_eq!(surrogate, full);
-                assert_ne!(key(Scale::Calibrated), full);
-            }
-        }
-    }
 }

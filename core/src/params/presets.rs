@@ -16,9 +16,10 @@ pub enum Scale {
     /// sweep that lands closest to the full bed within the page's budget (see
     /// [`Scenario::preset`] and `core/docs/coarse-graining.md`).
     Calibrated,
-    /// The full bed at a tenth of the cost: the full preset with the frozen far field
-    /// (an active zone of [`SURROGATE_ZONE_RADIUS_M`] around the detectors and the
-    /// tether; see `core/docs/surrogate.md`). Its beds are the full preset's.
+    /// The full bed at a fraction of the cost: the full preset with the frozen far
+    /// field (an active zone of [`SURROGATE_ZONE_RADIUS_M`] around the detectors and
+    /// the tether) and grains three times softer
+    /// ([`SURROGATE_GRAIN_YOUNGS_MODULUS_PA`]); see `core/docs/surrogate.md`.
     Surrogate,
 }
 
@@ -32,19 +33,14 @@ impl Scale {
             Scale::Surrogate => "surrogate",
         }
     }
-
-    /// The scale whose beds this one uses (the surrogate lands on the full bed).
-    pub fn bed_scale(self) -> Scale {
-        match self {
-            Scale::Surrogate => Scale::Full,
-            s => s,
-        }
-    }
 }
 
 /// The surrogate's active zone: grains farther than this from every detector's and
 /// rod's surface freeze (m); see `core/docs/surrogate.md` for how it was chosen.
-pub const SURROGATE_ZONE_RADIUS_M: f64 = 0.2;
+pub const SURROGATE_ZONE_RADIUS_M: f64 = 0.3;
+/// The surrogate's grain Young's modulus (Pa): a third of the model's 2.6e7 Pa, so
+/// that the Rayleigh step, and the time step with it, is √3 times longer.
+pub const SURROGATE_GRAIN_YOUNGS_MODULUS_PA: f64 = 8.67e6;
 
 /// The calibrated preset's grain diameter (m): see [`Scenario::preset`].
 pub const CALIBRATED_GRAIN_DIAMETER_M: f64 = 0.045;
@@ -154,6 +150,7 @@ impl Scenario {
         if scale == Scale::Surrogate {
             s.active_zone.enabled = true;
             s.active_zone.radius_m = SURROGATE_ZONE_RADIUS_M;
+            s.grains.material.youngs_modulus_pa = SURROGATE_GRAIN_YOUNGS_MODULUS_PA;
         }
         if !matches!(scale, Scale::Full | Scale::Surrogate) {
             s.grains.diameter_m = 0.05;
