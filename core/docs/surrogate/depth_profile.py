@@ -91,7 +91,7 @@ if out_svg:
         xmax = 0.6 if kind == 'distance' else 0.3
         for j in range(0, 7):
             xv = xmax * j / 6
-            svg.append(f'<text x="{x0 + pw * j / 6}" y="{M + ph + 15}" text-anchor="middle">{xv:.1f}</text>')
+            svg.append(f'<text x="{x0 + pw * j / 6}" y="{M + ph + 15}" text-anchor="middle">{xv:.2g}</text>')
         for e in range(int(lo), int(hi) + 1):
             y = M + ph * (hi - e) / (hi - lo)
             svg.append(f'<line x1="{x0}" x2="{x0 + pw}" y1="{y}" y2="{y}" stroke="#ddd"/>')

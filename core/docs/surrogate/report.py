@@ -36,7 +36,7 @@ CANDIDATES = [
     ('zone15', 'active zone 0.15 m'),
     ('zone30-dt32', 'active zone 0.3 m, step 0.32 of Rayleigh'),
     ('zone30-soft3', 'active zone 0.3 m, grains 3× softer'),
-    ('zone30-soft5', 'active zone 0.3 m, grains 5× softer, step 0.25 of Rayleigh'),
+    ('zone30-soft5', 'active zone 0.3 m, grains 5× softer, step 0.3 ms'),
     ('zone20-a1', 'active zone 0.2 m, frozen grains wake above 1 m/s²'),
     ('zone15-a1', 'active zone 0.15 m, frozen grains wake above 1 m/s²'),
 ]
@@ -184,10 +184,10 @@ def svg_axes(svg, x0, y0, w, h, xr, yr, xlabel, ylabel, title, xticks, yticks):
 def restitution_plot(path, cands):
     """First-impact e of every detector, the full bed against each candidate, per comparison."""
     rows = [(c, l) for c, l in CANDIDATES if c in cands and all_figs.get(c)]
-    W, H = 760, 110 + 34 * len(rows)
+    W, H = 820, 110 + 34 * len(rows)
     svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="12">',
            '<rect width="100%" height="100%" fill="white"/>']
-    x0, y0, w, h = 300, 40, 420, 34 * len(rows)
+    x0, y0, w, h = 340, 40, 440, 34 * len(rows)
     X, _ = svg_axes(svg, x0, y0, w, h, (-0.3, 0.8), (0, 1), 'first-impact normal restitution e (dimensionless)', '',
                     'First-impact e of every detector (3 s shards; comparison 1 ●, 2 ■, 3 ▲)',
                     [-0.2, 0, 0.2, 0.4, 0.6, 0.8], [])
