@@ -3,7 +3,8 @@
 # one (condition, seed) per shard, each timed (CPU s in OUT/<candidate>/ocN-seedK.time).
 # Usage:
 #   bash core/docs/surrogate/run.sh CANDIDATE "OCS" "SEEDS" DURATION [OUT]
-# e.g. bash core/docs/surrogate/run.sh d10-soft10 "1 2" "1 2 3" 3
+# e.g. bash core/docs/surrogate/run.sh zone30-soft3 "1 2" "1 2 3" 3
+# CANDIDATE: one of the keys below (each a row of the report's candidates' table).
 # A shard already done is kept; a stopped one resumes from its last checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
@@ -11,19 +12,12 @@ cand=$1; ocs=$2; seeds=$3; dur=$4; out=${5:-out/surrogate}
 bin=target/release/tetherdem
 declare -A keys=(
   [full]=""
-  [d10]="--set bed.depth_m=0.1"
-  [d15]="--set bed.depth_m=0.15"
-  [d06-soft10]="--set bed.depth_m=0.06 --set grains.material.youngs_modulus_pa=2.6e6"
   [d10-soft10]="--set bed.depth_m=0.1 --set grains.material.youngs_modulus_pa=2.6e6"
-  [d15-soft10]="--set bed.depth_m=0.15 --set grains.material.youngs_modulus_pa=2.6e6"
-  [d10-soft30]="--set bed.depth_m=0.1 --set grains.material.youngs_modulus_pa=8.67e5"
-  [d30-soft10]="--set grains.material.youngs_modulus_pa=2.6e6"
-  [d30-soft100]="--set grains.material.youngs_modulus_pa=2.6e5"
-  [zone30]="--set active_zone.enabled=true --set active_zone.radius_m=0.3"
-  [zone25]="--set active_zone.enabled=true --set active_zone.radius_m=0.25"
   [zone20]="--set active_zone.enabled=true --set active_zone.radius_m=0.2"
-  [zone15]="--set active_zone.enabled=true --set active_zone.radius_m=0.15"
-  [zone20-d15]="--set active_zone.enabled=true --set active_zone.radius_m=0.2 --set bed.depth_m=0.15"
+  [zone25]="--set active_zone.enabled=true --set active_zone.radius_m=0.25"
+  [zone30-dt32]="--set active_zone.enabled=true --set active_zone.radius_m=0.3 --set time_step.rayleigh_fraction=0.32"
+  [zone30-soft3]="--set active_zone.enabled=true --set active_zone.radius_m=0.3 --set grains.material.youngs_modulus_pa=8.67e6"
+  [zone30-soft5]="--set active_zone.enabled=true --set active_zone.radius_m=0.3 --set grains.material.youngs_modulus_pa=5.2e6 --set time_step.dt_s=3e-4"
 )
 [ -n "${keys[$cand]+x}" ] || { echo "unknown candidate $cand (known: ${!keys[*]})" >&2; exit 2; }
 for seed in $seeds; do
