@@ -247,6 +247,6 @@ def travel_plot(path, cand, label, seeds, duration=20.0):
 plots = os.environ.get('PLOTS')
 if plots:
     restitution_plot(os.path.join(plots, 'first_impact_e.svg'), [c for c, _ in CANDIDATES])
-    travel = os.environ.get('TRAVEL')  # candidate whose 20 s runs are in OUT/<TRAVEL>-20s
+    travel = os.environ.get('TRAVEL')  # candidate whose 20 s runs are in OUT/20s/<TRAVEL>
     if travel:
-        travel_plot(os.path.join(plots, 'x_travel.svg'), travel + '-20s', dict(CANDIDATES).get(travel, travel), [1, 2, 3])
+        travel_plot(os.path.join(plots, 'x_travel.svg'), os.path.join('20s', travel), 'the surrogate' if travel == 'surrogate' else travel, [1, 2, 3])
