@@ -16,6 +16,7 @@ bin=target/release/tetherdem
 declare -A keys=(
   [full]="--scale full"
   [surrogate]="--scale surrogate"
+  [d10]="--scale full --set bed.depth_m=0.1"
   [d10-soft10]="--scale full --set bed.depth_m=0.1 --set grains.material.youngs_modulus_pa=2.6e6"
   [zone20]="--scale full --set active_zone.enabled=true --set active_zone.radius_m=0.2"
   [zone25]="--scale full --set active_zone.enabled=true --set active_zone.radius_m=0.25"
