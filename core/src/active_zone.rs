@@ -7,7 +7,9 @@
 //! - every grain beyond the radius by more than the hysteresis (the largest grain
 //!   diameter) that is asleep, or awake but slower than `freeze_speed_m_s` (speed
 //!   and surface spin speed |ω| r), is *frozen*: it sleeps, its velocity and spin are
-//!   zeroed, and it does not wake whatever pushes it;
+//!   zeroed, and it does not wake whatever pushes it (unless
+//!   `active_zone.wake_acceleration_m_s2` is set: then a push beyond that wakes it,
+//!   as a sleeping grain wakes beyond the sleep limit);
 //! - every frozen grain inside the radius *thaws*: it sleeps as any sleeping grain,
 //!   and wakes by the wake rule of [`crate::sleep`] when a force reaches it.
 //!
@@ -19,11 +21,12 @@
 //! dropped). A grain thrown beyond the zone flies on while it is faster than the
 //! freeze speed.
 //!
-//! **Cost in accuracy.** A wave leaving the zone is reflected at its edge instead of
-//! running through the bed, and the bed beyond the zone does not creep. The zone's
-//! radius is chosen from how deep and how far the full bed's grains move under a
-//! landing (`core/docs/surrogate.md`). The kinetic energy of the slow grains it
-//! freezes (at most ½ m v_freeze² each) is dropped.
+//! **Cost in accuracy.** The bed beyond the zone neither yields nor carries waves: it
+//! is a rigid foundation, and a zone too small makes the detectors rebound higher
+//! (on the full bed, a 0.2 m zone raises the first-impact restitution from 0.18 to
+//! 0.33; `core/docs/surrogate.md` measures the radius against the full bed's
+//! landing). The kinetic energy of the slow grains it freezes (at most ½ m v_freeze²
+//! each) is dropped.
 //!
 //! Everything here is deterministic: grains are visited in index order, the awake
 //! list stays sorted, and the distances use only + − × ÷ and sqrt.

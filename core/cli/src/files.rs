@@ -162,8 +162,8 @@ pub fn read_contacts(bed_path: &Path) -> Result<Option<Vec<ContactRecord>>, BedF
 }
 
 /// Parses a scenario: the optional top-level key `preset` ("reduced", the default,
-/// "full", "calibrated" or "surrogate") picks the base, and every key given replaces the preset's value.
-/// Unknown keys are errors.
+/// "full", "calibrated" or "surrogate") picks the base, and every key given replaces
+/// the preset's value. Unknown keys are errors.
 pub fn scenario_from_toml(text: &str) -> Result<Scenario, String> {
     let mut user: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
     let scale = match user.remove("preset") {

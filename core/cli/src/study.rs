@@ -24,8 +24,9 @@ pub enum ScaleArg {
     /// The page's live default: the reduced groove with a bed of 45 mm grains
     /// calibrated against the full bed's landing (core/docs/coarse-graining.md).
     Calibrated,
-    /// The full bed at a tenth of the cost: grains far from the detectors and the
-    /// tether are frozen (core/docs/surrogate.md).
+    /// The full bed at about a sixth of the cost: grains far from the detectors and
+    /// the tether are frozen, and the grains are three times softer; an
+    /// approximation (core/docs/surrogate.md).
     Surrogate,
 }
 
@@ -49,7 +50,8 @@ pub fn check_seeds(k: u64) -> CliResult<()> {
 }
 
 /// The simulated time between checkpoints: `--checkpoint-every` if given (checked),
-/// else 0.5 s at full scale (and the surrogate's) and 5 s at the reduced and calibrated scales.
+/// else 0.5 s at the full and surrogate scales and 5 s at the reduced and calibrated
+/// ones.
 pub fn checkpoint_every(scale: Scale, given: Option<f64>) -> CliResult<f64> {
     let t = given.unwrap_or(match scale {
         Scale::Full | Scale::Surrogate => 0.5,
