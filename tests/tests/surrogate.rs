@@ -1,10 +1,11 @@
-//! The surrogate lands as its report says: comparison 1 (OC 1 and 2) on the full
-//! bed of seed 1, with the surrogate's frozen far field, over the first second, gives
+//! The surrogate lands as its report says: comparison 1 (OC 1 and 2) on its bed of
+//! seed 1, with its frozen far field and softer grains, over the first second, gives
 //! the figures that `core/docs/surrogate/surrogate_seed1_1s.csv` holds (written by
 //! `core/docs/coarse-graining/first_seconds.py` from `tetherdem paper --scale
 //! surrogate` shards, the runs of the report's tables). The figures are computed here
-//! from the core's runs, independently of the script. The bed is the full preset's
-//! (162,249 grains), prepared here: this is the suite's longest test.
+//! from the core's runs, independently of the script. The bed (the full preset's
+//! groove, depth and 20 mm grains, three times softer) is prepared here: this is the
+//! suite's longest test.
 
 use tetherdem::bed::prepare_bed;
 use tetherdem::{Scale, Scenario};
@@ -18,7 +19,7 @@ fn surrogate_lands_as_its_report_says() {
     let s = Scenario::preset(Scale::Surrogate);
     assert!(s.active_zone.enabled, "the surrogate has no active zone");
     let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
-    println!("{} grains in the full bed of seed 1", bed.grains.len());
+    println!("{} grains in the surrogate's bed of seed 1", bed.grains.len());
     let got = comparison1(Scale::Surrogate, &bed, 1.0);
     assert_matches(
         &committed("core/docs/surrogate/surrogate_seed1_1s.csv"),
