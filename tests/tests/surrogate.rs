@@ -19,7 +19,10 @@ fn surrogate_lands_as_its_report_says() {
     let s = Scenario::preset(Scale::Surrogate);
     assert!(s.active_zone.enabled, "the surrogate has no active zone");
     let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
-    println!("{} grains in the surrogate's bed of seed 1", bed.grains.len());
+    println!(
+        "{} grains in the surrogate's bed of seed 1",
+        bed.grains.len()
+    );
     let got = comparison1(Scale::Surrogate, &bed, 1.0);
     assert_matches(
         &committed("core/docs/surrogate/surrogate_seed1_1s.csv"),
