@@ -35,7 +35,7 @@ use crate::grains::Grains;
 use crate::params::ActiveZoneParams;
 use crate::rigid_body::RigidBody;
 use crate::sleep::Sleep;
-use crate::tether::Tether;
+use crate::tether::{closest_on_segment, Tether};
 use glam::DVec3;
 
 /// The zone's settings turned into the step's numbers (derived once per update).
@@ -122,16 +122,10 @@ impl Bodies {
     }
 }
 
-/// Squared distance from `p` to the segment from `a` to `b` (m²).
+/// Squared distance from `p` to the segment from `a` to `b` (m²), from the tether's
+/// closest point on a rod.
 pub fn segment_distance2(p: DVec3, a: DVec3, b: DVec3) -> f64 {
-    let ab = b - a;
-    let l2 = ab.length_squared();
-    let s = if l2 > 0.0 {
-        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p - (a + s * ab)).length_squared()
+    (p - closest_on_segment(a, b, p).1).length_squared()
 }
 
 /// What one update did.

@@ -118,7 +118,7 @@ if 1 in all_figs.get('full', {}):
     all_figs['full'][1]['e'] += [0.18, 0.08, 0.14, 0.21, 0.20, 0.25, 0.01, 0.23]
 # Comparison 2's reference: the full bed's own runs (seed 1 from the full-scale study,
 # seeds 2 and 3 from run.sh full).
-if 3 not in REFERENCE or 2 not in REFERENCE:
+if 2 not in REFERENCE:
     f2 = all_figs.get('full', {}).get(2)
     if f2 and len(f2['beds']) >= 2:
         REFERENCE[2] = {k: (statistics.mean([x for x in f2[k] if x == x]),

@@ -529,9 +529,7 @@ impl Scenario {
             ),
         ]);
     }
-}
 
-impl Scenario {
     /// The frozen far field.
     fn check_active_zone(&self, v: &mut Table) {
         let z = &self.active_zone;
