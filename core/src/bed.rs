@@ -30,6 +30,12 @@ pub enum BedError {
     /// The deposition became unstable.
     #[error("bed preparation failed: {0}")]
     Unstable(#[from] StepError),
+    /// The caller's progress callback asked it to stop (a signal, a closed page).
+    #[error("bed preparation stopped at {time_s:.3} s simulated, on request")]
+    Stopped {
+        /// Simulated preparation time reached (s).
+        time_s: f64,
+    },
 }
 
 /// Revision of the preparation algorithm: part of a cached bed's key, so that a bed
@@ -212,9 +218,36 @@ fn below_trim(s: &Scenario, p: DVec3) -> bool {
     p.y <= s.bed.depth_m - r_mean + rough
 }
 
+/// Densest random packing of equal spheres (random close packing, about 0.64): no
+/// bed holds more grains per volume, so [`estimated_grains`] is an upper bound.
+pub const RANDOM_CLOSE_PACKING: f64 = 0.64;
+
+/// An upper bound on the grains of the bed that scenario `s` prepares: the groove's
+/// area times `bed.depth_m` at random close packing, in grains of the mean diameter
+/// `grains.diameter_m` (a spread of sizes only makes the mean grain larger). Known
+/// before anything is allocated, so a bed too large for the machine can be refused
+/// up front.
+pub fn estimated_grains(s: &Scenario) -> f64 {
+    let d = s.grains.diameter_m;
+    let volume = s.groove.length_x_m * s.groove.width_z_m * s.bed.depth_m;
+    RANDOM_CLOSE_PACKING * volume / (core::f64::consts::PI / 6.0 * d * d * d)
+}
+
 /// Prepares the bed of scenario `s` by `bed.method`; `progress` is called with the
 /// simulated preparation time (s) now and then.
 pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<PreparedBed, BedError> {
+    prepare_bed_until(s, &mut |t| {
+        progress(t);
+        true
+    })
+}
+
+/// As [`prepare_bed`], with `progress` returning whether to go on: false stops the
+/// preparation at once with [`BedError::Stopped`].
+pub fn prepare_bed_until(
+    s: &Scenario,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<PreparedBed, BedError> {
     s.validate()?;
     match s.bed.method {
         BedMethod::Sequential => prepare_sequential(s, progress),
@@ -227,7 +260,7 @@ pub fn prepare_bed(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepar
 /// contacts.
 fn prepare_sequential(
     s: &Scenario,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<PreparedBed, BedError> {
     let mut grains = sequential_deposit(s);
     sort_spatially(&mut grains, 2.0 * s.grains.diameter_m);
@@ -284,7 +317,7 @@ fn settle(
     w: &mut World,
     s: &Scenario,
     damping: Damping,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<bool, BedError> {
     let b = &s.bed;
     let dt = w.dt;
@@ -312,8 +345,8 @@ fn settle(
             w.sleep.touch_all_sleeping();
         }
         w.step()?;
-        if k % report == 0 {
-            progress(w.time_s);
+        if k % report == 0 && !progress(w.time_s) {
+            return Err(BedError::Stopped { time_s: w.time_s });
         }
         let all_asleep = k >= fade && w.sleep.state.awake_list.is_empty();
         if checking && all_asleep {
@@ -328,7 +361,10 @@ fn settle(
 
 /// The poured bed: deposition from a loose lattice under the stronger gravity, a
 /// hold, a ramp down to the target gravity, and the settling.
-fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<PreparedBed, BedError> {
+fn prepare_poured(
+    s: &Scenario,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<PreparedBed, BedError> {
     let lattice = initial_lattice(s);
     let fill = lattice.iter().map(|g| g.pos.y).fold(0.0, f64::max);
     let ps = prep_scenario(s, fill);
@@ -357,7 +393,9 @@ fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepare
     for k in 0..4 * deposit_steps {
         w.step()?;
         if k % report == 0 {
-            progress(w.time_s);
+            if !progress(w.time_s) {
+                return Err(BedError::Stopped { time_s: w.time_s });
+            }
             if k >= deposit_steps && w.grains.mean_speed() < 10.0 * b.rest_speed_m_s {
                 break;
             }
@@ -383,8 +421,8 @@ fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepare
     let hold_steps = (b.deposit_time_s / dt).ceil() as u64;
     for k in 0..hold_steps {
         w.step()?;
-        if k % report == 0 {
-            progress(w.time_s);
+        if k % report == 0 && !progress(w.time_s) {
+            return Err(BedError::Stopped { time_s: w.time_s });
         }
         if w.sleep.state.awake_list.is_empty() {
             break;
@@ -404,8 +442,8 @@ fn prepare_poured(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Prepare
         };
         w.gravity = down * g;
         w.step()?;
-        if k % report == 0 {
-            progress(w.time_s);
+        if k % report == 0 && !progress(w.time_s) {
+            return Err(BedError::Stopped { time_s: w.time_s });
         }
     }
 
@@ -550,6 +588,79 @@ pub fn check_grains(s: &Scenario, grains: &[GrainRecord]) -> Result<(), InvalidF
                 format!(
                     "an overlap with any other grain of at most {limit} of the smaller radius (time_step.max_overlap_ratio); it overlaps row {j} at ({:.6}, {:.6}, {:.6}) m by {overlap:.3e} m",
                     b.pos.x, b.pos.y, b.pos.z
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Largest tangential displacement |ξ| a saved contact history may hold (m), for
+/// pair constants `c`: the Coulomb limit k_t |ξ| ≤ μ F_n of Hertz–Mindlin
+/// (k_t = 8 G* a, F_n = 4/3 E* a δ, so |ξ| ≤ μ E* δ / (6 G*)) at the deepest overlap a
+/// step allows, δ = `max_overlap_ratio` × `r_max`, doubled for the damping share that
+/// the cap and the history may carry (a bed at rest has next to none).
+pub fn coulomb_xi_bound(
+    c: &crate::material::PairConstants,
+    max_overlap_ratio: f64,
+    r_max: f64,
+) -> f64 {
+    2.0 * c.friction * c.e_star / (6.0 * c.g_star) * max_overlap_ratio * r_max
+}
+
+/// Checks a bed's saved contact histories against its grains: each pair names
+/// grains of the bed (j > i) or one of the five walls, no pair is listed twice, and
+/// every ξ is finite and within its Coulomb limit ([`coulomb_xi_bound`]). The first
+/// bad row is returned, named by its line in a contacts CSV.
+pub fn check_contacts(
+    s: &Scenario,
+    grains: &[GrainRecord],
+    contacts: &[ContactRecord],
+) -> Result<(), InvalidField> {
+    let c = crate::contact_constants::ContactConstants::new(s);
+    let r_max = grains.iter().map(|g| g.radius).fold(0.0, f64::max);
+    let ratio = s.time_step.max_overlap_ratio;
+    let bound_gg = coulomb_xi_bound(&c.grain_grain, ratio, r_max);
+    let bound_gw = coulomb_xi_bound(&c.grain_wall, ratio, r_max);
+    let n = grains.len() as i64;
+    let mut seen: Vec<(u32, i64)> = contacts.iter().map(|k| (k.i, k.j)).collect();
+    seen.sort_unstable();
+    let refuse = |row: usize, k: &ContactRecord, allowed: String| InvalidField {
+        field: "bed contacts".into(),
+        value: format!(
+            "row {row} (line {} of a contacts CSV): i = {}, j = {}, ξ = ({:e}, {:e}, {:e}) m",
+            row + 2,
+            k.i,
+            k.j,
+            k.xi.x,
+            k.xi.y,
+            k.xi.z
+        ),
+        allowed,
+    };
+    for (row, k) in contacts.iter().enumerate() {
+        let (i, j) = (k.i as i64, k.j);
+        let pair_ok = i < n && ((j > i && j < n) || (-5..=-1).contains(&j));
+        if !pair_ok {
+            return Err(refuse(
+                row,
+                k,
+                format!("grains 0 ≤ i < j < {n} of the bed, or a wall j = −1 to −5"),
+            ));
+        }
+        if seen.binary_search(&(k.i, k.j)).is_ok_and(|p| {
+            seen.get(p + 1) == Some(&(k.i, k.j)) || (p > 0 && seen[p - 1] == (k.i, k.j))
+        }) {
+            return Err(refuse(row, k, "each pair once (it is listed twice)".into()));
+        }
+        let bound = if j < 0 { bound_gw } else { bound_gg };
+        let len = k.xi.length();
+        if !(len.is_finite() && len <= bound) {
+            return Err(refuse(
+                row,
+                k,
+                format!(
+                    "|ξ| ≤ {bound:.3e} m, the Coulomb limit μ E* δ / (6 G*) at the deepest allowed overlap, doubled (found |ξ| = {len:.3e} m)"
                 ),
             ));
         }

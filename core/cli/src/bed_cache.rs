@@ -12,7 +12,7 @@ use crate::files::{contacts_path, read_bed, read_contacts, write_bed, write_cont
 use crate::locks::FileLock;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
-use tetherdem::bed::{prep_time_bound, prepare_bed};
+use tetherdem::bed::{prep_time_bound, prepare_bed_until};
 use tetherdem::hash::StateHasher;
 use tetherdem::{ContactRecord, GrainRecord, Scenario};
 
@@ -34,9 +34,25 @@ pub fn bed_key(s: &Scenario) -> String {
     .unwrap_or_default();
     let mut h = StateHasher::new();
     h.bytes(parts.as_bytes());
+    // The name's first word, kept to letters, digits, `_` and `-` (validation
+    // refuses names that could leave the cache; this keeps any other out too).
+    let word: String = s
+        .name
+        .split_whitespace()
+        .next()
+        .unwrap_or("bed")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     format!(
         "bed_{}_seed{}_{:016x}",
-        s.name.split_whitespace().next().unwrap_or("bed"),
+        if word.is_empty() { "bed" } else { &word },
         s.bed.seed,
         h.finish()
     )
@@ -75,7 +91,7 @@ fn file_hash(path: &Path) -> Result<String, String> {
 
 /// The cached bed at `path`: None when there is none, an error saying why when its
 /// files are there but fail their check (cut short, changed, or without a sidecar).
-fn read_cached(path: &Path) -> Option<Result<Bed, String>> {
+fn read_cached(path: &Path, s: &Scenario) -> Option<Result<Bed, String>> {
     if !path.exists() {
         return None;
     }
@@ -102,6 +118,8 @@ fn read_cached(path: &Path) -> Option<Result<Bed, String>> {
                 want.grains, want.contacts, want.bed_hash, want.contacts_hash
             ));
         }
+        tetherdem::bed::check_contacts(s, &grains, &contacts)
+            .map_err(|e| format!("{}: {e}", cp.display()))?;
         Ok((grains, contacts))
     };
     Some(check())
@@ -131,9 +149,10 @@ pub fn load_or_prepare(
     label: &str,
 ) -> CliResult<Bed> {
     let path = bed_path(cache, s);
-    if let Some(Ok(b)) = read_cached(&path) {
+    if let Some(Ok(b)) = read_cached(&path, s) {
         return Ok(b);
     }
+    crate::common::check_bed_size(s)?;
     std::fs::create_dir_all(cache).map_err(|e| format!("{}: {e}", cache.display()))?;
     let _lock = FileLock::acquire(&path.with_extension("lock"), || {
         eprintln!(
@@ -143,7 +162,7 @@ pub fn load_or_prepare(
     })?;
     // Another job may have finished it while this one waited; a bed that fails its
     // check is prepared again.
-    match read_cached(&path) {
+    match read_cached(&path, s) {
         Some(Ok(b)) => return Ok(b),
         Some(Err(why)) => eprintln!(
             "{label}: warning: the cached bed {} is not used: {why}; preparing it again",
@@ -152,7 +171,14 @@ pub fn load_or_prepare(
         None => {}
     }
     let mut pb = Progress::new(mp, prep_time_bound(s), label);
-    let b = prepare_bed(s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
+    let b = prepare_bed_until(s, &mut |t| {
+        pb.set(t, None);
+        crate::signals::requested().is_none()
+    })
+    .map_err(|e| {
+        pb.abandon();
+        format!("{label}: {e} (nothing cached; the next job prepares it again)")
+    })?;
     pb.finish();
     // Preparation is deterministic and the key holds `bed.max_settle_time_s`, so a
     // bed that did not come to rest in time is cached too (with a warning):

@@ -23,6 +23,79 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
     }
 }
 
+/// The gravity vector of `--gravity G`, a magnitude along −Y: refused unless
+/// 0 ≤ G ≤ 100 m/s² (a negative magnitude would point up).
+pub fn gravity_along_minus_y(g: f64) -> CliResult<[f64; 3]> {
+    if !(g.is_finite() && (0.0..=100.0).contains(&g)) {
+        return Err(format!(
+            "invalid --gravity {g}: allowed: a magnitude of 0 to 100 m/s² (it points along −Y; the asteroid's is 1e-4 to 1e-2)"
+        ));
+    }
+    Ok([0.0, -g, 0.0])
+}
+
+/// Grains a bed may have unless `TETHERDEM_MAX_GRAINS` says otherwise: about twelve
+/// times the full bed (162,249 grains), some 1.7 GB.
+pub const DEFAULT_MAX_GRAINS: f64 = 2.0e6;
+/// The environment variable that raises (or lowers) [`DEFAULT_MAX_GRAINS`].
+pub const MAX_GRAINS_ENV: &str = "TETHERDEM_MAX_GRAINS";
+/// Memory per grain of a run (bytes): the peak resident size of a full-scale shard
+/// (133 MB for 162,249 grains, `/usr/bin/time`), rounded up.
+pub const BYTES_PER_GRAIN: f64 = 850.0;
+
+/// Refuses, before anything is allocated, a bed larger than the grain limit
+/// ([`DEFAULT_MAX_GRAINS`], or `TETHERDEM_MAX_GRAINS`) or, without that override,
+/// than this machine's memory; the message names the fields that set its size.
+pub fn check_bed_size(s: &Scenario) -> CliResult<()> {
+    let n = tetherdem::bed::estimated_grains(s);
+    let limit = match std::env::var(MAX_GRAINS_ENV) {
+        Ok(v) => Some(
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| *x >= 1.0)
+                .ok_or_else(|| {
+                    format!(
+                        "invalid {MAX_GRAINS_ENV} `{v}`: allowed: a number of grains, 1 or more"
+                    )
+                })?,
+        ),
+        Err(_) => None,
+    };
+    let bytes = n * BYTES_PER_GRAIN;
+    let size = format!(
+        "groove.length_x_m = {} m × groove.width_z_m = {} m × bed.depth_m = {} m of grains.diameter_m = {} m make a bed of up to about {n:.3e} grains (about {:.1} GB)",
+        s.groove.length_x_m,
+        s.groove.width_z_m,
+        s.bed.depth_m,
+        s.grains.diameter_m,
+        bytes / 1e9
+    );
+    let max = limit.unwrap_or(DEFAULT_MAX_GRAINS);
+    if n > max {
+        return Err(format!(
+            "bed too large: {size}, above the limit of {max:.3e} grains: make the groove smaller or shallower or the grains larger, or set {MAX_GRAINS_ENV} to raise the limit"
+        ));
+    }
+    if limit.is_none() {
+        if let Some(total) = mem_total_bytes().filter(|t| bytes > *t as f64) {
+            return Err(format!(
+                "bed too large: {size}, more than this machine's {:.1} GB of memory: make the groove smaller or the grains larger, or set {MAX_GRAINS_ENV} to try anyway",
+                total as f64 / 1e9
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// This machine's memory (bytes), from /proc/meminfo.
+fn mem_total_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = s.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
 /// Warns on stderr when a prepared bed did not come to rest within
 /// `bed.max_settle_time_s`; returns whether it settled.
 pub fn check_settled(bed: &PreparedBed, s: &Scenario, label: &str) -> bool {

@@ -1,6 +1,7 @@
 //! Files of native builds: bed CSVs (parsed by [`tetherdem::bed_csv`]) read and written atomically,
 //! and scenario TOML on top of a preset.
 
+use std::io::{BufWriter, Write};
 use std::path::Path;
 use tetherdem::bed_csv::{parse_bed, parse_contacts, CsvError, BED_COLUMNS, CONTACT_COLUMNS};
 use tetherdem::grains::{ContactRecord, GrainRecord};
@@ -17,6 +18,12 @@ pub enum BedFileError {
         path: String,
         /// The cause.
         source: std::io::Error,
+    },
+    /// The file cannot be written (the message names it and the cause).
+    #[error("{message}")]
+    Write {
+        /// The file and the cause.
+        message: String,
     },
     /// The content is not a bed.
     #[error("{path}, line {line}: {message}")]
@@ -64,6 +71,123 @@ fn format_error(path: String, e: CsvError) -> BedFileError {
     }
 }
 
+/// The temporary file beside `path` that [`write_atomically`] fills before renaming
+/// it into place: `NAME.tmp`.
+pub fn tmp_path(path: &Path) -> std::path::PathBuf {
+    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+    tmp_name.push(".tmp");
+    path.with_file_name(tmp_name)
+}
+
+/// Writes `bytes` to a temporary file beside `path`, syncs it, waits `pause` (for
+/// tests), renames it into place and syncs the folder: a crash at any moment leaves
+/// either the old file or the new one, whole. A symbolic link at `path` is replaced,
+/// not written through; a failed write removes its temporary file.
+pub fn write_atomically(path: &Path, bytes: &[u8], pause: Option<u64>) -> Result<(), String> {
+    write_atomically_with(path, pause, |w| w.write_all(bytes))
+}
+
+/// As [`write_atomically`], with `fill` writing the content.
+pub fn write_atomically_with(
+    path: &Path,
+    pause: Option<u64>,
+    fill: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), String> {
+    let tmp = tmp_path(path);
+    let result = (|| -> std::io::Result<()> {
+        // A stale temporary file (or a link planted there) goes first; the new one is
+        // created exclusively, so nothing is written through a link.
+        let _ = std::fs::remove_file(&tmp);
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 20, f);
+        fill(&mut w)?;
+        let f = w.into_inner().map_err(|e| e.into_error())?;
+        f.sync_all()?;
+        drop(f);
+        if let Some(ms) = pause {
+            std::thread::sleep(std::time::Duration::from_millis(ms));
+        }
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(format!("{}: {}", path.display(), io_cause(&e)));
+    }
+    if let Some(parent) = path.parent() {
+        if let Ok(d) = std::fs::File::open(parent) {
+            let _ = d.sync_all();
+        }
+    }
+    Ok(())
+}
+
+/// What a manifest records of a file it lists: its length and content hash, checked
+/// before the file is used.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct FileDigest {
+    /// Length (bytes).
+    pub bytes: u64,
+    /// FNV-1a hash of the bytes (hex).
+    pub hash: String,
+}
+
+impl FileDigest {
+    /// The digest of `bytes`.
+    pub fn of(bytes: &[u8]) -> FileDigest {
+        let mut h = tetherdem::hash::StateHasher::new();
+        h.bytes(bytes);
+        FileDigest {
+            bytes: bytes.len() as u64,
+            hash: format!("{:016x}", h.finish()),
+        }
+    }
+
+    /// Reads `path` and checks it against this digest: its bytes, or an error naming
+    /// the file and what differs.
+    pub fn read_checked(&self, path: &Path) -> Result<Vec<u8>, String> {
+        let bytes = std::fs::read(path).map_err(|e| {
+            format!(
+                "{}: {e}; the manifest lists it ({} bytes, hash {})",
+                path.display(),
+                self.bytes,
+                self.hash
+            )
+        })?;
+        let got = FileDigest::of(&bytes);
+        if got != *self {
+            return Err(format!(
+                "{}: {} bytes with hash {}, where the manifest lists {} bytes with hash {}: the file was cut short or changed after its run wrote it; run that shard again",
+                path.display(),
+                got.bytes,
+                got.hash,
+                self.bytes,
+                self.hash
+            ));
+        }
+        Ok(bytes)
+    }
+}
+
+/// Writes `bytes` to `path` atomically (see [`write_atomically`]) and returns their
+/// digest, for a manifest.
+pub fn write_hashed(path: &Path, bytes: &[u8]) -> Result<FileDigest, String> {
+    write_atomically(path, bytes, None)?;
+    Ok(FileDigest::of(bytes))
+}
+
+/// An I/O error in words that name its cause (a full disk, a file-size limit).
+pub fn io_cause(e: &std::io::Error) -> String {
+    match e.raw_os_error() {
+        Some(libc::ENOSPC) => format!("{e} (the disk is full: free some space, then resume)"),
+        Some(libc::EFBIG) => format!("{e} (a file-size limit, `ulimit -f`, stopped the write)"),
+        Some(libc::EDQUOT) => format!("{e} (the disk quota is used up)"),
+        _ => e.to_string(),
+    }
+}
+
 /// Writes a CSV with `header` and `rows` to a temporary file beside `path`, then
 /// renames it into place, so a crash half-way never leaves a partial file (the data
 /// are synced to disk before the rename).
@@ -72,20 +196,15 @@ where
     R: IntoIterator<Item = I>,
     I: IntoIterator<Item = String>,
 {
-    let p = path.display().to_string();
-    let io = |e: std::io::Error| BedFileError::Io {
-        path: p.clone(),
-        source: e,
-    };
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    let mut w = csv::Writer::from_path(&tmp).map_err(|e| io(e.into()))?;
-    w.write_record(header).map_err(|e| io(e.into()))?;
-    for row in rows {
-        w.write_record(row).map_err(|e| io(e.into()))?;
-    }
-    let f = w.into_inner().map_err(|e| io(e.into_error()))?;
-    f.sync_all().map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    write_atomically_with(path, None, |f| {
+        let mut w = csv::Writer::from_writer(f);
+        w.write_record(header)?;
+        for row in rows {
+            w.write_record(row)?;
+        }
+        w.flush()
+    })
+    .map_err(|message| BedFileError::Write { message })
 }
 
 /// Writes a bed CSV with all ten columns, to a temporary file renamed into place (a

@@ -19,7 +19,7 @@ pub mod signals;
 pub mod study;
 pub mod vtk;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use commands::{bed, bench, compare, paper, run, sweep, verify};
 use std::process::ExitCode;
 
@@ -66,21 +66,47 @@ enum Command {
 
 /// Parses the command line, runs the subcommand, and reports an error on stderr.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // The options given on the command line (not by default), for the commands that
+    // check a resume against them.
+    let command = Cli::command();
+    let given: Vec<String> = matches
+        .subcommand()
+        .map(|(name, m)| {
+            let args: Vec<String> = command
+                .find_subcommand(name)
+                .map(|c| c.get_arguments().map(|a| a.get_id().to_string()).collect())
+                .unwrap_or_default();
+            args.into_iter()
+                .filter(|id| {
+                    m.value_source(id.as_str()) == Some(clap::parser::ValueSource::CommandLine)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     let result = match cli.command {
         Command::Run(a) => run::run(a),
         Command::Bed(a) => bed::bed(a),
         Command::Bench(a) => bench::bench(a),
-        Command::Paper(a) => paper::paper(a),
+        Command::Paper(a) => paper::paper(a, &given),
         Command::Compare(a) => compare::compare(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Verify(a) => verify::verify(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
+        // An error that a signal caused (a bed preparation it stopped) exits with the
+        // signal's status, as a run it stopped does.
+        Err(e) => match signals::requested() {
+            Some(sig) => {
+                eprintln!("stopped by {}: {e}", sig.name());
+                ExitCode::from(sig.exit_code() as u8)
+            }
+            None => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
     }
 }

@@ -1,6 +1,7 @@
 //! Advisory file locks (`flock`), which the kernel releases when their holder dies:
-//! the bed cache's (a job waits for another preparing the same bed) and a shard
-//! folder's (a second job on the same folder is refused at once, naming the first).
+//! the bed cache's (a job waits for another preparing the same bed), and a shard
+//! folder's or any other output's (a second job on the same output is refused at
+//! once, naming the first).
 
 use crate::common::CliResult;
 use std::io::{Read, Seek, Write};
@@ -51,8 +52,27 @@ impl FileLock {
     /// Locks shard folder `dir` for this job, writing its PID into the lock file; if
     /// another job holds it, fails at once naming that job's PID.
     pub fn job(dir: &Path) -> CliResult<FileLock> {
-        let path = dir.join(JOB_LOCK);
-        let mut f = open(&path)?;
+        Self::job_on(&dir.join(JOB_LOCK), dir, "is running this shard")
+    }
+
+    /// Locks output folder `dir` (a run's, a sweep's, a merge's) for this job, as
+    /// [`FileLock::job`] locks a shard folder.
+    pub fn output(dir: &Path) -> CliResult<FileLock> {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        Self::job_on(&dir.join(JOB_LOCK), dir, "is writing this folder")
+    }
+
+    /// Locks output file `file` through the lock file `FILE.lock` beside it.
+    pub fn output_file(file: &Path) -> CliResult<FileLock> {
+        let mut name = file.file_name().unwrap_or_default().to_os_string();
+        name.push(".lock");
+        Self::job_on(&file.with_file_name(name), file, "is writing this file")
+    }
+
+    /// Locks `path` for this job, writing its PID into it; if another job holds it,
+    /// fails at once naming that job's PID, what it `does` and the output `what`.
+    fn job_on(path: &Path, what: &Path, does: &str) -> CliResult<FileLock> {
+        let mut f = open(path)?;
         if !try_lock(&f) {
             let mut pid = String::new();
             let _ = f.read_to_string(&mut pid);
@@ -63,8 +83,8 @@ impl FileLock {
                 format!("another job (PID {pid})")
             };
             return Err(format!(
-                "{}: {holder} is running this shard (it holds {}); two jobs on one folder would overwrite each other's outputs: wait for it to end, or give this job another --out",
-                dir.display(),
+                "{}: {holder} {does} (it holds {}); two jobs on one output would overwrite each other's outputs: wait for it to end, or give this job another --out",
+                what.display(),
                 path.display()
             ));
         }

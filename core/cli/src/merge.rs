@@ -253,8 +253,19 @@ struct Compared {
 /// that other shards have), failed and unfinished ones are listed in
 /// `comparison.md` and in the report.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
+    merge_expecting(dirs, out, &[])
+}
+
+/// As [`merge`], with the runs (condition, seed) that the study lists (its
+/// `paper.json`): one that has no shard is reported missing even when no other
+/// shard has its condition or seed.
+pub fn merge_expecting(
+    dirs: &[PathBuf],
+    out: &Path,
+    expected: &[(u8, u64)],
+) -> CliResult<MergeReport> {
     let shards = check(dirs)?;
-    let study = load(&shards)?;
+    let study = load(&shards, expected)?;
     copy_series(out, &study)?;
     let compared = compute(&study)?;
     for c in &compared {
@@ -343,11 +354,13 @@ fn check(dirs: &[PathBuf]) -> CliResult<Vec<(PathBuf, Manifest)>> {
 
 /// The runs of `shards` that are done or failed, with their rows and events, and
 /// the problems of the others.
-fn load(shards: &[(PathBuf, Manifest)]) -> CliResult<Shards> {
+fn load(shards: &[(PathBuf, Manifest)], expected: &[(u8, u64)]) -> CliResult<Shards> {
     let first = &shards[0].1;
     let (scale, duration_s) = (first.scale, first.duration_s);
     let mut ocs: Vec<u8> = shards.iter().map(|(_, m)| m.oc).collect();
     let mut seeds: Vec<u64> = shards.iter().map(|(_, m)| m.seed).collect();
+    ocs.extend(expected.iter().map(|e| e.0));
+    seeds.extend(expected.iter().map(|e| e.1));
     ocs.sort_unstable();
     ocs.dedup();
     seeds.sort_unstable();
@@ -376,14 +389,21 @@ fn load(shards: &[(PathBuf, Manifest)]) -> CliResult<Shards> {
                     if m.status == Status::Failed && !p.exists() {
                         continue;
                     }
-                    let csv =
-                        std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                    let text = |name: &str| -> CliResult<String> {
+                        String::from_utf8(m.read_listed(d, name)?)
+                            .map_err(|_| format!("{}: not UTF-8 text", d.join(name).display()))
+                    };
+                    let csv = text(&m.csv_name())?;
                     let samples =
-                        Sample::parse_csv(&csv).map_err(|e| format!("{}: {e}", p.display()))?;
+                        check_series(&csv, m).map_err(|e| format!("{}: {e}", p.display()))?;
+                    let events_csv = match d.join(EVENTS).exists() || m.files.contains_key(EVENTS) {
+                        true => Some(text(EVENTS)?),
+                        false => None,
+                    };
                     runs.push(LoadedRun {
                         m: m.clone(),
                         csv,
-                        events_csv: std::fs::read_to_string(d.join(EVENTS)).ok(),
+                        events_csv,
                         samples,
                     });
                 }
@@ -410,6 +430,45 @@ fn load(shards: &[(PathBuf, Manifest)]) -> CliResult<Shards> {
     })
 }
 
+/// The samples of a run's time series `csv`, checked against its manifest `m`: every
+/// value finite, and, when the run is done, rows from t = 0 to its duration at the
+/// scenario's output interval (so a file cut short is refused).
+fn check_series(csv: &str, m: &Manifest) -> Result<Vec<Sample>, String> {
+    let samples = Sample::parse_csv(csv)?;
+    for (k, line) in csv.lines().enumerate().skip(1) {
+        if let Some((c, cell)) = line
+            .split(',')
+            .enumerate()
+            .find(|(_, c)| !c.trim().parse::<f64>().is_ok_and(f64::is_finite))
+        {
+            return Err(format!(
+                "line {}, column {}: `{cell}` is not a finite number",
+                k + 1,
+                c + 1
+            ));
+        }
+    }
+    if m.status == Status::Done && m.total_steps > 0 {
+        // Rows at step 0, every `every` steps and at the last step (as `Run` takes
+        // them), with the step count from the manifest.
+        let n = m.total_steps;
+        let every =
+            ((m.scenario.output_interval_s * n as f64 / m.duration_s).round() as u64).max(1);
+        let want = (n / every + 1 + u64::from(n % every != 0)) as usize;
+        let end = samples.last().map_or(f64::NAN, |s| s.t_s);
+        let dt_out = m.duration_s * every as f64 / n as f64;
+        let ends_at_duration = (m.duration_s - end).abs() <= dt_out;
+        if samples.len().abs_diff(want) > 1 || !ends_at_duration {
+            return Err(format!(
+                "{} rows ending at t = {end} s, where a run done to {} s ({n} steps, a row every {every}) has {want} ending there: the file is incomplete",
+                samples.len(),
+                m.duration_s
+            ));
+        }
+    }
+    Ok(samples)
+}
+
 /// Copies each run's time series and events to `out`: the first seed's at the top,
 /// each seed's in `seed{K}/` when there are several.
 fn copy_series(out: &Path, study: &Shards) -> CliResult<()> {
@@ -425,10 +484,10 @@ fn copy_series(out: &Path, study: &Shards) -> CliResult<()> {
         for d in to {
             std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
             let p = d.join(r.m.csv_name());
-            std::fs::write(&p, &r.csv).map_err(|e| format!("{}: {e}", p.display()))?;
+            crate::files::write_atomically(&p, r.csv.as_bytes(), None)?;
             if let Some(ev) = &r.events_csv {
                 let p = d.join(format!("oc{}_events.csv", r.m.oc));
-                std::fs::write(&p, ev).map_err(|e| format!("{}: {e}", p.display()))?;
+                crate::files::write_atomically(&p, ev.as_bytes(), None)?;
             }
         }
     }
@@ -630,11 +689,8 @@ fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool])
     });
     let jp = out.join("comparison.json");
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    std::fs::write(
-        &jp,
-        serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?,
-    )
-    .map_err(|e| format!("{}: {e}", jp.display()))
+    let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
+    crate::files::write_atomically(&jp, text.as_bytes(), None)
 }
 
 /// The tethered runs' contact with the soil, one row per condition over its seeds
@@ -825,5 +881,5 @@ fn write_markdown(
         if several { "s" } else { "" },
     );
     let mdp = out.join("comparison.md");
-    std::fs::write(&mdp, md).map_err(|e| format!("{}: {e}", mdp.display()))
+    crate::files::write_atomically(&mdp, md.as_bytes(), None)
 }

@@ -16,15 +16,27 @@ pub fn parse_value(text: &str) -> Value {
 }
 
 /// The `--set KEY=VALUE` specs `specs`, parsed; a spec without `=` is refused.
+/// A key given twice is refused (which of the two values was meant is not known).
 pub fn parse_sets(specs: &[String]) -> CliResult<Vec<(String, Value)>> {
-    specs
-        .iter()
-        .map(|spec| {
-            spec.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), parse_value(v)))
-                .ok_or_else(|| format!("invalid --set `{spec}`: allowed: KEY=VALUE"))
-        })
-        .collect()
+    let mut out: Vec<(String, Value)> = Vec::new();
+    for spec in specs {
+        let (k, v) = spec
+            .split_once('=')
+            .map(|(k, v)| (k.trim().to_string(), parse_value(v)))
+            .ok_or_else(|| format!("invalid --set `{spec}`: allowed: KEY=VALUE"))?;
+        if k.is_empty() {
+            return Err(format!(
+                "invalid --set `{spec}`: allowed: KEY=VALUE with a key"
+            ));
+        }
+        if let Some((_, was)) = out.iter().find(|(o, _)| *o == k) {
+            return Err(format!(
+                "invalid --set `{spec}`: `{k}` is already set (to {was}); allowed: each key once"
+            ));
+        }
+        out.push((k, v));
+    }
+    Ok(out)
 }
 
 /// Scenario `s` with each dotted key of `overrides` set to its value; a key that is

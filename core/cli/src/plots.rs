@@ -161,18 +161,22 @@ fn figure(
     grid: (usize, usize),
     panels: Vec<(String, String, Vec<Line>)>,
 ) -> Result<(), String> {
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let (head, rest) = root.split_vertically(30);
-    head.titled(title, ("sans-serif", 16)).map_err(err)?;
-    let (key, body) = rest.split_vertically(26);
-    if let Some((_, _, lines)) = panels.first() {
-        legend(&key, lines)?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let (head, rest) = root.split_vertically(30);
+        head.titled(title, ("sans-serif", 16)).map_err(err)?;
+        let (key, body) = rest.split_vertically(26);
+        if let Some((_, _, lines)) = panels.first() {
+            legend(&key, lines)?;
+        }
+        for (area, (x_desc, y_desc, lines)) in body.split_evenly(grid).iter().zip(panels) {
+            chart(area, &x_desc, &y_desc, &lines)?;
+        }
+        root.present().map_err(err)?;
     }
-    for (area, (x_desc, y_desc, lines)) in body.split_evenly(grid).iter().zip(panels) {
-        chart(area, &x_desc, &y_desc, &lines)?;
-    }
-    root.present().map_err(err)
+    crate::files::write_atomically(path, svg.as_bytes(), None)
 }
 
 /// True at the 5 s marks (within half an output interval of 0.05 s).

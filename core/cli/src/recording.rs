@@ -5,7 +5,8 @@
 //! recordings into one replay file (`replay_c{K}.bin`).
 
 use crate::common::CliResult;
-use crate::shard::{write_atomically, Manifest};
+use crate::files::{write_atomically, write_hashed, FileDigest};
+use crate::shard::Manifest;
 use std::path::{Path, PathBuf};
 use tetherdem::marks::{marks, Mark};
 use tetherdem::replay::{Recorder, Replay, RunRecording, FRAME_DT_S};
@@ -45,18 +46,21 @@ pub fn recorder_for(dir: &Path, run: &Run, resumed: bool) -> CliResult<Recorder>
     Ok(rec)
 }
 
-/// Writes the recorder's state to `dir`.
-pub fn save(dir: &Path, rec: &Recorder) -> CliResult<()> {
-    write_atomically(&dir.join(RECORDING), &rec.to_bytes(), None)
+/// Writes the recorder's state to `dir`; its file name and digest, for the manifest.
+pub fn save(dir: &Path, rec: &Recorder) -> CliResult<(String, FileDigest)> {
+    let d = write_hashed(&dir.join(RECORDING), &rec.to_bytes())?;
+    Ok((RECORDING.into(), d))
 }
 
-/// At the run's end: its last frame, the recorder's state and the run's marks.
-pub fn finish(dir: &Path, rec: &mut Recorder, run: &Run) -> CliResult<()> {
+/// At the run's end: its last frame, the recorder's state and the run's marks; the
+/// files' names and digests, for the manifest.
+pub fn finish(dir: &Path, rec: &mut Recorder, run: &Run) -> CliResult<Vec<(String, FileDigest)>> {
     rec.finish(&run.world);
-    save(dir, rec)?;
+    let saved = save(dir, rec)?;
     let m = marks(&run.events, &run.samples);
     let text = serde_json::to_string_pretty(&m).map_err(|e| e.to_string())?;
-    write_atomically(&dir.join(MARKS), text.as_bytes(), None)
+    let d = write_hashed(&dir.join(MARKS), text.as_bytes())?;
+    Ok(vec![saved, (MARKS.into(), d)])
 }
 
 /// Packs the recordings of each comparison whose two runs (of the first seed that
@@ -78,27 +82,24 @@ pub fn pack_replays(shards: &[(PathBuf, Manifest)], out: &Path) -> CliResult<Vec
         else {
             continue;
         };
-        let load = |(d, m): &(PathBuf, Manifest),
-                    tethered: bool|
-         -> CliResult<(Recorder, RunParts)> {
-            let read = |name: &str| {
-                std::fs::read(d.join(name)).map_err(|e| format!("{}: {e}", d.join(name).display()))
+        let load =
+            |(d, m): &(PathBuf, Manifest), tethered: bool| -> CliResult<(Recorder, RunParts)> {
+                let read = |name: &str| m.read_listed(d, name);
+                let rec = Recorder::from_bytes(&read(RECORDING)?)
+                    .map_err(|e| format!("{}: {e}", d.join(RECORDING).display()))?;
+                let marks: Vec<Mark> = serde_json::from_slice(&read(MARKS)?)
+                    .map_err(|e| format!("{}: {e}", d.join(MARKS).display()))?;
+                let csv = String::from_utf8_lossy(&read(&m.csv_name())?).into_owned();
+                Ok((
+                    rec,
+                    RunParts {
+                        oc: m.oc,
+                        tethered,
+                        csv,
+                        marks,
+                    },
+                ))
             };
-            let rec = Recorder::from_bytes(&read(RECORDING)?)
-                .map_err(|e| format!("{}: {e}", d.join(RECORDING).display()))?;
-            let marks: Vec<Mark> = serde_json::from_slice(&read(MARKS)?)
-                .map_err(|e| format!("{}: {e}", d.join(MARKS).display()))?;
-            let csv = String::from_utf8_lossy(&read(&m.csv_name())?).into_owned();
-            Ok((
-                rec,
-                RunParts {
-                    oc: m.oc,
-                    tethered,
-                    csv,
-                    marks,
-                },
-            ))
-        };
         let (ru, mu) = load(pu, false)?;
         let (rt, mt) = load(pt, true)?;
         let m = &pu.1;

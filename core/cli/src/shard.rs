@@ -5,13 +5,16 @@
 
 use crate::bed_cache::load_or_prepare;
 use crate::common::{CliResult, Progress};
+pub use crate::files::write_atomically;
+use crate::files::{write_atomically_with, write_hashed, FileDigest};
 use crate::locks::FileLock;
 use crate::recording;
 use crate::signals::{self, Signal};
 use crate::vtk;
 use indicatif::MultiProgress;
 use serde::{Deserialize, Serialize};
-use std::io::{BufWriter, Write};
+use std::collections::BTreeMap;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tetherdem::events::{DetectorEvents, TetherSoil};
@@ -197,6 +200,11 @@ pub struct Manifest {
     pub tether_soil: Option<TetherSoil>,
     /// The last checkpoint written, if any.
     pub checkpoint: Option<CheckpointInfo>,
+    /// The files it wrote that later steps read (time series, events, recording,
+    /// marks), by name, with their lengths and hashes: checked before use. Empty in
+    /// manifests of builds before it.
+    #[serde(default)]
+    pub files: BTreeMap<String, FileDigest>,
     /// Hash of the scenario (hex).
     pub scenario_hash: String,
     /// Hash of what the shards of one study share (hex; see [`study_hash`]).
@@ -241,44 +249,22 @@ impl Manifest {
     pub fn label(&self) -> String {
         format!("OC{} seed {}", self.oc, self.seed)
     }
-}
 
-/// Writes `bytes` to a temporary file beside `path`, syncs it, waits `pause` (for
-/// tests), renames it into place and syncs the folder: a crash at any moment leaves
-/// either the old file or the new one, whole.
-pub fn write_atomically(path: &Path, bytes: &[u8], pause: Option<u64>) -> CliResult<()> {
-    write_atomically_with(path, pause, |w| w.write_all(bytes))
-}
-
-fn write_atomically_with(
-    path: &Path,
-    pause: Option<u64>,
-    fill: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
-) -> CliResult<()> {
-    let err = |e: std::io::Error| format!("{}: {e}", path.display());
-    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
-    tmp_name.push(".tmp");
-    let tmp = path.with_file_name(tmp_name);
-    let f = std::fs::File::create(&tmp).map_err(err)?;
-    let mut w = BufWriter::with_capacity(1 << 20, f);
-    fill(&mut w).map_err(err)?;
-    let f = w.into_inner().map_err(|e| err(e.into_error()))?;
-    f.sync_all().map_err(err)?;
-    drop(f);
-    if let Some(ms) = pause {
-        std::thread::sleep(std::time::Duration::from_millis(ms));
-    }
-    std::fs::rename(&tmp, path).map_err(err)?;
-    if let Some(parent) = path.parent() {
-        if let Ok(d) = std::fs::File::open(parent) {
-            let _ = d.sync_all();
+    /// The bytes of file `name` in shard folder `dir`, checked against the digest
+    /// this manifest lists for it (a manifest of an older build lists none: then the
+    /// file is read unchecked).
+    pub fn read_listed(&self, dir: &Path, name: &str) -> CliResult<Vec<u8>> {
+        let p = dir.join(name);
+        match self.files.get(name) {
+            Some(d) => d.read_checked(&p),
+            None => std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display())),
         }
     }
-    Ok(())
 }
 
 /// The header of a checkpoint, checked before its state is read.
 #[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct CheckpointHeader {
     format: u32,
     build: String,
@@ -288,12 +274,30 @@ struct CheckpointHeader {
     scenario_hash: String,
     steps: u64,
     time_s: f64,
+    /// Length (bytes) and FNV-1a hash (hex) of the state that follows: a file cut
+    /// short or with a flipped bit is refused. Absent in checkpoints of builds before
+    /// it, which are resumed with a warning.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    body: Option<(u64, String)>,
 }
 
-/// Writes the complete state of `run` to `dir/checkpoint.bin`: the header, then the
-/// run (world, histories, neighbour lists, samples so far) as postcard. Returns its
-/// size (bytes).
+/// The FNV-1a hash of `bytes`, in hex.
+pub fn content_hash(bytes: &[u8]) -> String {
+    let mut h = StateHasher::new();
+    h.bytes(bytes);
+    format!("{:016x}", h.finish())
+}
+
+/// Writes the complete state of `run` to `dir/checkpoint.bin`: the header (with the
+/// state's length and hash), then the run (world, histories, neighbour lists,
+/// samples so far) as postcard. Returns its size (bytes).
 fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64> {
+    let body = postcard::to_allocvec(run).map_err(|e| {
+        format!(
+            "{}: the state cannot be serialized: {e}",
+            dir.join(CHECKPOINT).display()
+        )
+    })?;
     let header = CheckpointHeader {
         format: FORMAT,
         build: build_id(),
@@ -301,23 +305,18 @@ fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64
         scenario_hash: scenario_hash.into(),
         steps: run.world.steps(),
         time_s: run.world.time_s(),
+        body: Some((body.len() as u64, content_hash(&body))),
     };
     let head = serde_json::to_string(&header).map_err(|e| e.to_string())?;
     let pause = std::env::var(PAUSE_ENV).ok().and_then(|v| v.parse().ok());
     let path = dir.join(CHECKPOINT);
-    let mut body_err = None;
     write_atomically_with(&path, pause, |w| {
         w.write_all(CHECKPOINT_MAGIC)?;
         w.write_all(head.as_bytes())?;
         w.write_all(b"\n")?;
-        if let Err(e) = postcard::to_io(run, &mut *w) {
-            body_err = Some(e.to_string());
-            return Err(std::io::Error::other("state not serializable"));
-        }
-        Ok(())
-    })
-    .map_err(|e| body_err.map_or(e.clone(), |b| format!("{e}: {b}")))?;
-    Ok(std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0))
+        w.write_all(&body)
+    })?;
+    Ok((CHECKPOINT_MAGIC.len() + head.len() + 1 + body.len()) as u64)
 }
 
 /// Reads `dir/checkpoint.bin`, refusing one written under another physics revision
@@ -357,8 +356,37 @@ fn read_checkpoint(dir: &Path, m: &Manifest) -> CliResult<Run> {
             header.scenario_hash, m.scenario_hash
         )));
     }
-    let run: Run =
-        postcard::from_bytes(&rest[nl + 1..]).map_err(|e| bad(format!("unreadable state: {e}")))?;
+    let body = &rest[nl + 1..];
+    match &header.body {
+        Some((len, hash)) => {
+            if body.len() as u64 != *len {
+                return Err(bad(format!(
+                    "the state is {} bytes where its header says {len}: the file was cut short or changed; run the shard again without --resume",
+                    body.len()
+                )));
+            }
+            let got = content_hash(body);
+            if got != *hash {
+                return Err(bad(format!(
+                    "the state's hash is {got} where its header says {hash}: the file is corrupt; run the shard again without --resume"
+                )));
+            }
+        }
+        None => eprintln!(
+            "warning: {}: written by tetherdem {}, which did not hash its checkpoints: resuming from it unchecked",
+            path.display(),
+            header.build
+        ),
+    }
+    let run: Run = postcard::from_bytes(body).map_err(|e| bad(format!("unreadable state: {e}")))?;
+    // (The header's time is informational: JSON may round its last bit.)
+    if run.world.steps() != header.steps {
+        return Err(bad(format!(
+            "the state is at step {} where its header says step {}: run the shard again without --resume",
+            run.world.steps(),
+            header.steps
+        )));
+    }
     let mut run = run;
     run.world = run.world.with_scenario(m.scenario.clone());
     Ok(run)
@@ -416,7 +444,28 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         }
     }
     let clock = WallClock::new(m.wall_s);
-    let mut run = match start_run(shard, &s, &mut m, resume, mp)? {
+    // The manifest is there from the start, so a job stopped while its bed is
+    // prepared leaves a shard that says so.
+    m.write(dir)?;
+    let started = match start_run(shard, &s, &mut m, resume, mp) {
+        Ok(started) => started,
+        Err(e) => {
+            let Some(sig) = signals::requested() else {
+                return Err(e);
+            };
+            m.status = Status::Interrupted;
+            m.wall_s = clock.total();
+            m.write(dir)?;
+            eprintln!(
+                "{}: stopped by {} before its first step ({e}); resume with: tetherdem paper --resume {}",
+                shard.label(),
+                sig.name(),
+                dir.display()
+            );
+            return Ok(Ended::Interrupted(sig));
+        }
+    };
+    let mut run = match started {
         Ok(run) => run,
         Err(e) => {
             m.status = Status::Failed;
@@ -435,8 +484,11 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
     };
     let ended = step_to_the_end(shard, &s, &mut m, &mut run, &mut rec, &clock, mp)?;
     match (&mut rec, &ended) {
-        (Some(r), None) => recording::finish(dir, r, &run)?,
-        (Some(r), Some(Ended::Failed(_))) => recording::save(dir, r)?,
+        (Some(r), None) => m.files.extend(recording::finish(dir, r, &run)?),
+        (Some(r), Some(Ended::Failed(_))) => {
+            m.files.extend([recording::save(dir, r)?]);
+            m.write(dir)?;
+        }
         _ => {}
     }
     match ended {
@@ -489,6 +541,7 @@ impl Manifest {
             events: None,
             tether_soil: None,
             checkpoint: None,
+            files: BTreeMap::new(),
             scenario_hash: scenario_hash(s),
             study_hash: study_hash(s),
             options: shard.options.clone(),
@@ -564,10 +617,15 @@ fn start_run(
     Ok(crate::common::prepared_run(s, &grains, &contacts, mp))
 }
 
-/// The shard's rows and events so far, each file replaced whole.
-fn write_rows(dir: &Path, m: &Manifest, run: &Run) -> CliResult<()> {
-    write_atomically(&dir.join(m.csv_name()), run.csv().as_bytes(), None)?;
-    write_atomically(&dir.join(EVENTS), run.events.csv().as_bytes(), None)
+/// The shard's rows and events so far, each file replaced whole and listed with its
+/// digest in the manifest (written after them).
+fn write_rows(dir: &Path, m: &mut Manifest, run: &Run) -> CliResult<()> {
+    let name = m.csv_name();
+    let d = write_hashed(&dir.join(&name), run.csv().as_bytes())?;
+    m.files.insert(name, d);
+    let d = write_hashed(&dir.join(EVENTS), run.events.csv().as_bytes())?;
+    m.files.insert(EVENTS.into(), d);
+    Ok(())
 }
 
 /// Steps `run` to its end, with ParaView frames and checkpoints when due; a signal
@@ -628,7 +686,7 @@ fn step_to_the_end(
             // The recording first: one ahead of the checkpoint is cut back to it on
             // resuming, one behind it could not record on.
             if let Some(r) = rec {
-                recording::save(dir, r)?;
+                m.files.extend([recording::save(dir, r)?]);
             }
             save_checkpoint(dir, m, run, clock)?;
         }

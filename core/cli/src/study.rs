@@ -4,7 +4,7 @@
 
 use crate::bed_cache::load_or_prepare;
 use crate::common::CliResult;
-use crate::merge::merge;
+use crate::merge::merge_expecting;
 use crate::pool::parallel;
 use crate::shard::{run_shard, Ended, Manifest, Shard, StudyOptions, CHECKPOINT, MANIFEST};
 use crate::signals::{self, Signal};
@@ -94,10 +94,64 @@ pub struct StudyFlags {
 }
 
 impl StudyFlags {
-    /// The parallel runs: `--jobs`, or the machine's cores.
-    pub fn workers(&self) -> usize {
-        self.jobs
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    /// The parallel runs: `--jobs` (1 to 1024), or the machine's cores.
+    pub fn workers(&self) -> CliResult<usize> {
+        match self.jobs {
+            Some(j) if (1..=1024).contains(&j) => Ok(j),
+            Some(j) => Err(format!(
+                "invalid --jobs {j}: allowed: 1 to 1024 parallel runs"
+            )),
+            None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+        }
+    }
+
+    /// The flags among `given` (ids of options given on the command line) whose
+    /// values differ from the study options `o` and conditions `ocs` that a resumed
+    /// shard or study records, each as "--flag now (it was then)".
+    pub fn conflicts(&self, given: &[String], o: &StudyOptions, ocs: &[u8]) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut differs = |flag: &str, now: String, was: String| {
+            if now != was {
+                out.push(format!("{flag} {now} (it was {was})"));
+            }
+        };
+        for id in given {
+            match id.as_str() {
+                "scale" => differs(
+                    "--scale",
+                    Scale::from(self.scale).name().into(),
+                    o.scale.name().into(),
+                ),
+                "oc" => differs(
+                    "--oc",
+                    parse_ocs(&self.oc).map_or(self.oc.clone(), |v| format!("{v:?}")),
+                    format!("{ocs:?}"),
+                ),
+                "cache" => differs(
+                    "--cache",
+                    absolute(&self.cache).display().to_string(),
+                    o.cache.display().to_string(),
+                ),
+                "duration" => differs(
+                    "--duration",
+                    seconds(self.duration, "the preset's"),
+                    seconds(o.duration_s, "the preset's"),
+                ),
+                "no_sleep" => differs(
+                    "--no-sleep",
+                    self.no_sleep.to_string(),
+                    o.no_sleep.to_string(),
+                ),
+                "checkpoint_every" => differs(
+                    "--checkpoint-every",
+                    checkpoint_every(o.scale, self.checkpoint_every)
+                        .map_or("invalid".into(), |t| t.to_string()),
+                    o.checkpoint_every_s.to_string(),
+                ),
+                _ => {}
+            }
+        }
+        out
     }
 
     /// The study options these flags give (checked), with no scenario overrides and
@@ -117,6 +171,11 @@ impl StudyFlags {
     }
 }
 
+/// "3 s", or `none` when there is no value.
+pub fn seconds(t: Option<f64>, none: &str) -> String {
+    t.map_or(none.to_string(), |t| format!("{t} s"))
+}
+
 /// The study file of a `paper` output folder: what to run, for `--resume`.
 pub const STUDY_FILE: &str = "paper.json";
 
@@ -129,6 +188,71 @@ pub struct Study {
     pub ocs: Vec<u8>,
     /// Bed seeds.
     pub seeds: Vec<u64>,
+}
+
+impl Study {
+    /// What a resume that asks for `new` changes in this study, as the option that
+    /// differs (and both values), if anything: more seeds are allowed, nothing else.
+    pub fn conflict(&self, new: &Study) -> Option<String> {
+        let (a, b) = (&self.options, &new.options);
+        let differs =
+            |name: &str, was: String, now: String| Some(format!("{name}: it was {was}, now {now}"));
+        if a.scale != b.scale {
+            return differs("--scale", a.scale.name().into(), b.scale.name().into());
+        }
+        if a.duration_s != b.duration_s {
+            return differs(
+                "--duration",
+                format!("{:?}", a.duration_s),
+                format!("{:?}", b.duration_s),
+            );
+        }
+        if a.no_sleep != b.no_sleep {
+            return differs("--no-sleep", a.no_sleep.to_string(), b.no_sleep.to_string());
+        }
+        if a.checkpoint_every_s != b.checkpoint_every_s {
+            return differs(
+                "--checkpoint-every",
+                a.checkpoint_every_s.to_string(),
+                b.checkpoint_every_s.to_string(),
+            );
+        }
+        if a.cache != b.cache {
+            return differs(
+                "--cache",
+                a.cache.display().to_string(),
+                b.cache.display().to_string(),
+            );
+        }
+        if a.overrides != b.overrides {
+            let show = |o: &[(String, serde_json::Value)]| {
+                o.iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            return differs("--set", show(&a.overrides), show(&b.overrides));
+        }
+        if self.ocs != new.ocs {
+            return differs("--oc", format!("{:?}", self.ocs), format!("{:?}", new.ocs));
+        }
+        if !self.seeds.iter().all(|k| new.seeds.contains(k)) {
+            return differs(
+                "--seeds",
+                self.seeds.len().to_string(),
+                new.seeds.len().to_string(),
+            );
+        }
+        None
+    }
+
+    /// Reads `dir/paper.json`.
+    pub fn read(dir: &Path) -> CliResult<Study> {
+        let sp = dir.join(STUDY_FILE);
+        let text = std::fs::read_to_string(&sp).map_err(|e| format!("{}: {e}", sp.display()))?;
+        serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not a tetherdem study file: {e}", sp.display()))
+    }
 }
 
 /// The conditions of `--oc`: numbers 1 to 6 as a list (1,2) or range (1-6).
@@ -168,7 +292,7 @@ pub fn write_study(out: &Path, study: &Study) -> CliResult<()> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let sp = out.join(STUDY_FILE);
     let text = serde_json::to_string_pretty(study).map_err(|e| e.to_string())?;
-    std::fs::write(&sp, text).map_err(|e| format!("{}: {e}", sp.display()))
+    crate::files::write_atomically(&sp, text.as_bytes(), None)
 }
 
 /// `path` made absolute against the working folder (manifests record it, and a
@@ -193,10 +317,8 @@ pub fn resume(dir: &Path, workers: usize) -> CliResult<()> {
     }
     let sp = dir.join(STUDY_FILE);
     if sp.exists() {
-        let text = std::fs::read_to_string(&sp).map_err(|e| format!("{}: {e}", sp.display()))?;
-        let study: Study = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not a tetherdem study file: {e}", sp.display()))?;
-        return run_study(dir, &study, workers, true);
+        let _lock = crate::locks::FileLock::output(dir)?;
+        return run_study(dir, &Study::read(dir)?, workers, true);
     }
     Err(format!(
         "{}: nothing to resume: no {MANIFEST} (a shard) or {STUDY_FILE} (a study) there",
@@ -229,7 +351,8 @@ pub fn shard_job(shard: &Shard, resume: bool) -> CliResult<()> {
 }
 
 /// Runs (or with `resume`, continues) every shard of `study` in `out/runs/`, then
-/// merges them into `out`.
+/// merges them into `out`. The caller holds `out`'s lock
+/// ([`crate::locks::FileLock::output`]).
 pub fn run_study(out: &Path, study: &Study, workers: usize, resume: bool) -> CliResult<()> {
     let started = std::time::Instant::now();
     let mp = MultiProgress::new();
@@ -297,7 +420,8 @@ pub fn run_study(out: &Path, study: &Study, workers: usize, resume: bool) -> Cli
         .filter(|s| s.dir.join(MANIFEST).exists())
         .map(|s| s.dir.clone())
         .collect();
-    let report = merge(&dirs, out)?;
+    let expected: Vec<(u8, u64)> = shards.iter().map(|s| (s.oc, s.seed)).collect();
+    let report = merge_expecting(&dirs, out, &expected)?;
     let walls = shards
         .iter()
         .filter_map(|s| Manifest::read(&s.dir).ok())

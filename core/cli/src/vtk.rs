@@ -42,14 +42,14 @@ pub fn write_frame(dir: &Path, stem: &str, frame: usize, w: &World) -> std::io::
     let mut g = header(&format!("grains t = {} s", w.time_s()));
     points(&mut g, &w.grains().pos);
     point_data(&mut g, &w.grains().radius, &w.grains().vel);
-    std::fs::write(dir.join(format!("{stem}_grains_{frame:05}.vtk")), g)?;
+    put(&dir.join(format!("{stem}_grains_{frame:05}.vtk")), &g)?;
     let mut d = header(&format!("detectors t = {} s", w.time_s()));
     let pos: Vec<DVec3> = w.detectors().iter().map(|b| b.position()).collect();
     let radius: Vec<f64> = w.detectors().iter().map(|b| b.radius).collect();
     let vel: Vec<DVec3> = w.detectors().iter().map(|b| b.velocity()).collect();
     points(&mut d, &pos);
     point_data(&mut d, &radius, &vel);
-    std::fs::write(dir.join(format!("{stem}_detectors_{frame:05}.vtk")), d)?;
+    put(&dir.join(format!("{stem}_detectors_{frame:05}.vtk")), &d)?;
     if let Some(t) = w.tether() {
         let mut s = header(&format!("tether t = {} s", w.time_s()));
         points(&mut s, &t.pos);
@@ -61,7 +61,12 @@ pub fn write_frame(dir: &Path, stem: &str, frame: usize, w: &World) -> std::io::
         for v in &t.vel {
             let _ = writeln!(s, "{} {} {}", v.x, v.y, v.z);
         }
-        std::fs::write(dir.join(format!("{stem}_tether_{frame:05}.vtk")), s)?;
+        put(&dir.join(format!("{stem}_tether_{frame:05}.vtk")), &s)?;
     }
     Ok(())
+}
+
+/// Writes `text` to `path` atomically (see [`crate::files::write_atomically`]).
+fn put(path: &Path, text: &str) -> std::io::Result<()> {
+    crate::files::write_atomically(path, text.as_bytes(), None).map_err(std::io::Error::other)
 }

@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 cand=$1; ocs=$2; seeds=$3; dur=$4; out=${5:-out/surrogate}
-bin=target/release/tetherdem
+bin=${TETHERDEM_BIN:-target/release/tetherdem}  # a copy keeps long runs off rebuilds
 declare -A keys=(
   [full]="--scale full"
   [surrogate]="--scale surrogate"

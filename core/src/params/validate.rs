@@ -197,6 +197,9 @@ const POISSON: Bound = Bound::within(0.0, 0.5, "").below_hi();
 const RESTITUTION: Bound = Bound::above(0.0, 1.0, "");
 const FRICTION: Bound = Bound::within(0.0, 10.0, "");
 const LENGTH_100: Bound = Bound::above(0.0, 100.0, "m");
+/// Longest scenario name (characters).
+const MAX_NAME_LEN: usize = 80;
+
 const RATE_1000: Bound = Bound::within(0.0, 1e3, "1/s");
 
 impl Scenario {
@@ -214,8 +217,19 @@ impl Scenario {
         v.done()
     }
 
-    /// Gravity, duration, output interval and the time step's settings.
+    /// Gravity, duration, output interval and the time step's settings; the name,
+    /// which goes into file names (a cached bed's), restricted to a safe set.
     fn check_run(&self, v: &mut Table) {
+        let safe = |c: char| c.is_alphanumeric() || " _-.+(),".contains(c);
+        let n = &self.name;
+        if n.len() > MAX_NAME_LEN || !n.chars().all(safe) || n.contains("..") || n.starts_with('.')
+        {
+            v.fail(
+                "name",
+                format!("{n:?}"),
+                format!("at most {MAX_NAME_LEN} bytes of letters, digits, spaces and _ - . + ( ) , (no `/`), not starting with a dot and without `..`"),
+            );
+        }
         let t = &self.time_step;
         v.vector(
             "gravity_m_s2",

@@ -34,10 +34,22 @@ pub struct BenchArgs {
 /// Runs the benchmark and prints `natoms=N steps=S cpu_s=T particle_steps_per_cpu_s=R`.
 pub fn bench(a: BenchArgs) -> CliResult<()> {
     let grains = read_bed(&a.bed).map_err(|e| e.to_string())?;
-    let mut s = Scenario::bench_box(a.side, a.gravity, a.dt);
+    let g = crate::common::gravity_along_minus_y(a.gravity)?;
+    if !(a.side.is_finite() && a.side > 0.0) {
+        return Err(format!("invalid --side {}: allowed: > 0 m", a.side));
+    }
+    if a.steps == 0 {
+        return Err("invalid --steps 0: allowed: 1 or more".into());
+    }
+    let mut s = Scenario::bench_box(a.side, -g[1], a.dt);
     if a.no_sleep {
         s.sleep.enabled = false;
     }
+    s.validate().map_err(|e| e.to_string())?;
+    // The bed must fit the box (a box smaller than the bed would start with its
+    // grains deep in the walls).
+    tetherdem::bed::check_grains(&s, &grains)
+        .map_err(|e| format!("{}: {e} (the box of --side {} m)", a.bed.display(), a.side))?;
     let mut w = World::new(&s, &grains).map_err(|e| e.to_string())?;
     let t0 = cpu_seconds();
     for _ in 0..a.steps {

@@ -2,7 +2,8 @@
 //! its tables and its plots (see [`crate::merge`]).
 
 use crate::common::CliResult;
-use crate::merge::{find_shards, merge};
+use crate::merge::{find_shards, merge_expecting};
+use crate::study::{Study, STUDY_FILE};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -20,11 +21,22 @@ pub struct CompareArgs {
 
 /// Merges the shards found in `a.dirs`.
 pub fn compare(a: CompareArgs) -> CliResult<()> {
+    // One writer per output folder (a study that `paper` is still running there, or
+    // another merge, holds it).
+    let _lock = crate::locks::FileLock::output(&a.out)?;
     let mut dirs = Vec::new();
+    let mut expected = Vec::new();
     for d in &a.dirs {
         dirs.extend(find_shards(d)?);
+        // A study folder lists its runs: each one counts, found or not.
+        if d.join(STUDY_FILE).exists() {
+            let study = Study::read(d)?;
+            for &seed in &study.seeds {
+                expected.extend(study.ocs.iter().map(|&oc| (oc, seed)));
+            }
+        }
     }
-    let report = merge(&dirs, &a.out)?;
+    let report = merge_expecting(&dirs, &a.out, &expected)?;
     println!(
         "{} shards merged into {}: oc*.csv, comparison.json, comparison.md, plots/",
         report.done,

@@ -48,11 +48,71 @@ pub struct PaperArgs {
     sets: Vec<String>,
 }
 
+/// Refuses `--resume DIR` with an option given on the command line whose value differs
+/// from what the shard's manifest or the study's `paper.json` in DIR records, before
+/// anything is written, naming each option with both values. An option that agrees
+/// is accepted; `--jobs` may change.
+fn check_resume_request(a: &PaperArgs, given: &[String], dir: &std::path::Path) -> CliResult<()> {
+    let (options, ocs, seeds) = if dir.join(crate::shard::MANIFEST).exists() {
+        let m = crate::shard::Manifest::read(dir)?;
+        (m.options, vec![m.oc], vec![m.seed])
+    } else if dir.join(crate::study::STUDY_FILE).exists() {
+        let s = Study::read(dir)?;
+        (s.options, s.ocs, s.seeds)
+    } else {
+        return Ok(()); // `resume` says there is nothing to resume
+    };
+    let mut conflicts = a.study.conflicts(given, &options, &ocs);
+    let mut differs = |flag: &str, now: String, was: String| {
+        if now != was {
+            conflicts.push(format!("{flag} {now} (it was {was})"));
+        }
+    };
+    for id in given {
+        match id.as_str() {
+            "seed" => differs(
+                "--seed",
+                a.seed.map_or("none".into(), |k| k.to_string()),
+                match seeds.as_slice() {
+                    [k] => k.to_string(),
+                    _ => format!("seeds {seeds:?}"),
+                },
+            ),
+            "seeds" => differs("--seeds", a.seeds.to_string(), seeds.len().to_string()),
+            "vtk_every" => differs(
+                "--vtk-every",
+                crate::study::seconds(a.vtk_every, "none"),
+                crate::study::seconds(options.vtk_every_s, "none"),
+            ),
+            "record" => differs("--record", a.record.to_string(), options.record.to_string()),
+            "out" => differs(
+                "--out",
+                a.out.display().to_string(),
+                dir.display().to_string(),
+            ),
+            _ => {}
+        }
+    }
+    if conflicts.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "--resume {}: {} differ{} from what it was started with; a resumed shard or study keeps its options (only --jobs may change), and nothing was written: drop {}, or start afresh in another --out",
+        dir.display(),
+        conflicts.join(", "),
+        if conflicts.len() == 1 { "s" } else { "" },
+        if conflicts.len() == 1 { "it" } else { "them" }
+    ))
+}
+
 /// Runs the selected conditions and writes every output.
-pub fn paper(a: PaperArgs) -> CliResult<()> {
+/// `given`: the ids of the options given on the command line (a resume refuses any
+/// but `--jobs`, before it writes anything).
+pub fn paper(a: PaperArgs, given: &[String]) -> CliResult<()> {
     signals::install()?;
-    let workers = a.study.workers();
+    let workers = a.study.workers()?;
     if let Some(dir) = &a.resume {
+        check_resume_request(&a, given, dir)?;
         return resume(dir, workers);
     }
     let ocs = parse_ocs(&a.study.oc)?;
@@ -75,10 +135,9 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
     };
     // Validate every condition before anything is written.
     for &oc in &ocs {
-        options
-            .scenario(oc, seeds[0])?
-            .validate()
-            .map_err(|e| e.to_string())?;
+        let s = options.scenario(oc, seeds[0])?;
+        s.validate().map_err(|e| e.to_string())?;
+        crate::common::check_bed_size(&s)?;
     }
     if a.seed.is_some() && ocs.len() == 1 {
         let shard = Shard {
@@ -95,6 +154,8 @@ pub fn paper(a: PaperArgs) -> CliResult<()> {
         ocs,
         seeds,
     };
+    // One study per folder: a second job on it is refused at once, naming the first.
+    let _lock = crate::locks::FileLock::output(&a.out)?;
     write_study(&a.out, &study)?;
     run_study(&a.out, &study, workers, false)
 }

@@ -4,11 +4,12 @@ use crate::common::{check_settled, load_scenario, prepared_run, CliResult, Progr
 use crate::files::{
     contacts_path, read_bed_with_fixed, read_contacts, write_bed_with_fixed, write_contacts,
 };
+use crate::locks::FileLock;
 use crate::overrides::{parse_sets, with_overrides};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed};
+use tetherdem::bed::{check_grains, prep_time_bound, prepare_bed_until};
 use tetherdem::run::Run;
 use tetherdem::{ContactRecord, GrainRecord, Scenario, World};
 
@@ -47,7 +48,9 @@ pub struct RunArgs {
 /// Runs the scenario.
 pub fn run(a: RunArgs) -> CliResult<()> {
     let s = scenario_of(&a)?;
-    let (grains, contacts, fixed) = starting_bed(&s)?;
+    crate::signals::install()?;
+    // The lock on the output folder is held to the end.
+    let (grains, contacts, fixed, _lock) = starting_bed(&s, &a.out)?;
     // Through `Run`, so detectors.csv and events.csv mean what `paper`'s outputs
     // mean (the peak force is the peak since the last row).
     let mut run = prepared_run(&s, &grains, &contacts, None)?;
@@ -60,9 +63,21 @@ pub fn run(a: RunArgs) -> CliResult<()> {
     let mut last_good_t = 0.0;
     while !run.finished() {
         let rows = run.samples.len();
+        if let Some(sig) = crate::signals::requested() {
+            pb.abandon();
+            ts.close()?;
+            write_detectors(&a.out, &run)?;
+            eprintln!(
+                "run: stopped by {} at t = {:.4} s; the time series up to t = {last_good_t:.4} s is in {} (a run has no checkpoint: run it again to start over)",
+                sig.name(),
+                run.world.time_s(),
+                ts.path.display()
+            );
+            std::process::exit(sig.exit_code());
+        }
         if let Err(e) = run.step() {
             pb.abandon();
-            ts.flush()?;
+            ts.close()?;
             let p = a.out.join("grains_last_good.csv");
             write_bed_with_fixed(&p, &last_good, &fixed).map_err(|e| e.to_string())?;
             write_detectors(&a.out, &run)?;
@@ -84,7 +99,7 @@ pub fn run(a: RunArgs) -> CliResult<()> {
         }
     }
     pb.finish();
-    ts.flush()?;
+    ts.close()?;
     let w = &run.world;
     let gf = a.out.join("grains_final.csv");
     write_bed_with_fixed(&gf, &w.grains().records(), &fixed).map_err(|e| e.to_string())?;
@@ -136,7 +151,7 @@ fn scenario_of(a: &RunArgs) -> CliResult<Scenario> {
         s.bed.file = Some(g.display().to_string());
     }
     if let Some(g) = a.gravity {
-        s.gravity_m_s2 = [0.0, -g, 0.0];
+        s.gravity_m_s2 = crate::common::gravity_along_minus_y(g)?;
     }
     if a.no_walls {
         s.groove.walls = false;
@@ -155,8 +170,14 @@ fn scenario_of(a: &RunArgs) -> CliResult<Scenario> {
 }
 
 /// The grains the run starts from, their saved contact histories and the fixed
-/// grains: the scenario's bed file, or a bed prepared now.
-fn starting_bed(s: &Scenario) -> CliResult<(Vec<GrainRecord>, Vec<ContactRecord>, Vec<u32>)> {
+/// grains: the scenario's bed file, or a bed prepared now; and the lock on `out`,
+/// taken once the bed file is read and checked (bad input writes nothing) and before
+/// a bed is prepared.
+fn starting_bed(
+    s: &Scenario,
+    out: &Path,
+) -> CliResult<(Vec<GrainRecord>, Vec<ContactRecord>, Vec<u32>, FileLock)> {
+    let lock = || FileLock::output(out);
     match &s.bed.file {
         Some(f) => {
             let p = std::path::Path::new(f);
@@ -165,14 +186,22 @@ fn starting_bed(s: &Scenario) -> CliResult<(Vec<GrainRecord>, Vec<ContactRecord>
             let contacts = read_contacts(p)
                 .map_err(|e| e.to_string())?
                 .unwrap_or_default();
-            Ok((g, contacts, fixed))
+            tetherdem::bed::check_contacts(s, &g, &contacts)
+                .map_err(|e| format!("{}: {e}", contacts_path(p).display()))?;
+            Ok((g, contacts, fixed, lock()?))
         }
         None => {
+            crate::common::check_bed_size(s)?;
+            let lock = lock()?;
             let mut pb = Progress::new(None, prep_time_bound(s), "bed");
-            let b = prepare_bed(s, &mut |t| pb.set(t, None)).map_err(|e| e.to_string())?;
+            let b = prepare_bed_until(s, &mut |t| {
+                pb.set(t, None);
+                crate::signals::requested().is_none()
+            })
+            .map_err(|e| e.to_string())?;
             pb.finish();
             check_settled(&b, s, "run");
-            Ok((b.grains, b.contacts, Vec::new()))
+            Ok((b.grains, b.contacts, Vec::new(), lock))
         }
     }
 }
@@ -187,15 +216,17 @@ fn write_detectors(out: &Path, run: &Run) -> CliResult<bool> {
         ("detectors.csv", run.csv()),
         ("events.csv", run.events.csv()),
     ] {
-        let p = out.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
+        crate::files::write_atomically(&out.join(name), text.as_bytes(), None)?;
     }
     Ok(true)
 }
 
-/// `timeseries.csv`: the whole bed's state at each output time.
+/// `timeseries.csv`: the whole bed's state at each output time, written to
+/// `timeseries.csv.tmp` as the run goes and renamed into place when it ends (done,
+/// failed or stopped), so the final name never holds a partial file.
 struct TimeSeries {
     path: PathBuf,
+    tmp: PathBuf,
     out: std::io::BufWriter<std::fs::File>,
 }
 
@@ -206,9 +237,16 @@ impl TimeSeries {
     /// `timeseries.csv` in `dir`, with its header.
     fn create(dir: &Path) -> CliResult<TimeSeries> {
         let path = dir.join("timeseries.csv");
-        let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let tmp = crate::files::tmp_path(&path);
+        let _ = std::fs::remove_file(&tmp);
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(|e| format!("{}: {e}", tmp.display()))?;
         let mut ts = TimeSeries {
             path,
+            tmp,
             out: std::io::BufWriter::new(file),
         };
         writeln!(ts.out, "{}", Self::HEADER).map_err(|e| ts.err(e))?;
@@ -216,7 +254,8 @@ impl TimeSeries {
     }
 
     fn err(&self, e: std::io::Error) -> String {
-        format!("{}: {e}", self.path.display())
+        let _ = std::fs::remove_file(&self.tmp);
+        format!("{}: {}", self.path.display(), crate::files::io_cause(&e))
     }
 
     /// The row of world `w` now.
@@ -233,9 +272,12 @@ impl TimeSeries {
         .map_err(|e| self.err(e))
     }
 
-    fn flush(&mut self) -> CliResult<()> {
+    /// Flushes the rows so far and renames the file into place.
+    fn close(&mut self) -> CliResult<()> {
         self.out
             .flush()
-            .map_err(|e| format!("{}: {e}", self.path.display()))
+            .and_then(|_| self.out.get_ref().sync_all())
+            .and_then(|_| std::fs::rename(&self.tmp, &self.path))
+            .map_err(|e| self.err(e))
     }
 }

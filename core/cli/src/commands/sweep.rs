@@ -102,6 +102,25 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         .iter()
         .map(|s| parse_set(s))
         .collect::<CliResult<_>>()?;
+    for (i, x) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|y| y.key == x.key) {
+            return Err(format!(
+                "invalid --set: `{}` is swept twice; allowed: each key once (give all its values in one --set {}=V1,V2,...)",
+                x.key, x.key
+            ));
+        }
+        if let Some(v) = x
+            .values
+            .iter()
+            .enumerate()
+            .find_map(|(k, v)| x.values[..k].contains(v).then_some(v))
+        {
+            return Err(format!(
+                "invalid --set `{}`: the value {v} is given twice; allowed: each value once",
+                x.key
+            ));
+        }
+    }
     let ocs = parse_ocs(&a.study.oc)?;
     check_seeds(a.seeds)?;
     let points = grid(&axes);
@@ -122,24 +141,32 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
                     .join(", ");
                 format!("at {at}: {e}")
             })?;
+            crate::common::check_bed_size(&s)?;
         }
     }
-    let workers = a.study.workers();
+    let workers = a.study.workers()?;
+    let _lock = crate::locks::FileLock::output(&a.out)?;
+    let study_at = |p: &Vec<(String, Value)>| Study {
+        options: StudyOptions {
+            overrides: p.clone(),
+            ..base.clone()
+        },
+        ocs: ocs.clone(),
+        seeds: (1..=a.seeds).collect(),
+    };
+    if a.resume {
+        // The request against what is there, before anything is written.
+        check_resume(&a.out, &points.iter().map(study_at).collect::<Vec<_>>())?;
+    }
     let started = std::time::Instant::now();
     let mut failures = Vec::new();
     for (i, p) in points.iter().enumerate() {
         let dir = a.out.join("points").join(format!("p{i}"));
-        let study = Study {
-            options: StudyOptions {
-                overrides: p.clone(),
-                ..base.clone()
-            },
-            ocs: ocs.clone(),
-            seeds: (1..=a.seeds).collect(),
-        };
+        let study = study_at(p);
         // On resume the study file is written again: a sweep resumed with more
         // seeds keeps its finished shards and records the longer seed list.
         let resume = a.resume && dir.join(crate::study::STUDY_FILE).exists();
+        let _point_lock = crate::locks::FileLock::output(&dir)?;
         write_study(&dir, &study)?;
         eprintln!("sweep point {} of {}: {}", i + 1, points.len(), describe(p));
         if let Err(e) = run_study(&dir, &study, workers, resume) {
@@ -160,6 +187,35 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     } else {
         Err(failures.join("\n"))
     }
+}
+
+/// Refuses `sweep --resume` into `out` when a grid point's study there differs from
+/// the one asked for now (naming the point and the option), or the sweep there has
+/// more points than the grid.
+fn check_resume(out: &Path, studies: &[Study]) -> CliResult<()> {
+    let points = out.join("points");
+    for (i, new) in studies.iter().enumerate() {
+        let dir = points.join(format!("p{i}"));
+        if !dir.join(crate::study::STUDY_FILE).exists() {
+            continue;
+        }
+        if let Some(why) = Study::read(&dir)?.conflict(new) {
+            return Err(format!(
+                "{}: the sweep there is not this one (point p{i} differs in {why}); nothing was written: resume it with its own options, or sweep into another --out",
+                out.display()
+            ));
+        }
+    }
+    let extra = points.join(format!("p{}", studies.len()));
+    if extra.exists() {
+        return Err(format!(
+            "{}: the sweep there has more points than this grid ({} exists; this grid has {}); nothing was written: resume it with its own --set values, or sweep into another --out",
+            out.display(),
+            extra.display(),
+            studies.len()
+        ));
+    }
+    Ok(())
 }
 
 fn describe(p: &[(String, Value)]) -> String {
@@ -362,9 +418,9 @@ fn write_outputs(out: &Path, axes: &[Axis], points: &[Vec<(String, Value)>]) -> 
     }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let p = out.join("sweep.csv");
-    std::fs::write(&p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
+    crate::files::write_atomically(&p, csv.as_bytes(), None)?;
     let p = out.join("sweep.md");
-    std::fs::write(&p, md).map_err(|e| format!("{}: {e}", p.display()))?;
+    crate::files::write_atomically(&p, md.as_bytes(), None)?;
 
     // One figure per numeric key: every metric against it, one line per
     // comparison (and per value of the other keys), with ± sd error bars.
@@ -435,123 +491,134 @@ fn key_label(key: &str) -> String {
 fn plot_axis(out: &Path, axes: &[Axis], k: usize, rows: &[Row]) -> CliResult<()> {
     let key = &axes[k].key;
     let path = out.join(format!("sweep_{}.svg", key.replace('.', "_")));
-    let root = SVGBackend::new(&path, (1200, 1000)).into_drawing_area();
-    root.fill(&WHITE).map_err(plot_err)?;
-    let (head, rest) = root.split_vertically(30);
-    head.titled(
-        &format!(
-            "the metrics against {} (mean ± sd over seeds; bars stop at zero)",
-            key_label(key)
-        ),
-        ("sans-serif", 16),
-    )
-    .map_err(plot_err)?;
-    let (key_area, body) = rest.split_vertically(40);
-    // Lines: comparison and the other keys' values.
-    let label = |r: &Row| {
-        let others: Vec<String> = axes
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| *j != k)
-            .map(|(j, a)| format!("{} = {}", a.key, r.values[j]))
-            .collect();
-        let cond = OperatingCondition::get((2 * r.comparison - 1) as u8)
-            .map(|c| format!(" (Vx {:.0} mm/s)", c.vx_m_s * 1000.0))
-            .unwrap_or_default();
-        if others.is_empty() {
-            format!("comparison {}{cond}", r.comparison)
-        } else {
-            format!("comparison {}{cond}, {}", r.comparison, others.join(", "))
-        }
-    };
-    // (label, points (x, mean, sd)).
-    type Series = (String, Vec<(f64, f64, f64)>);
-    let mut lines: Vec<Series> = Vec::new();
-    for (m, area) in body.split_evenly((3, 3)).iter().enumerate() {
-        // The eight metrics, then the first-impact restitution (no sd).
-        lines.clear();
-        for r in rows {
-            let x = r.values[k].as_f64().unwrap_or(0.0);
-            let l = label(r);
-            let pt = match m {
-                m if m < Metrics::COLUMNS.len() => (x, r.means[m], r.sds[m]),
-                _ => (x, r.first_restitution, 0.0),
-            };
-            match lines.iter_mut().find(|(n, _)| *n == l) {
-                Some((_, v)) => v.push(pt),
-                None => lines.push((l, vec![pt])),
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1200, 1000)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let (head, rest) = root.split_vertically(30);
+        head.titled(
+            &format!(
+                "the metrics against {} (mean ± sd over seeds; bars stop at zero)",
+                key_label(key)
+            ),
+            ("sans-serif", 16),
+        )
+        .map_err(plot_err)?;
+        let (key_area, body) = rest.split_vertically(40);
+        // Lines: comparison and the other keys' values.
+        let label = |r: &Row| {
+            let others: Vec<String> = axes
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != k)
+                .map(|(j, a)| format!("{} = {}", a.key, r.values[j]))
+                .collect();
+            let cond = OperatingCondition::get((2 * r.comparison - 1) as u8)
+                .map(|c| format!(" (Vx {:.0} mm/s)", c.vx_m_s * 1000.0))
+                .unwrap_or_default();
+            if others.is_empty() {
+                format!("comparison {}{cond}", r.comparison)
+            } else {
+                format!("comparison {}{cond}, {}", r.comparison, others.join(", "))
             }
-        }
-        for (_, v) in &mut lines {
-            v.sort_by(|a, b| a.0.total_cmp(&b.0));
-        }
-        let all = lines.iter().flat_map(|(_, v)| v.iter());
-        let (mut x0, mut x1, mut y0, mut y1) = (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        );
-        // Every metric is a magnitude, ≥ 0: its bar stops there. Points without a
-        // value (a point that could not run) take no part in the ranges.
-        for &(x, y, s) in all.filter(|p| p.0.is_finite() && p.1.is_finite()) {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y0 = y0.min((y - s).max(0.0));
-            y1 = y1.max(y + s);
-        }
-        if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
-            continue;
-        }
-        let px = ((x1 - x0) * 0.08).max(x0.abs() * 0.05).max(1e-12);
-        let py = ((y1 - y0) * 0.08).max(y0.abs() * 0.05).max(1e-12);
-        let mut c = ChartBuilder::on(area)
-            .margin(10)
-            .x_label_area_size(36)
-            .y_label_area_size(64)
-            .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))
-            .map_err(plot_err)?;
-        c.configure_mesh()
-            .x_desc(key_label(key))
-            .y_desc(PANEL_LABELS[m])
-            .x_labels(5)
-            .bold_line_style(RGBColor(225, 225, 225))
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(plot_err)?;
-        for (n, (_, v)) in lines.iter().enumerate() {
-            let col = PALETTE[n % PALETTE.len()];
-            c.draw_series(LineSeries::new(
-                v.iter().map(|p| (p.0, p.1)),
-                col.stroke_width(2),
-            ))
-            .map_err(plot_err)?;
-            c.draw_series(v.iter().map(|p| {
-                ErrorBar::new_vertical(p.0, (p.1 - p.2).max(0.0), p.1, p.1 + p.2, col.filled(), 6)
-            }))
-            .map_err(plot_err)?;
-        }
-        // One legend for the figure, above the panels, off the data.
-        if m == 0 {
-            let (mut x, mut y) = (70, 10);
-            for (n, (l, _)) in lines.iter().enumerate() {
-                let width = 40 + 7 * l.chars().count() as i32;
-                if x + width > 1180 {
-                    (x, y) = (70, y + 18);
+        };
+        // (label, points (x, mean, sd)).
+        type Series = (String, Vec<(f64, f64, f64)>);
+        let mut lines: Vec<Series> = Vec::new();
+        for (m, area) in body.split_evenly((3, 3)).iter().enumerate() {
+            // The eight metrics, then the first-impact restitution (no sd).
+            lines.clear();
+            for r in rows {
+                let x = r.values[k].as_f64().unwrap_or(0.0);
+                let l = label(r);
+                let pt = match m {
+                    m if m < Metrics::COLUMNS.len() => (x, r.means[m], r.sds[m]),
+                    _ => (x, r.first_restitution, 0.0),
+                };
+                match lines.iter_mut().find(|(n, _)| *n == l) {
+                    Some((_, v)) => v.push(pt),
+                    None => lines.push((l, vec![pt])),
                 }
+            }
+            for (_, v) in &mut lines {
+                v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            }
+            let all = lines.iter().flat_map(|(_, v)| v.iter());
+            let (mut x0, mut x1, mut y0, mut y1) = (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            );
+            // Every metric is a magnitude, ≥ 0: its bar stops there. Points without a
+            // value (a point that could not run) take no part in the ranges.
+            for &(x, y, s) in all.filter(|p| p.0.is_finite() && p.1.is_finite()) {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                y0 = y0.min((y - s).max(0.0));
+                y1 = y1.max(y + s);
+            }
+            if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
+                continue;
+            }
+            let px = ((x1 - x0) * 0.08).max(x0.abs() * 0.05).max(1e-12);
+            let py = ((y1 - y0) * 0.08).max(y0.abs() * 0.05).max(1e-12);
+            let mut c = ChartBuilder::on(area)
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(64)
+                .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))
+                .map_err(plot_err)?;
+            c.configure_mesh()
+                .x_desc(key_label(key))
+                .y_desc(PANEL_LABELS[m])
+                .x_labels(5)
+                .bold_line_style(RGBColor(225, 225, 225))
+                .light_line_style(TRANSPARENT)
+                .draw()
+                .map_err(plot_err)?;
+            for (n, (_, v)) in lines.iter().enumerate() {
                 let col = PALETTE[n % PALETTE.len()];
-                key_area
-                    .draw(&PathElement::new(
-                        vec![(x, y), (x + 26, y)],
-                        col.stroke_width(2),
-                    ))
-                    .map_err(plot_err)?;
-                key_area
-                    .draw(&Text::new(l.clone(), (x + 32, y - 7), ("sans-serif", 13)))
-                    .map_err(plot_err)?;
-                x += width;
+                c.draw_series(LineSeries::new(
+                    v.iter().map(|p| (p.0, p.1)),
+                    col.stroke_width(2),
+                ))
+                .map_err(plot_err)?;
+                c.draw_series(v.iter().map(|p| {
+                    ErrorBar::new_vertical(
+                        p.0,
+                        (p.1 - p.2).max(0.0),
+                        p.1,
+                        p.1 + p.2,
+                        col.filled(),
+                        6,
+                    )
+                }))
+                .map_err(plot_err)?;
+            }
+            // One legend for the figure, above the panels, off the data.
+            if m == 0 {
+                let (mut x, mut y) = (70, 10);
+                for (n, (l, _)) in lines.iter().enumerate() {
+                    let width = 40 + 7 * l.chars().count() as i32;
+                    if x + width > 1180 {
+                        (x, y) = (70, y + 18);
+                    }
+                    let col = PALETTE[n % PALETTE.len()];
+                    key_area
+                        .draw(&PathElement::new(
+                            vec![(x, y), (x + 26, y)],
+                            col.stroke_width(2),
+                        ))
+                        .map_err(plot_err)?;
+                    key_area
+                        .draw(&Text::new(l.clone(), (x + 32, y - 7), ("sans-serif", 13)))
+                        .map_err(plot_err)?;
+                    x += width;
+                }
             }
         }
+        root.present().map_err(plot_err)?;
     }
-    root.present().map_err(plot_err)
+    crate::files::write_atomically(&path, svg.as_bytes(), None)
 }
