@@ -169,6 +169,10 @@ fn scenario_of(a: &RunArgs) -> CliResult<Scenario> {
     Ok(s)
 }
 
+/// A run's starting grains, their contact histories, its fixed grains (rows) and the
+/// lock on its output folder.
+type StartingBed = (Vec<GrainRecord>, Vec<ContactRecord>, Vec<u32>, FileLock);
+
 /// The grains the run starts from, their saved contact histories and the fixed
 /// grains: the scenario's bed file, or a bed prepared now; and the lock on `out`,
 /// taken once the bed file is read and checked (bad input writes nothing) and before
@@ -176,7 +180,7 @@ fn scenario_of(a: &RunArgs) -> CliResult<Scenario> {
 fn starting_bed(
     s: &Scenario,
     out: &Path,
-) -> CliResult<(Vec<GrainRecord>, Vec<ContactRecord>, Vec<u32>, FileLock)> {
+) -> CliResult<StartingBed> {
     let lock = || FileLock::output(out);
     match &s.bed.file {
         Some(f) => {
