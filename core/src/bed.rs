@@ -9,7 +9,7 @@
 //! "Bed preparation": gravity is never switched abruptly, so the bed does not spring
 //! apart).
 
-use crate::deposition::{deposit, Container};
+use crate::deposition::{deposit_until, Container};
 use crate::grains::{ContactRecord, GrainRecord};
 use crate::material::Material;
 use crate::neighbour_grid::CellGrid;
@@ -163,6 +163,16 @@ fn prep_scenario(s: &Scenario, fill_height: f64) -> Scenario {
 /// at seeded random spots to fill the groove above `bed.depth_m`, with random radii
 /// in d/2·(1 ± spread), trimmed to the depth.
 pub fn sequential_deposit(s: &Scenario) -> Vec<GrainRecord> {
+    sequential_deposit_until(s, &mut || true).unwrap_or_default()
+}
+
+/// As [`sequential_deposit`], asking `go_on` now and then (every
+/// [`crate::deposition::DROPS_BETWEEN_CHECKS`] grains) whether to go on; None when
+/// it said no.
+pub fn sequential_deposit_until(
+    s: &Scenario,
+    go_on: &mut dyn FnMut() -> bool,
+) -> Option<Vec<GrainRecord>> {
     let g = &s.grains;
     let mut rng = Pcg64::seed_from_u64(s.bed.seed);
     let r_mean = 0.5 * g.diameter_m;
@@ -193,7 +203,7 @@ pub fn sequential_deposit(s: &Scenario) -> Vec<GrainRecord> {
         length_x_m: lx,
         width_z_m: lz,
     };
-    deposit(c, &radii, tries, &spots, &|p| below_trim(s, p))
+    deposit_until(c, &radii, tries, &spots, &|p| below_trim(s, p), go_on)
 }
 
 /// Orders grains by the cell of side `cell` (m) they lie in, in rows along z, then
@@ -262,7 +272,8 @@ fn prepare_sequential(
     s: &Scenario,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<PreparedBed, BedError> {
-    let mut grains = sequential_deposit(s);
+    let mut grains = sequential_deposit_until(s, &mut || progress(0.0))
+        .ok_or(BedError::Stopped { time_s: 0.0 })?;
     sort_spatially(&mut grains, 2.0 * s.grains.diameter_m);
     // The grains only sink by the compression of their contacts (measured: below
     // 0.1 mm/s), so the step resolves contacts at `SETTLE_SPEED_M_S` and is a larger

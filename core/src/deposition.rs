@@ -337,6 +337,9 @@ impl Pile {
     }
 }
 
+/// Grains dropped between two calls of [`deposit_until`]'s `go_on`.
+pub const DROPS_BETWEEN_CHECKS: usize = 1024;
+
 /// Drops `radii.len()` grains, in order, and returns them at rest (velocities zero),
 /// trimmed. Grain k is dropped at each of its spots `spots[k * tries..(k + 1) * tries]`
 /// (x, z in m, each within the container less the grain's radius), rolled roughly to
@@ -355,12 +358,28 @@ pub fn deposit(
     spots: &[(f64, f64)],
     keep: &dyn Fn(DVec3) -> bool,
 ) -> Vec<GrainRecord> {
+    deposit_until(c, radii, tries, spots, keep, &mut || true).unwrap_or_default()
+}
+
+/// Grains dropped between calls to `go_on`: as [`deposit`], asking `go_on` every
+/// [`DROPS_BETWEEN_CHECKS`] grains whether to go on; None when it said no.
+pub fn deposit_until(
+    c: Container,
+    radii: &[f64],
+    tries: usize,
+    spots: &[(f64, f64)],
+    keep: &dyn Fn(DVec3) -> bool,
+    go_on: &mut dyn FnMut() -> bool,
+) -> Option<Vec<GrainRecord>> {
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     let mut pile = Pile::new(c, r_max);
     let mut near = Vec::new();
     let mut active = Vec::new();
     let tries = tries.max(1);
-    for (&r, spots) in radii.iter().zip(spots.chunks(tries)) {
+    for (k, (&r, spots)) in radii.iter().zip(spots.chunks(tries)).enumerate() {
+        if k % DROPS_BETWEEN_CHECKS == 0 && !go_on() {
+            return None;
+        }
         let mut lowest: Option<DVec3> = None;
         for &(x, z) in spots {
             let y = pile.drop_height(x, z, r, &mut near);
@@ -445,7 +464,8 @@ pub fn deposit(
             vel: DVec3::ZERO,
             omega: DVec3::ZERO,
         })
-        .collect()
+        .collect::<Vec<_>>()
+        .into()
 }
 
 #[cfg(test)]

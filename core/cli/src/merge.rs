@@ -256,6 +256,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     merge_expecting(dirs, out, &[])
 }
 
+/// Reads and checks the shards in `dirs` as [`merge_expecting`] does (they belong
+/// together, their files match their manifests' hashes, their rows are whole and
+/// finite), writing nothing.
+pub fn check_inputs(dirs: &[PathBuf], expected: &[(u8, u64)]) -> CliResult<()> {
+    load(&check(dirs)?, expected).map(|_| ())
+}
+
 /// As [`merge`], with the runs (condition, seed) that the study lists (its
 /// `paper.json`): one that has no shard is reported missing even when no other
 /// shard has its condition or seed.

@@ -685,10 +685,23 @@ fn step_to_the_end(
         if (due || stop.is_some()) && !run.finished() {
             // The recording first: one ahead of the checkpoint is cut back to it on
             // resuming, one behind it could not record on.
-            if let Some(r) = rec {
-                m.files.extend([recording::save(dir, r)?]);
+            let saved = match rec {
+                Some(r) => recording::save(dir, r).map(|f| m.files.extend([f])),
+                None => Ok(()),
             }
-            save_checkpoint(dir, m, run, clock)?;
+            .and_then(|_| save_checkpoint(dir, m, run, clock));
+            if let Err(e) = saved {
+                // The shard stops as failed (its last good checkpoint and rows kept,
+                // so a resume goes on from there), saying why.
+                pb.abandon();
+                m.status = Status::Failed;
+                m.error = Some(format!(
+                    "{e} (the last good checkpoint and rows are kept: free the space or lift the limit, then resume)"
+                ));
+                m.wall_s = clock.total();
+                let _ = m.write(dir);
+                return Err(e);
+            }
         }
         if let Some(sig) = stop {
             if !run.finished() {

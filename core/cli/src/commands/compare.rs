@@ -2,7 +2,7 @@
 //! its tables and its plots (see [`crate::merge`]).
 
 use crate::common::CliResult;
-use crate::merge::{find_shards, merge_expecting};
+use crate::merge::{check_inputs, find_shards, merge_expecting};
 use crate::study::{Study, STUDY_FILE};
 use clap::Args;
 use std::path::PathBuf;
@@ -21,9 +21,6 @@ pub struct CompareArgs {
 
 /// Merges the shards found in `a.dirs`.
 pub fn compare(a: CompareArgs) -> CliResult<()> {
-    // One writer per output folder (a study that `paper` is still running there, or
-    // another merge, holds it).
-    let _lock = crate::locks::FileLock::output(&a.out)?;
     let mut dirs = Vec::new();
     let mut expected = Vec::new();
     for d in &a.dirs {
@@ -36,6 +33,11 @@ pub fn compare(a: CompareArgs) -> CliResult<()> {
             }
         }
     }
+    // Every input is checked before anything is written; then one writer per output
+    // folder (a study that `paper` is still running there, or another merge, holds
+    // it).
+    check_inputs(&dirs, &expected)?;
+    let _lock = crate::locks::FileLock::output(&a.out)?;
     let report = merge_expecting(&dirs, &a.out, &expected)?;
     println!(
         "{} shards merged into {}: oc*.csv, comparison.json, comparison.md, plots/",

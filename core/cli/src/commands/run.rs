@@ -177,10 +177,7 @@ type StartingBed = (Vec<GrainRecord>, Vec<ContactRecord>, Vec<u32>, FileLock);
 /// grains: the scenario's bed file, or a bed prepared now; and the lock on `out`,
 /// taken once the bed file is read and checked (bad input writes nothing) and before
 /// a bed is prepared.
-fn starting_bed(
-    s: &Scenario,
-    out: &Path,
-) -> CliResult<StartingBed> {
+fn starting_bed(s: &Scenario, out: &Path) -> CliResult<StartingBed> {
     let lock = || FileLock::output(out);
     match &s.bed.file {
         Some(f) => {
