@@ -64,12 +64,16 @@ pub fn check_bed_size(s: &Scenario) -> CliResult<()> {
     };
     let bytes = n * BYTES_PER_GRAIN;
     let size = format!(
-        "groove.length_x_m = {} m × groove.width_z_m = {} m × bed.depth_m = {} m of grains.diameter_m = {} m make a bed of up to about {n:.3e} grains (about {:.1} GB)",
+        "groove.length_x_m = {} m × groove.width_z_m = {} m × bed.depth_m = {} m of grains.diameter_m = {} m make a bed of up to about {n:.3e} grains (about {})",
         s.groove.length_x_m,
         s.groove.width_z_m,
         s.bed.depth_m,
         s.grains.diameter_m,
-        bytes / 1e9
+        if bytes < 1e9 {
+            format!("{:.1} MB", bytes / 1e6)
+        } else {
+            format!("{:.1} GB", bytes / 1e9)
+        }
     );
     let max = limit.unwrap_or(DEFAULT_MAX_GRAINS);
     if n > max {

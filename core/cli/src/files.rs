@@ -171,6 +171,44 @@ impl FileDigest {
     }
 }
 
+/// The seal [`seal`] puts at the end of a file: this, then the FNV-1a hash of what
+/// comes before it in 16 hex digits.
+const SEAL: &[u8] = b"\ntetherdem-fnv1a:";
+
+/// `bytes` with a seal of their hash at the end, so that the file can be checked on
+/// its own (a state written between two manifests, such as a shard's recording).
+pub fn seal(mut bytes: Vec<u8>) -> Vec<u8> {
+    let hash = FileDigest::of(&bytes).hash;
+    bytes.extend_from_slice(SEAL);
+    bytes.extend_from_slice(hash.as_bytes());
+    bytes
+}
+
+/// The content of sealed file `bytes` (read from `path`) without its seal, checked
+/// against it: an error naming the file when the seal is missing or does not match.
+pub fn unseal<'a>(bytes: &'a [u8], path: &Path) -> Result<&'a [u8], String> {
+    let n = bytes.len();
+    let cut = n
+        .checked_sub(SEAL.len() + 16)
+        .filter(|&c| &bytes[c..c + SEAL.len()] == SEAL);
+    let Some(c) = cut else {
+        return Err(format!(
+            "{}: it has no content seal (cut short, changed, or written by a build before seals): it cannot be trusted",
+            path.display()
+        ));
+    };
+    let (body, hash) = (&bytes[..c], &bytes[c + SEAL.len()..]);
+    let got = FileDigest::of(body).hash;
+    if got.as_bytes() != hash {
+        return Err(format!(
+            "{}: its content hashes to {got} where its seal says {}: the file is corrupt",
+            path.display(),
+            String::from_utf8_lossy(hash)
+        ));
+    }
+    Ok(body)
+}
+
 /// Writes `bytes` to `path` atomically (see [`write_atomically`]) and returns their
 /// digest, for a manifest.
 pub fn write_hashed(path: &Path, bytes: &[u8]) -> Result<FileDigest, String> {

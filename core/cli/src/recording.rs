@@ -5,7 +5,7 @@
 //! recordings into one replay file (`replay_c{K}.bin`).
 
 use crate::common::CliResult;
-use crate::files::{write_atomically, write_hashed, FileDigest};
+use crate::files::{seal, unseal, write_atomically, write_hashed, FileDigest};
 use crate::shard::Manifest;
 use std::path::{Path, PathBuf};
 use tetherdem::marks::{marks, Mark};
@@ -33,7 +33,8 @@ pub fn recorder_for(dir: &Path, run: &Run, resumed: bool) -> CliResult<Recorder>
             p.display()
         )
     })?;
-    let mut rec = Recorder::from_bytes(&bytes).map_err(|e| format!("{}: {e}", p.display()))?;
+    let mut rec =
+        Recorder::from_bytes(unseal(&bytes, &p)?).map_err(|e| format!("{}: {e}", p.display()))?;
     rec.truncate_to(run.world.time_s());
     let last = rec.frames.last().map_or(f64::NEG_INFINITY, |f| f.t_s);
     if run.world.time_s() - last > FRAME_DT_S + 1e-9 {
@@ -48,7 +49,7 @@ pub fn recorder_for(dir: &Path, run: &Run, resumed: bool) -> CliResult<Recorder>
 
 /// Writes the recorder's state to `dir`; its file name and digest, for the manifest.
 pub fn save(dir: &Path, rec: &Recorder) -> CliResult<(String, FileDigest)> {
-    let d = write_hashed(&dir.join(RECORDING), &rec.to_bytes())?;
+    let d = write_hashed(&dir.join(RECORDING), &seal(rec.to_bytes()))?;
     Ok((RECORDING.into(), d))
 }
 
@@ -85,8 +86,9 @@ pub fn pack_replays(shards: &[(PathBuf, Manifest)], out: &Path) -> CliResult<Vec
         let load =
             |(d, m): &(PathBuf, Manifest), tethered: bool| -> CliResult<(Recorder, RunParts)> {
                 let read = |name: &str| m.read_listed(d, name);
-                let rec = Recorder::from_bytes(&read(RECORDING)?)
-                    .map_err(|e| format!("{}: {e}", d.join(RECORDING).display()))?;
+                let p = d.join(RECORDING);
+                let rec = Recorder::from_bytes(unseal(&read(RECORDING)?, &p)?)
+                    .map_err(|e| format!("{}: {e}", p.display()))?;
                 let marks: Vec<Mark> = serde_json::from_slice(&read(MARKS)?)
                     .map_err(|e| format!("{}: {e}", d.join(MARKS).display()))?;
                 let csv = String::from_utf8_lossy(&read(&m.csv_name())?).into_owned();

@@ -444,9 +444,6 @@ pub fn run_shard(shard: &Shard, resume: bool, mp: Option<&MultiProgress>) -> Cli
         }
     }
     let clock = WallClock::new(m.wall_s);
-    // The manifest is there from the start, so a job stopped while its bed is
-    // prepared leaves a shard that says so.
-    m.write(dir)?;
     let started = match start_run(shard, &s, &mut m, resume, mp) {
         Ok(started) => started,
         Err(e) => {
@@ -608,6 +605,9 @@ fn start_run(
     }
     let _ = std::fs::remove_file(&checkpoint_path);
     m.checkpoint = None;
+    // A fresh start: the manifest is there before the bed, so a job stopped while
+    // its bed is prepared leaves a shard that says so.
+    m.write(dir)?;
     let (grains, contacts) = load_or_prepare(
         &shard.options.cache,
         s,

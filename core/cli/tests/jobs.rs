@@ -4,83 +4,12 @@
 //! 130, checkpoints resume across builds of one physics revision only, and jobs share a
 //! bed cache safely.
 
+mod support;
+
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_tetherdem"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("tmp dir");
-    d
-}
-
-/// The bed cache all tests here share (jobs may use one cache at once).
-fn cache() -> PathBuf {
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("jobs_bed_cache")
-}
-
-fn args(words: &[&str], paths: &[(&str, &Path)]) -> Vec<OsString> {
-    let mut v: Vec<OsString> = words.iter().map(OsString::from).collect();
-    for (flag, p) in paths {
-        v.push(flag.into());
-        v.push(p.as_os_str().to_owned());
-    }
-    v.push("--cache".into());
-    v.push(cache().into_os_string());
-    v
-}
-
-/// Runs `tetherdem` to the end: (exit code, stdout, stderr).
-fn run(a: &[OsString]) -> (i32, String, String) {
-    let out = bin().args(a).output().expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn spawn(a: &[OsString], env: &[(&str, &str)]) -> Child {
-    let mut c = bin();
-    c.args(a).stdout(Stdio::null()).stderr(Stdio::piped());
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    c.spawn().expect("spawns")
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-/// The manifest of shard `dir` as JSON, if it is there and whole.
-fn manifest(dir: &Path) -> Option<serde_json::Value> {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).ok()?).ok()
-}
-
-/// Waits (up to 120 s) until `cond` holds, checking every 2 ms.
-fn wait_for(what: &str, mut cond: impl FnMut() -> bool) {
-    let t0 = Instant::now();
-    while !cond() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "timed out waiting for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(2));
-    }
-}
-
-fn signal(child: &Child, sig: i32) {
-    // SAFETY: kill(2) on the PID of a child we spawned and have not reaped.
-    let r = unsafe { libc::kill(child.id() as i32, sig) };
-    assert_eq!(r, 0, "kill failed");
-}
+use support::{args, manifest, read, run, signal, spawn, tmp, wait_for};
 
 /// Steps in the last checkpoint the manifest of `dir` records.
 fn checkpoint_steps(dir: &Path) -> u64 {
