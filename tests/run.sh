@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace: native tests of the core and the workspace-level
-# tests, the verification suite (`tetherdem verify`), the core library built for
-# wasm32, the web crate's wasm-bindgen tests under Node, and the browser end-to-end
-# test in headless Chromium, the landing cross-check against LAMMPS, and the Slurm
-# scripts on a real single-node cluster. Installs what it needs when missing (wasm
-# target, wasm-bindgen-cli at the Cargo.lock version, Chromium, npm packages,
-# LAMMPS from PyPI with Debian's libmpich12, Slurm and munge).
+# tests, the fault injection of every command (tests/faults), the verification suite
+# (`tetherdem verify`), the core library built for wasm32, the web crate's
+# wasm-bindgen tests under Node, the browser end-to-end test in headless Chromium, the
+# landing cross-check against LAMMPS, and the Slurm scripts on a real single-node
+# cluster. Installs what it needs when missing (wasm target, wasm-bindgen-cli at the
+# Cargo.lock version, Chromium, npm packages, LAMMPS from PyPI with Debian's
+# libmpich12, Slurm and munge).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,6 +17,10 @@ bash web/tools.sh
 
 echo "== native tests"
 cargo test --workspace --exclude tetherdem-web --lib --bins --tests 2>&1 | tee -a "$log"
+
+echo "== fault injection (every command × SIGTERM, SIGKILL, write failure; tests/faults)"
+cargo build --release -q -p tetherdem-cli
+python3 tests/faults/faults.py target/release/tetherdem 2>&1 | tee -a "$log"
 
 echo "== verification suite (tetherdem verify)"
 cargo run --release -q -p tetherdem-cli -- verify 2>&1 | tee -a "$log"
