@@ -1,6 +1,7 @@
 //! A shard's recording for the page's study replay (`paper --record`): the
 //! recorder's state in the shard's folder (`replay.rec`, written with each checkpoint
-//! and at the end, so a resumed shard records on from its checkpoint) and the run's
+//! and at the end, so a resumed shard records on from its checkpoint; sealed with its
+//! hash, and listed with it in the manifest) and the run's
 //! marks (`marks.json`, at the end); and the merge's packing of a comparison's two
 //! recordings into one replay file (`replay_c{K}.bin`).
 

@@ -110,11 +110,7 @@ impl StudyFlags {
     /// shard or study records, each as "--flag now (it was then)".
     pub fn conflicts(&self, given: &[String], o: &StudyOptions, ocs: &[u8]) -> Vec<String> {
         let mut out = Vec::new();
-        let mut differs = |flag: &str, now: String, was: String| {
-            if now != was {
-                out.push(format!("{flag} {now} (it was {was})"));
-            }
-        };
+        let mut differs = |flag: &str, now: String, was: String| differs(&mut out, flag, now, was);
         for id in given {
             match id.as_str() {
                 "scale" => differs(
@@ -168,6 +164,14 @@ impl StudyFlags {
             record: false,
             overrides: Vec::new(),
         })
+    }
+}
+
+/// Adds "FLAG NOW (it was WAS)" to `out` when `now` and `was` differ: an option of a
+/// resume that conflicts with what its manifest records.
+pub fn differs(out: &mut Vec<String>, flag: &str, now: String, was: String) {
+    if now != was {
+        out.push(format!("{flag} {now} (it was {was})"));
     }
 }
 

@@ -9,33 +9,13 @@ mod support;
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use support::{args, manifest, read, run, signal, spawn, tmp, wait_for};
-
-/// Steps in the last checkpoint the manifest of `dir` records.
-fn checkpoint_steps(dir: &Path) -> u64 {
-    manifest(dir)
-        .and_then(|m| m["checkpoint"]["steps"].as_u64())
-        .unwrap_or(0)
-}
+use support::{args, checkpoint_steps, manifest, read, run, signal, spawn, tmp, wait_for};
 
 /// A shard of the reduced OC 2 over `DURATION` s with a checkpoint every 0.1 s.
 const DURATION: &str = "1.0";
 
 fn shard_args(dir: &Path) -> Vec<OsString> {
-    args(
-        &[
-            "paper",
-            "--oc",
-            "2",
-            "--seed",
-            "1",
-            "--duration",
-            DURATION,
-            "--checkpoint-every",
-            "0.1",
-        ],
-        &[("--out", dir)],
-    )
+    support::shard(dir, DURATION)
 }
 
 /// The uninterrupted reference shard: its time series and final state hash.

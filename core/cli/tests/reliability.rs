@@ -8,25 +8,9 @@ mod support;
 
 use std::ffi::OsString;
 use std::path::Path;
-use support::{args, manifest, read, run, signal, snapshot, spawn, tmp, wait_for};
-
-/// A reduced shard of OC 2 on seed 1 over `duration` s, a checkpoint every 0.1 s.
-fn shard(dir: &Path, duration: &str) -> Vec<OsString> {
-    args(
-        &[
-            "paper",
-            "--oc",
-            "2",
-            "--seed",
-            "1",
-            "--duration",
-            duration,
-            "--checkpoint-every",
-            "0.1",
-        ],
-        &[("--out", dir)],
-    )
-}
+use support::{
+    args, checkpoint_steps, manifest, read, run, shard, signal, snapshot, spawn, tmp, wait_for,
+};
 
 /// A shard of `duration` s run to its end in `dir`.
 fn done_shard(dir: &Path, duration: &str) {
@@ -37,9 +21,7 @@ fn done_shard(dir: &Path, duration: &str) {
 /// A shard of 5 s killed (SIGKILL) once it has written a checkpoint.
 fn killed_shard(dir: &Path) {
     let mut c = spawn(&shard(dir, "5.0"), &[]);
-    wait_for("a checkpoint", || {
-        manifest(dir).is_some_and(|m| m["checkpoint"]["steps"].as_u64().unwrap_or(0) > 0)
-    });
+    wait_for("a checkpoint", || checkpoint_steps(dir) > 0);
     signal(&c, libc::SIGKILL);
     let _ = c.wait();
 }

@@ -64,9 +64,7 @@ fn check_resume_request(a: &PaperArgs, given: &[String], dir: &std::path::Path) 
     };
     let mut conflicts = a.study.conflicts(given, &options, &ocs);
     let mut differs = |flag: &str, now: String, was: String| {
-        if now != was {
-            conflicts.push(format!("{flag} {now} (it was {was})"));
-        }
+        crate::study::differs(&mut conflicts, flag, now, was)
     };
     for id in given {
         match id.as_str() {

@@ -106,3 +106,29 @@ pub fn snapshot(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
     }
     out
 }
+
+/// Steps in the last checkpoint the manifest of `dir` records.
+pub fn checkpoint_steps(dir: &Path) -> u64 {
+    manifest(dir)
+        .and_then(|m| m["checkpoint"]["steps"].as_u64())
+        .unwrap_or(0)
+}
+
+/// A reduced shard of OC 2 on seed 1 over `duration` s, a checkpoint every 0.1 s,
+/// in `dir`.
+pub fn shard(dir: &Path, duration: &str) -> Vec<OsString> {
+    args(
+        &[
+            "paper",
+            "--oc",
+            "2",
+            "--seed",
+            "1",
+            "--duration",
+            duration,
+            "--checkpoint-every",
+            "0.1",
+        ],
+        &[("--out", dir)],
+    )
+}
