@@ -16,6 +16,7 @@ pub mod pool;
 pub mod recording;
 pub mod shard;
 pub mod signals;
+pub mod stats;
 pub mod study;
 pub mod vtk;
 

@@ -5,6 +5,7 @@
 use crate::common::CliResult;
 use crate::plots;
 use crate::shard::{Manifest, Status, EVENTS, MANIFEST};
+use crate::stats::{clopper_pearson, sign_test_p};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use tetherdem::comparison::PairComparison;
@@ -89,15 +90,36 @@ impl LoadedRun {
 /// meaningful (its denominator at least a grain diameter), with "(k of n)" when some
 /// are not, and reads "n/m" (not meaningful) when none is.
 fn metric_cells(per_seed: &[Metrics], flags: &[Findings]) -> String {
+    cells_of(per_seed, flags, &|vals| match mean_sd(vals) {
+        (mean, Some(sd)) => format!("{mean:.3} ± {sd:.3}"),
+        (mean, None) => format!("{mean:.3}"),
+    })
+}
+
+/// The eight cells of a range row: each metric's min – max over the seeds, the
+/// ratios over the seeds where they are meaningful (as [`metric_cells`]).
+fn range_cells(per_seed: &[Metrics], flags: &[Findings]) -> String {
+    cells_of(per_seed, flags, &|vals| {
+        let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        format!("{lo:.3} – {hi:.3}")
+    })
+}
+
+/// The eight metric cells, " | "-separated, each the seeds' values of one metric
+/// summed up by `summary`; a ratio's over the seeds where `flags` call it meaningful,
+/// with "(k of n)" when some are not, and "n/m" when none is.
+fn cells_of(
+    per_seed: &[Metrics],
+    flags: &[Findings],
+    summary: &dyn Fn(&[f64]) -> String,
+) -> String {
     let several = per_seed.len() > 1;
     let cell = |vals: Vec<f64>, of: usize| {
         if vals.is_empty() {
             return "n/m".to_string();
         }
-        let text = match mean_sd(&vals) {
-            (mean, Some(sd)) => format!("{mean:.3} ± {sd:.3}"),
-            (mean, None) => format!("{mean:.3}"),
-        };
+        let text = summary(&vals);
         if several && vals.len() < of {
             format!("{text} ({} of {of})", vals.len())
         } else {
@@ -127,14 +149,31 @@ fn metric_cells(per_seed: &[Metrics], flags: &[Findings]) -> String {
     .join(" | ")
 }
 
-/// "k of n" (or "yes"/"no" for one seed): in how many of the findings `f` holds.
+/// "k of n [lo–hi %]" (or "yes"/"no" for one seed): in how many of the findings `f`
+/// holds, with the exact 95 % interval on that fraction of beds.
 fn count_cell(fs: &[Findings], f: impl Fn(&Findings) -> bool) -> String {
     let k = fs.iter().filter(|g| f(g)).count();
     if fs.len() == 1 {
         (if k == 1 { "yes" } else { "no" }).to_string()
     } else {
-        format!("{k} of {}", fs.len())
+        let (lo, hi) = clopper_pearson(k as u64, fs.len() as u64, 0.95);
+        format!(
+            "{k} of {} [{:.0}–{:.0} %]",
+            fs.len(),
+            100.0 * lo,
+            100.0 * hi
+        )
     }
+}
+
+/// How often a finding holds over n beds, for `comparison.json`: k, n, the exact
+/// 95 % interval on k/n and the two-sided sign test's p against a coin toss.
+fn fraction_json(k: usize, n: usize) -> Value {
+    if n == 0 {
+        return json!({"k": 0, "n": 0});
+    }
+    let (lo, hi) = clopper_pearson(k as u64, n as u64, 0.95);
+    json!({"k": k, "n": n, "ci95": [lo, hi], "sign_test_p": sign_test_p(k as u64, n as u64)})
 }
 
 /// The axis each seed found largest: "X", or "X 2, Z 1" when seeds differ.
@@ -171,6 +210,18 @@ fn mean_cell(fs: &[Findings], signed: bool, f: impl Fn(&Findings) -> f64) -> Str
     }
 }
 
+/// The smallest and largest of each metric over `all` (one per bed).
+fn min_max(all: &[Metrics]) -> (Metrics, Metrics) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 8], [f64::NEG_INFINITY; 8]);
+    for m in all {
+        for (j, (_, v)) in m.flat().iter().enumerate() {
+            lo[j] = lo[j].min(*v);
+            hi[j] = hi[j].max(*v);
+        }
+    }
+    (Metrics::from_flat(&lo), Metrics::from_flat(&hi))
+}
+
 /// The mean of `v`, and its sample standard deviation (n − 1) when there are two
 /// values or more.
 fn mean_sd(v: &[f64]) -> (f64, Option<f64>) {
@@ -202,8 +253,23 @@ fn findings_json(fs: &[Findings]) -> Value {
         "dominant_axis": axes(&|g| g.dominant_axis),
         "dominant_axis_before_wall": axes(&|g| g.dominant_axis_before_wall),
         "y_smallest": count(&|g| g.y_smallest),
+        "fractions": {
+            "tethered_a_travels_less": fraction_json(count(&|g| g.tethered_travels_less(0)), fs.len()),
+            "tethered_b_travels_less": fraction_json(count(&|g| g.tethered_travels_less(1)), fs.len()),
+            "tethered_closer_in_z": fraction_json(count(&|g| g.closer_in_z()), fs.len()),
+            "y_smallest": fraction_json(count(&|g| g.y_smallest), fs.len()),
+        },
         "per_seed": fs,
     })
+}
+
+/// Whether condition `oc`'s runs in `study` are tethered.
+fn beds_tethered(study: &Shards, oc: u8) -> bool {
+    study
+        .runs
+        .iter()
+        .find(|r| r.m.oc == oc)
+        .is_some_and(|r| r.m.scenario.tether.enabled)
 }
 
 /// The first wall contact of either of two runs (s).
@@ -274,7 +340,12 @@ pub fn merge_expecting(
     let shards = check(dirs)?;
     let study = load(&shards, expected)?;
     copy_series(out, &study)?;
-    let compared = compute(&study)?;
+    let compared = compute(&study, None)?;
+    let at_ends: Vec<(f64, Vec<Compared>)> = END_TIMES_S
+        .iter()
+        .filter(|&&e| e < study.duration_s && study.seeds.len() > 1)
+        .map(|&e| compute(&study, Some(e)).map(|c| (e, c)))
+        .collect::<CliResult<_>>()?;
     for c in &compared {
         let s0 = study.seeds[0];
         if let (Some(u), Some(t)) = (study.done(c.ocs.0, s0), study.done(c.ocs.1, s0)) {
@@ -288,9 +359,22 @@ pub fn merge_expecting(
             )?;
         }
     }
+    if study.seeds.len() > 1 {
+        for &oc in &study.ocs {
+            let beds: Vec<(u64, &[Sample])> = study
+                .seeds
+                .iter()
+                .filter_map(|&k| study.done(oc, k).map(|r| (k, r.samples.as_slice())))
+                .collect();
+            if beds.len() > 1 {
+                let tethered = beds_tethered(&study, oc);
+                plots::bed_fan(&out.join("plots"), oc, tethered, &beds)?;
+            }
+        }
+    }
     let falls = peak_falls(&compared);
-    write_json(out, &study, &compared, &falls)?;
-    write_markdown(out, &study, &compared, &falls)?;
+    write_json(out, &study, &compared, &falls, &at_ends)?;
+    write_markdown(out, &study, &compared, &falls, &at_ends)?;
     for p in crate::recording::pack_replays(&shards, out)? {
         eprintln!("replay: {}", p.display());
     }
@@ -502,8 +586,13 @@ fn copy_series(out: &Path, study: &Shards) -> CliResult<()> {
     Ok(())
 }
 
-/// The comparisons of the pairs that were run, per seed.
-fn compute(study: &Shards) -> CliResult<Vec<Compared>> {
+/// The end times (s) a study's figures are also given at, where shorter than its
+/// duration: the study marks its plots every 5 s and does not say when its runs end.
+pub const END_TIMES_S: [f64; 3] = [5.0, 10.0, 15.0];
+
+/// The comparisons of the pairs that were run, per seed, over the whole run (`end`
+/// None) or up to `end` seconds.
+fn compute(study: &Shards, end: Option<f64>) -> CliResult<Vec<Compared>> {
     let mut out = Vec::new();
     for (id, (u_oc, t_oc)) in COMPARISONS {
         if !(study.ocs.contains(&u_oc) && study.ocs.contains(&t_oc)) {
@@ -523,9 +612,19 @@ fn compute(study: &Shards) -> CliResult<Vec<Compared>> {
             let (Some(u), Some(t)) = (study.done(u_oc, sd), study.done(t_oc, sd)) else {
                 continue;
             };
-            let wall = first_wall(u, t);
+            let upto = |s: &'_ [Sample]| -> usize {
+                let half = 0.5 * u.m.scenario.output_interval_s;
+                end.map_or(s.len(), |e| {
+                    s.iter().take_while(|p| p.t_s <= e + half).count()
+                })
+            };
+            let (us, ts) = (
+                &u.samples[..upto(&u.samples)],
+                &t.samples[..upto(&t.samples)],
+            );
+            let wall = first_wall(u, t).filter(|w| end.is_none_or(|e| *w <= e));
             let grain = u.m.scenario.grains.diameter_m;
-            let Some(p) = PairComparison::of(&u.samples, &t.samples, wall, grain) else {
+            let Some(p) = PairComparison::of(us, ts, wall, grain) else {
                 continue;
             };
             if let (Some(b), Some(fb)) = (p.before_wall, p.findings_before_wall) {
@@ -574,6 +673,10 @@ pub enum Variant {
     BeforeWall,
     /// `max_dev_mm_before_wall_sd`, …
     BeforeWallSd,
+    /// `max_dev_mm_min`, … (with several seeds: the smallest over beds).
+    Min,
+    /// `max_dev_mm_max`, … (with several seeds: the largest over beds).
+    Max,
 }
 
 impl Variant {
@@ -583,6 +686,8 @@ impl Variant {
             Variant::Sd => "_sd",
             Variant::BeforeWall => "_before_wall",
             Variant::BeforeWallSd => "_before_wall_sd",
+            Variant::Min => "_min",
+            Variant::Max => "_max",
         }
     }
 }
@@ -625,9 +730,84 @@ pub fn get_metrics(entry: &Value, variant: Variant) -> Option<Metrics> {
     serde_json::from_value(Value::Object(m)).ok()
 }
 
+/// A comparison up to an earlier end time, as `comparison.json` holds it: its
+/// metrics' mean, sd, min and max over beds, and its findings' fractions of beds.
+fn end_time_json(c: &Compared) -> CliResult<Value> {
+    let mut e = serde_json::Map::new();
+    e.insert("id".into(), json!(c.id));
+    e.insert("seeds_compared".into(), json!(c.per_seed.len()));
+    let (mean, sd) = Metrics::mean_sd(&c.per_seed);
+    let (lo, hi) = min_max(&c.per_seed);
+    for (m, v) in [
+        (&mean, Variant::Mean),
+        (&sd, Variant::Sd),
+        (&lo, Variant::Min),
+        (&hi, Variant::Max),
+    ] {
+        put_metrics(&mut e, m, v)?;
+    }
+    e.insert("findings".into(), findings_json(&c.found));
+    Ok(Value::Object(e))
+}
+
+/// The sections of `comparison.md` that only several beds have: each metric's
+/// range over beds, and the metrics and findings at the earlier end times.
+fn over_beds_sections(compared: &[Compared], at_ends: &[(f64, Vec<Compared>)]) -> String {
+    if compared.iter().all(|c| c.per_seed.len() < 2) {
+        return String::new();
+    }
+    let headings = Metrics::HEADINGS.join(" | ");
+    let rule = "|---".repeat(Metrics::HEADINGS.len() + 1) + "|";
+    let range_rows = |cs: &[Compared]| -> String {
+        cs.iter()
+            .map(|c| format!("| {} | {} |\n", c.id, range_cells(&c.per_seed, &c.found)))
+            .collect()
+    };
+    let mut md = format!(
+        "Range over beds (min – max of each metric over the whole run):\n\n\
+         | comparison | {headings} |\n{rule}\n{}\n",
+        range_rows(compared)
+    );
+    for (end, cs) in at_ends {
+        let rows: String = cs
+            .iter()
+            .map(|c| format!("| {} | {} |\n", c.id, metric_cells(&c.per_seed, &c.found)))
+            .collect();
+        let findings: String = cs
+            .iter()
+            .map(|c| {
+                let f = &c.found;
+                format!(
+                    "| {} | {} | {} | {} | {} |\n",
+                    c.id,
+                    count_cell(f, |g| g.tethered_travels_less(0)),
+                    count_cell(f, |g| g.tethered_travels_less(1)),
+                    count_cell(f, |g| g.closer_in_z()),
+                    axis_cell(f, |g| g.dominant_axis),
+                )
+            })
+            .collect();
+        md.push_str(&format!(
+            "Up to t = {end} s (mean ± sd over beds; range min – max below):\n\n\
+             | comparison | {headings} |\n{rule}\n{rows}\n\
+             | comparison | {headings} |\n{rule}\n{}\n\
+             | comparison | tethered a travels less | tethered b travels less | tethered pair closer in Z | largest deviation |\n\
+             |---|---|---|---|---|\n{findings}\n",
+            range_rows(cs)
+        ));
+    }
+    md
+}
+
 /// Writes `comparison.json`: per comparison its metrics (mean, sd, up to the wall),
 /// wall contacts, ratio flags and findings; the peak-force trend; the runs.
-fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool]) -> CliResult<()> {
+fn write_json(
+    out: &Path,
+    study: &Shards,
+    compared: &[Compared],
+    falls: &[bool],
+    at_ends: &[(f64, Vec<Compared>)],
+) -> CliResult<()> {
     let several = study.seeds.len() > 1;
     let mut comparisons = Vec::new();
     for c in compared {
@@ -648,6 +828,9 @@ fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool])
         put_metrics(&mut e, &mean, Variant::Mean)?;
         if several {
             put_metrics(&mut e, &sd, Variant::Sd)?;
+            let (lo, hi) = min_max(&c.per_seed);
+            put_metrics(&mut e, &lo, Variant::Min)?;
+            put_metrics(&mut e, &hi, Variant::Max)?;
         }
         // Up to the first wall contact of either run (the whole run where none).
         if !c.before_wall.is_empty() {
@@ -674,6 +857,14 @@ fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool])
         comparisons.push(Value::Object(e));
     }
     let runs = &study.runs;
+    let mut end_times = Vec::new();
+    for (e, cs) in at_ends {
+        let cs = cs
+            .iter()
+            .map(end_time_json)
+            .collect::<CliResult<Vec<_>>>()?;
+        end_times.push(json!({"end_s": e, "comparisons": cs}));
+    }
     let doc = json!({
         "scale": study.scale.name(),
         "seeds": study.seeds.len(),
@@ -693,6 +884,7 @@ fn write_json(out: &Path, study: &Shards, compared: &[Compared], falls: &[bool])
             "tether_soil": r.m.tether_soil,
         })).collect::<Vec<_>>(),
         "not_compared": study.problems,
+        "end_times": end_times,
     });
     let jp = out.join("comparison.json");
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -762,6 +954,7 @@ fn write_markdown(
     study: &Shards,
     compared: &[Compared],
     falls: &[bool],
+    at_ends: &[(f64, Vec<Compared>)],
 ) -> CliResult<()> {
     let (runs, seeds, duration) = (&study.runs, &study.seeds, study.duration_s);
     let several = seeds.len() > 1;
@@ -860,6 +1053,7 @@ fn write_markdown(
         format!("\nNot compared:\n\n- {}\n", study.problems.join("\n- "))
     };
     let headings = Metrics::HEADINGS.join(" | ");
+    let over_beds = over_beds_sections(compared, at_ends);
     let md = format!(
         "# tetherdem comparison ({} scale, {} seed{}, {duration} s)\n\n\
          Metrics as in the model (core/docs/model.md); with several seeds, mean ± standard deviation over beds.\n\n\
@@ -882,6 +1076,7 @@ fn write_markdown(
          | run | detector | first impact: normal restitution | horizontal speed kept | hops | first wall contact |\n\
          |---|---|---|---|---|---|\n{bounces}\n\
          {tether}\
+         {over_beds}\
          Runs: {run_list}\n{missing}",
         study.scale.name(),
         seeds.len(),

@@ -1,5 +1,6 @@
 //! SVG plots of one comparison (plotters): the top view of the tracks, the
-//! displacements, their differences, and the connection force.
+//! displacements, their differences, and the connection force; and with several
+//! beds, each condition's fan of tracks over beds.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -327,4 +328,56 @@ pub fn comparison_plots(
             .map(|k| path(k))
             .collect(),
     )
+}
+
+/// A plotted point of detector k at sample i of a run's samples.
+type PointOf = dyn Fn(&[Sample], usize, usize) -> (f64, f64);
+
+/// Writes the fan of condition `oc` over beds into `dir` (`oc{N}_beds.svg`): every
+/// bed's track of both detectors in a top view, and their X and Z displacements
+/// against time, one line per bed and detector; returns its path.
+pub fn bed_fan(
+    dir: &Path,
+    oc: u8,
+    tethered: bool,
+    beds: &[(u64, &[Sample])],
+) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let label = |k: usize| format!("detector {} (one line per bed)", NAMES[k]);
+    let lines_of = |f: &PointOf| -> Vec<Line> {
+        beds.iter()
+            .flat_map(|(_, s)| {
+                (0..2).map(move |k| {
+                    Line::new(
+                        (0..s.len()).map(|i| f(s, k, i)).collect(),
+                        k,
+                        false,
+                        label(k),
+                    )
+                })
+            })
+            .collect()
+    };
+    let top = lines_of(&|s, k, i| (s[i].pos[k].x, s[i].pos[k].z));
+    let dx = lines_of(&|s, k, i| (s[i].t_s, 1000.0 * displacement(s, k, i).x));
+    let dz = lines_of(&|s, k, i| (s[i].t_s, 1000.0 * displacement(s, k, i).z));
+    let seeds: Vec<String> = beds.iter().map(|(k, _)| k.to_string()).collect();
+    let path = dir.join(format!("oc{oc}_beds.svg"));
+    figure(
+        &path,
+        (1000, 980),
+        &format!(
+            "OC{oc} ({}) on {} beds (seeds {}): every bed's tracks",
+            if tethered { "tethered" } else { "untethered" },
+            beds.len(),
+            seeds.join(", ")
+        ),
+        (3, 1),
+        vec![
+            ("x (m)".into(), "z (m)".into(), top),
+            ("t (s)".into(), "DX from start (mm)".into(), dx),
+            ("t (s)".into(), "DZ from start (mm)".into(), dz),
+        ],
+    )?;
+    Ok(path)
 }
