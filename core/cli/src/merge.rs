@@ -356,6 +356,10 @@ pub fn merge_expecting(
                 &u.samples,
                 &t.samples,
                 first_wall(u, t),
+                (
+                    u.m.scenario.groove.length_x_m,
+                    u.m.scenario.groove.width_z_m,
+                ),
             )?;
         }
     }

@@ -62,32 +62,64 @@ fn range(vals: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
+/// A tick label: as few decimals as the step between ticks needs, and no "-0".
+fn tick(v: f64, step: f64) -> String {
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10()).ceil().clamp(0.0, 6.0) as usize
+    };
+    let text = format!("{v:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
 /// Draws `lines` on `area` with axes labelled `x_desc` and `y_desc` (the figure's
-/// legend is drawn apart, off the data).
+/// legend is drawn apart, off the data), over the box `bounds` (x range, y range)
+/// when given (a top view to scale, its groove's walls drawn as the box).
 fn chart(
     area: &DrawingArea<SVGBackend, Shift>,
     x_desc: &str,
     y_desc: &str,
     lines: &[Line],
+    bounds: Option<(std::ops::Range<f64>, std::ops::Range<f64>)>,
 ) -> Result<(), String> {
-    let xs = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)));
-    let ys = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)));
+    let (xs, ys) = bounds.clone().unwrap_or_else(|| {
+        (
+            range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0))),
+            range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1))),
+        )
+    });
+    let (x_step, y_step) = ((xs.end - xs.start) / 8.0, (ys.end - ys.start) / 8.0);
     let mut c = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(64)
-        .build_cartesian_2d(xs, ys)
+        .build_cartesian_2d(xs.clone(), ys.clone())
         .map_err(err)?;
     c.configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
         .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|v| tick(*v, x_step))
+        .y_label_formatter(&|v| tick(*v, y_step))
         .bold_line_style(GRID)
         .light_line_style(TRANSPARENT)
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
+    if bounds.is_some() {
+        // The groove's walls.
+        c.draw_series(std::iter::once(Rectangle::new(
+            [(xs.start, ys.start), (xs.end, ys.end)],
+            BLACK.stroke_width(2),
+        )))
+        .map_err(err)?;
+    }
     for l in lines {
         let (col, width) = (l.colour, if l.dashed { 1 } else { 2 });
         if l.dashed {
@@ -162,6 +194,18 @@ fn figure(
     grid: (usize, usize),
     panels: Vec<(String, String, Vec<Line>)>,
 ) -> Result<(), String> {
+    figure_in(path, size, title, grid, panels, None)
+}
+
+/// As [`figure`], every panel over the box `bounds` (x range, y range) when given.
+fn figure_in(
+    path: &Path,
+    size: (u32, u32),
+    title: &str,
+    grid: (usize, usize),
+    panels: Vec<(String, String, Vec<Line>)>,
+    bounds: Option<(std::ops::Range<f64>, std::ops::Range<f64>)>,
+) -> Result<(), String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -173,7 +217,7 @@ fn figure(
             legend(&key, lines)?;
         }
         for (area, (x_desc, y_desc, lines)) in body.split_evenly(grid).iter().zip(panels) {
-            chart(area, &x_desc, &y_desc, &lines)?;
+            chart(area, &x_desc, &y_desc, &lines, bounds.clone())?;
         }
         root.present().map_err(err)?;
     }
@@ -186,7 +230,25 @@ fn is_mark(t: f64) -> bool {
     (r - r.round()).abs() * 5.0 < 0.024
 }
 
+/// A grey dashed vertical line at `t` across the values of `lines`, labelled.
+fn time_mark(lines: &[Line], t: f64, label: &str) -> Line {
+    let ys = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)));
+    Line {
+        points: vec![(t, ys.start), (t, ys.end)],
+        colour: MARK,
+        dashed: true,
+        label: label.to_string(),
+        marks: Vec::new(),
+    }
+}
+
+/// The first wall contact, drawn on the time plots.
+const MARK: RGBColor = RGBColor(120, 120, 120);
+/// The connection force's peak over each output interval.
+const PEAK: RGBColor = RGBColor(0, 0, 0);
+
 /// Writes the four SVG plots of comparison `id` into `dir`; returns their paths.
+/// `groove` is its length along x and width along z (m), for the top view to scale.
 pub fn comparison_plots(
     dir: &Path,
     id: u8,
@@ -194,22 +256,37 @@ pub fn comparison_plots(
     untethered: &[Sample],
     tethered: &[Sample],
     first_wall_s: Option<f64>,
+    groove: (f64, f64),
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let n = untethered.len().min(tethered.len());
     let (u, t) = (&untethered[..n], &tethered[..n]);
-    // A run that touched a side or front wall is flagged in every title.
-    let wall = first_wall_s.map_or(String::new(), |w| {
-        format!(" [a detector touches a wall at {w:.2} s]")
-    });
-    let title = format!(
-        "comparison {id}: OC{} (untethered, dashed) vs OC{} (tethered, solid){wall}",
-        ocs.0, ocs.1
+    let speeds = tetherdem::OperatingCondition::get(ocs.0)
+        .map(|c| {
+            format!(
+                " (Vx = {} mm/s, Vy = {} mm/s)",
+                (c.vx_m_s * 1e3).round(),
+                (c.vy_m_s * 1e3).round()
+            )
+        })
+        .unwrap_or_default();
+    let head = format!("Comparison {id}{speeds}");
+    let pairs = format!(
+        "tethered OC {} solid, untethered OC {} dashed",
+        ocs.1, ocs.0
     );
+    let wall_words =
+        first_wall_s.map_or(String::new(), |w| format!("; first wall contact {w:.2} s"));
+    let wall_mark = |lines: &mut Vec<Line>| {
+        if let Some(w) = first_wall_s {
+            let m = time_mark(lines, w, "first wall contact");
+            lines.push(m);
+        }
+    };
     let runs = [(t, false, "tethered"), (u, true, "untethered")];
     let path = |kind: &str| dir.join(format!("comparison{id}_{kind}.svg"));
 
-    // Top view X–Z, a mark every 5 s.
+    // Top view X–Z to scale inside the groove's walls, a dot every 5 s.
     let mut lines = Vec::new();
     for (k, name) in NAMES.iter().enumerate() {
         for (s, dashed, what) in runs {
@@ -227,25 +304,32 @@ pub fn comparison_plots(
             lines.push(l);
         }
     }
-    figure(
+    let (lx, lz) = groove;
+    let side = 600.0;
+    let size = (
+        (64.0 + 20.0 + side) as u32,
+        (30.0 + 26.0 + 36.0 + 20.0 + side * lz / lx) as u32,
+    );
+    figure_in(
         &path("top_view"),
-        (800, 680),
-        &format!("{title} — top view"),
+        size,
+        &format!("Comparison {id}: top view to scale, a dot every 5 s"),
         (1, 1),
         vec![("x (m)".into(), "z (m)".into(), lines)],
+        Some((0.0..lx, 0.0..lz)),
     )?;
 
-    // Displacement X, Y, Z and total against time.
+    // Displacement X, Y, Z and total against time (mm).
     let comps: [Component; 4] = [XYZ[0], XYZ[1], XYZ[2], ("total", |d| d.length())];
     let panels = comps
         .iter()
         .map(|(name, f)| {
-            let lines = (0..2)
+            let mut lines: Vec<Line> = (0..2)
                 .flat_map(|k| {
                     runs.map(|(s, dashed, what)| {
                         Line::new(
                             (0..n)
-                                .map(|i| (s[i].t_s, f(displacement(s, k, i))))
+                                .map(|i| (s[i].t_s, 1000.0 * f(displacement(s, k, i))))
                                 .collect(),
                             k,
                             dashed,
@@ -254,13 +338,18 @@ pub fn comparison_plots(
                     })
                 })
                 .collect();
-            ("t (s)".to_string(), format!("D{name} (m)"), lines)
+            wall_mark(&mut lines);
+            (
+                "t (s)".to_string(),
+                format!("D{name} from start (mm)"),
+                lines,
+            )
         })
         .collect();
     figure(
         &path("displacement"),
         (1000, 760),
-        &format!("{title} — displacement from start"),
+        &format!("{head}: displacement from the start ({pairs}){wall_words}"),
         (2, 2),
         panels,
     )?;
@@ -269,7 +358,7 @@ pub fn comparison_plots(
     let panels = XYZ
         .iter()
         .map(|(name, f)| {
-            let lines = (0..2)
+            let mut lines: Vec<Line> = (0..2)
                 .map(|k| {
                     Line::new(
                         (0..n)
@@ -281,45 +370,68 @@ pub fn comparison_plots(
                     )
                 })
                 .collect();
+            wall_mark(&mut lines);
             ("t (s)".to_string(), format!("Δ{name} (mm)"), lines)
         })
         .collect();
     figure(
         &path("difference"),
         (1000, 820),
-        &format!("{title} — tethered minus untethered displacement"),
+        &format!("{head}: tethered minus untethered displacement, per detector"),
         (3, 1),
         panels,
     )?;
 
-    // Connection force against time, and the soil's force on the tether beside it.
-    let mut lines: Vec<Line> = (0..2)
-        .map(|k| {
-            Line::new(
-                t.iter().map(|s| (s.t_s, s.force_n[k])).collect(),
-                k,
-                false,
-                format!("attachment {}", NAMES[k]),
-            )
-        })
-        .collect();
+    // Connection force: the peak over each output interval (what the tables' peak
+    // is the largest of), each attachment's force at the output times, and the
+    // soil's force on the tether.
+    let mut peak = Line {
+        points: t.iter().map(|s| (s.t_s, s.peak_force_n)).collect(),
+        colour: PEAK,
+        dashed: false,
+        label: format!(
+            "peak in each {:.2} s",
+            t.get(1).map_or(0.0, |s| s.t_s) - t.first().map_or(0.0, |s| s.t_s)
+        ),
+        marks: Vec::new(),
+    };
+    if let Some(top) = t
+        .iter()
+        .max_by(|a, b| a.peak_force_n.total_cmp(&b.peak_force_n))
+    {
+        peak.marks = vec![(
+            top.t_s,
+            top.peak_force_n,
+            format!("  peak {:.2} N at {:.2} s", top.peak_force_n, top.t_s),
+        )];
+    }
+    let mut lines = vec![peak];
+    lines.extend((0..2).map(|k| {
+        Line::new(
+            t.iter().map(|s| (s.t_s, s.force_n[k])).collect(),
+            k,
+            false,
+            format!("attachment {}", NAMES[k]),
+        )
+    }));
     lines.push(Line::new(
         t.iter()
             .map(|s| (s.t_s, glam::DVec3::from_array(s.soil_force_n).length()))
             .collect(),
         2,
         false,
-        "soil on the tether".into(),
+        "soil on tether".into(),
     ));
+    wall_mark(&mut lines);
     figure(
         &path("connection_force"),
-        (1000, 420),
+        (1000, 460),
         &format!(
-            "comparison {id}: OC{} connection force and the soil's force on the tether",
+            "{head}: connection force of the tethered pair (OC {}) and the soil's force on its tether",
             ocs.1
         ),
         (1, 1),
-        vec![("t (s)".into(), "connection force (N)".into(), lines)],
+        vec![("t (s)".into(), "force (N)".into(), lines)],
     )?;
 
     Ok(
