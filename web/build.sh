@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the browser demo into www/: the wasm (release, wasm-bindgen --target web,
 # then wasm-opt from npm binaryen when it shrinks it), the plotting library (uPlot from
-# npm, into www/vendor) and the pre-settled bed asset. Installs the wasm target,
+# npm, into www/vendor), the pre-settled bed assets and the reports the page links to
+# (rendered with marked from npm). Installs the wasm target,
 # wasm-bindgen-cli at the Cargo.lock version and the npm packages when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +16,7 @@ wasm-bindgen --target web --no-typescript --out-dir www/pkg \
 bash web/wasm-opt.sh www/pkg/tetherdem_web_bg.wasm
 
 # uPlot (MIT), the live plots' library, at the version of web/package-lock.json.
-if [ ! -f web/node_modules/uplot/dist/uPlot.iife.min.js ]; then
+if [ ! -f web/node_modules/uplot/dist/uPlot.iife.min.js ] || [ ! -f web/node_modules/marked/package.json ]; then
   npm install --prefix web --no-audit --no-fund
 fi
 mkdir -p www/vendor
@@ -29,11 +30,13 @@ for preset in reduced calibrated; do
   out=www/bed.csv
   [ "$preset" = reduced ] || out=www/bed-$preset.csv
   if [ ! -f "$out" ] || [ ! -f "${out%.csv}.contacts.csv" ] || [ -n "$(find core/src core/Cargo.toml "core/scenarios/$preset.toml" -newer "$out" -print -quit)" ]; then
+    echo "preparing the page's $preset bed ($out; on a first run this builds the command line first, a few minutes)"
     cargo run --release -q -p tetherdem-cli -- bed "core/scenarios/$preset.toml" --out "$out"
   fi
 done
 
-# The calibration report the page links to, with its plots.
+# The reports the page links to (core/docs), rendered to HTML with their plots.
+rm -rf www/docs
 mkdir -p www/docs
-cp core/docs/coarse-graining.md www/docs/
-if [ -d core/docs/coarse-graining ]; then cp -r core/docs/coarse-graining www/docs/; fi
+for d in core/docs/*/; do cp -r "$d" www/docs/; done
+node web/docs.mjs core/docs www/docs

@@ -266,7 +266,11 @@ function markWords(m, untethered) {
   const at = `at ${m.t_s.toFixed(2)} s`;
   switch (m.kind) {
     case 'touchdown': return `${d} touched down ${at}, coming down at ${Math.abs(m.value * 1000).toFixed(0)} mm/s`;
-    case 'hop_top': return `${d} topped a hop ${(m.value * 1000).toFixed(0)} mm above its start ${at}`;
+    case 'hop_top': {
+      // A hop's top can be below the start: the detectors start a little above the bed.
+      const mm = m.value * 1000;
+      return `${d} topped a hop ${Math.abs(mm).toFixed(0)} mm ${mm >= 0 ? 'above' : 'below'} its start height ${at}`;
+    }
     case 'wall': return `${d} hit the ${m.wall} wall ${at}`;
     case 'taut': return `the tether jerked taut ${at} (${m.value.toFixed(1)} N)`;
     case 'tether_soil': return `the tether first touched the soil ${at}`;
@@ -359,7 +363,7 @@ function showTimeline() {
 
 /** Shows the run at time `t` (s), pausing it first; past the run's latest, the latest. */
 function scrubTo(t) {
-  if (running) togglePlay();
+  if (running) setRunning(false);
   const f = currentFrame();
   if (!f) return;
   scrub = Math.max(0, Math.min(t, f.time));
@@ -411,6 +415,7 @@ function onFrame(sim, m) {
     perf.window = []; // rates restart with the run
     summaryShown = false;
     if ($('summary').open) $('summary').close();
+    $('play').textContent = running ? 'Pause' : 'Play'; // not "Keep running" any more
   }
   const n = contract.sample_fields.length;
   for (let i = 0; i < m.samples.length; i += n) sim.samples.push(Array.from(m.samples.subarray(i, i + n)));
@@ -425,7 +430,7 @@ function onFrame(sim, m) {
   sim.queue.push(m);
   if (m.failed) {
     // The run keeps what it computed; the controls go back to "Play".
-    if (running) togglePlay();
+    if (running) setRunning(false);
     showMessage(`${sim === twin ? 'The untethered run' : 'The run'} stopped at t = ${m.time.toFixed(2)} s: ${m.failed}. `
       + 'Its data up to then can still be downloaded; choose other speeds or press Reset.');
   }
@@ -461,11 +466,20 @@ function onFrame(sim, m) {
   }
   if (ended && !summaryShown) {
     summaryShown = true;
-    if (runCompare) {
-      $('summary-text').textContent = runWords();
-      if (!$('summary').open) $('summary').show();
-      $('keep').focus();
-    }
+    // Live runs are this page's, not the study's own: the card says which it is.
+    const dur = contract.study_duration_s;
+    $('summary-title').textContent = replayInfo
+      ? `The study's ${dur} s are over (a recording of its native run)`
+      : `This live run has reached the study's ${dur} s`;
+    $('summary-metrics').hidden = !runCompare;
+    $('summary-text').textContent = runCompare
+      ? runWords()
+      : `The run stopped at ${dur} s, the study's duration. Keep running to go on past it, or reset to start again.`;
+    if (!$('summary').open) $('summary').show();
+    $('keep').focus();
+    // The play button now says what it does at the end.
+    $('play').textContent = 'Keep running';
+    $('play').setAttribute('aria-label', 'Keep running past the study\'s duration');
   }
   plan(performance.now());
 }
@@ -494,7 +508,7 @@ function showSource(ready) {
       + `detectors, tether, materials and gravity as in the study. What the preset changes: ${p.changes} `
       + '(see the calibration report, linked under the caption). The run stops at the study\'s 20 s.';
     el.append(`Live: the ${p.name} preset (${ready.grains.toLocaleString('en')} grains of ${mm} mm), computed in your browser; ${p.fidelity}. See `,
-      link('the calibration report', 'docs/coarse-graining.md'), '. ');
+      link('the calibration report', 'docs/coarse-graining.html'), '. ');
   }
   offerReplays(el);
 }
@@ -857,7 +871,7 @@ function bindControls() {
     if (replayInfo) [settings.vx, settings.vy] = replayInfo.speeds;
     syncControls(settings);
     showColourBar($('colour-bar'), settings.shade, groove[2]);
-    if (!running) togglePlay();
+    if (!running) setRunning(true);
     restart();
   });
   $('help-close').addEventListener('click', () => $('help').close());
@@ -932,15 +946,26 @@ function save(blob, name) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-/** Plays or pauses; the button is named after what it does next. */
-function togglePlay() {
-  running = !running;
+/** Runs or pauses the simulation; the button is named after what it does next. */
+function setRunning(on) {
+  running = on;
   if (running) scrub = null; // play goes on from the run's latest
   forceRedraw = true;
   $('play').textContent = running ? 'Pause' : 'Play';
   $('play').setAttribute('aria-label', running ? 'Pause the simulation' : 'Play the simulation');
   perf.window = [];
   plan(performance.now());
+}
+
+/** Plays or pauses; at the study's end, keeps running past it. */
+function togglePlay() {
+  if (atEnd()) {
+    keepRunning = true;
+    $('summary').close();
+    setRunning(true);
+    return;
+  }
+  setRunning(!running);
 }
 
 async function start() {
@@ -1054,4 +1079,10 @@ window.tetherdem = {
   },
 };
 function atEndSafe() { return Boolean(main && contract && atEnd()); }
-ready.catch((e) => showMessage(`The demo could not start: ${e}`));
+ready.catch((e) => {
+  showMessage(`The demo could not start: ${e && e.message ? e.message : e}. `);
+  // A recording that cannot be read (a mistyped address): the way back.
+  if (new URLSearchParams(location.search).has('replay')) {
+    $('message').append(link('Open the live demo instead', location.pathname), '.');
+  }
+});

@@ -48,8 +48,9 @@ function directLabels(u) {
 }
 
 /**
- * The marks as vertical lines across the plot, with their glyphs along the top on
- * charts that carry them (`u.marks_glyphs`), and the scrub time as a white line.
+ * The marks as vertical lines across the plot (hop tops only as glyphs), with their
+ * glyphs along the top on charts that carry them (`u.marks_glyphs`), and the scrub
+ * time as a white line.
  */
 function markLines(u) {
   const g = u.ctx;
@@ -63,14 +64,18 @@ function markLines(u) {
     for (const m of list) {
       const x = u.valToPos(m.t_s, 'x', true);
       if (x < left || x > left + width) continue;
-      g.globalAlpha = alpha * 0.6;
-      g.strokeStyle = markColour(m);
-      g.lineWidth = px;
-      g.setLineDash([2 * px, 3 * px]);
-      g.beginPath();
-      g.moveTo(x, top);
-      g.lineTo(x, top + height);
-      g.stroke();
+      // Hop tops come by the dozen: a glyph each, no line (a line for the rare
+      // moments: touchdowns, walls, the tether's jerks and contact, the peak).
+      if (m.kind !== 'hop_top') {
+        g.globalAlpha = alpha * 0.6;
+        g.strokeStyle = markColour(m);
+        g.lineWidth = px;
+        g.setLineDash([2 * px, 3 * px]);
+        g.beginPath();
+        g.moveTo(x, top);
+        g.lineTo(x, top + height);
+        g.stroke();
+      }
       if (u.marks_glyphs) {
         g.setLineDash([]);
         g.globalAlpha = alpha;

@@ -118,7 +118,6 @@ export function applyLimits(contract) {
   }));
   $('mark-interval').textContent = String(contract.mark_interval_s);
   $('timeline').max = String(contract.study_duration_s);
-  $('summary-duration').textContent = String(contract.study_duration_s);
   for (const [id, [lo, hi]] of [['vx', contract.vx_range_mm_s], ['vy', contract.vy_range_mm_s]]) {
     const el = $(id);
     el.min = String(lo);

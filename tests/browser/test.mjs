@@ -920,6 +920,18 @@ async function main() {
       const report = await pr.getByRole('link', { name: 'the calibration report' }).getAttribute('href');
       const served = await pr.evaluate(async (href) => (await fetch(href)).status, report);
       assert(served === 200, `the report link ${report} answers ${served}`);
+      // The report is a page (UTF-8, its tables and figures rendered), and every
+      // report it links to is served too.
+      const doc = await pr.evaluate(async (href) => {
+        const r = await fetch(href);
+        const text = await r.text();
+        const links = [...text.matchAll(/href="([^"#:]+\.(?:html|svg))"/g)].map((m) => new URL(m[1], new URL(href, location.href)).href);
+        const status = await Promise.all(links.map(async (l) => [l, (await fetch(l)).status]));
+        return { type: r.headers.get('content-type'), text, status };
+      }, report);
+      assert(/text\/html/.test(doc.type) && doc.text.includes('<meta charset="utf-8">') && doc.text.includes('<table') && doc.text.includes('±') && !doc.text.includes('Â±'), `the report ${report} is ${doc.type}: ${doc.text.slice(0, 120)}`);
+      const dead = doc.status.filter(([, st]) => st !== 200);
+      assert(doc.status.length > 2 && dead.length === 0, `the report's links: ${JSON.stringify(dead)} of ${doc.status.length}`);
       // The old preset stays selectable: the bed selector reloads the page on it.
       await Promise.all([
         pr.waitForNavigation({ timeout: 10_000 }),
@@ -944,6 +956,18 @@ async function main() {
         console.log(`# ${r.file}: ${full.replay.bytes} bytes, ${full.replay.drawn} grains drawn, loaded and read in ${full.replay.load_ms.toFixed(0)} ms`);
       }
       await pr.close();
+    });
+
+    // A recording that is not there: a message that names it, and the way back.
+    await check('a missing recording says so and links back to the live demo', 20_000, async () => {
+      const pb = await context.newPage(); // not watched: its 404 is the point
+      await pb.goto(pageUrl('?replay=replay/nonexistent.bin'), { waitUntil: 'load' });
+      await pb.locator('#message').waitFor({ state: 'visible', timeout: 15_000 });
+      const text = await pb.locator('#message').innerText();
+      assert(/could not start/.test(text) && /nonexistent\.bin/.test(text) && /404/.test(text), `message "${text}"`);
+      const back = await pb.getByRole('link', { name: 'Open the live demo instead' }).getAttribute('href');
+      assert(back && !back.includes('replay'), `the way back: ${back}`);
+      await pb.close();
     });
 
     // a (end). No console errors and no uncaught exceptions over the whole run.
