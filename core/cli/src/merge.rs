@@ -767,36 +767,43 @@ fn over_beds_sections(compared: &[Compared], at_ends: &[(f64, Vec<Compared>)]) -
             .map(|c| format!("| {} | {} |\n", c.id, range_cells(&c.per_seed, &c.found)))
             .collect()
     };
+    let findings_rows = |cs: &[Compared], before: bool| -> String {
+        cs.iter()
+            .map(|c| {
+                let f = if before { &c.found_before } else { &c.found };
+                format!(
+                    "| {} | {} | {} | {} | {} | {} |\n",
+                    c.id,
+                    count_cell(f, |g| g.tethered_travels_less(0)),
+                    count_cell(f, |g| g.tethered_travels_less(1)),
+                    count_cell(f, |g| g.closer_in_z()),
+                    axis_cell(f, |g| g.dominant_axis),
+                    count_cell(f, |g| g.y_smallest),
+                )
+            })
+            .collect()
+    };
+    let findings_head = "| comparison | tethered a travels less | tethered b travels less | tethered pair closer in Z | largest deviation | Y smallest deviation |\n|---|---|---|---|---|---|\n";
     let mut md = format!(
         "Range over beds (min – max of each metric over the whole run):\n\n\
-         | comparison | {headings} |\n{rule}\n{}\n",
-        range_rows(compared)
+         | comparison | {headings} |\n{rule}\n{}\n\
+         Signed findings up to the first wall contact of either run (the whole run \
+         where there is none), k of n beds with the exact 95 % interval on that \
+         fraction:\n\n{findings_head}{}\n",
+        range_rows(compared),
+        findings_rows(compared, true)
     );
     for (end, cs) in at_ends {
         let rows: String = cs
             .iter()
             .map(|c| format!("| {} | {} |\n", c.id, metric_cells(&c.per_seed, &c.found)))
             .collect();
-        let findings: String = cs
-            .iter()
-            .map(|c| {
-                let f = &c.found;
-                format!(
-                    "| {} | {} | {} | {} | {} |\n",
-                    c.id,
-                    count_cell(f, |g| g.tethered_travels_less(0)),
-                    count_cell(f, |g| g.tethered_travels_less(1)),
-                    count_cell(f, |g| g.closer_in_z()),
-                    axis_cell(f, |g| g.dominant_axis),
-                )
-            })
-            .collect();
+        let findings = findings_rows(cs, false);
         md.push_str(&format!(
             "Up to t = {end} s (mean ± sd over beds; range min – max below):\n\n\
              | comparison | {headings} |\n{rule}\n{rows}\n\
              | comparison | {headings} |\n{rule}\n{}\n\
-             | comparison | tethered a travels less | tethered b travels less | tethered pair closer in Z | largest deviation |\n\
-             |---|---|---|---|---|\n{findings}\n",
+             {findings_head}{findings}\n",
             range_rows(cs)
         ));
     }
