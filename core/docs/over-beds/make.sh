@@ -13,11 +13,16 @@ src=${1:-out/surrogate/20s/surrogate}
 seeds=${2:-1 2 3}
 dirs=()
 for k in $seeds; do
-  for oc in 1 2 3 4 5 6; do dirs+=("$src/oc$oc-seed$k"); done
+  for oc in 1 2 3 4 5 6; do
+    # A run not started yet is listed as missing in comparison.md.
+    if [ -f "$src/oc$oc-seed$k/manifest.json" ]; then dirs+=("$src/oc$oc-seed$k"); fi
+  done
 done
 out=out/over-beds
 rm -rf "$out"
-target/release/tetherdem compare "${dirs[@]}" --out "$out"
+# It exits 1 when a run is missing or unfinished, after writing the others' tables.
+target/release/tetherdem compare "${dirs[@]}" --out "$out" \
+  || echo "(not every run is done: comparison.md lists the missing ones)"
 dest=core/docs/over-beds
 rm -rf "$dest/plots"
 cp "$out/comparison.md" "$out/comparison.json" "$dest/"
@@ -36,7 +41,10 @@ for k in seeds:
                 p = line.split()
                 if len(p) >= 3:
                     user += float(p[0]); sys_s += float(p[1]); wall += float(p[2])
-        m = json.load(open(os.path.join(src, name, "manifest.json")))
+        mp = os.path.join(src, name, "manifest.json")
+        if not os.path.exists(mp):
+            continue
+        m = json.load(open(mp))
         rows.append([oc, k, round(user + sys_s, 1), round(wall, 1), m["steps"], m["status"]])
         for d, e in zip("ab", m.get("events") or []):
             figs.append([oc, k, d, e.get("first_restitution"), e.get("first_speed_kept"), e.get("hops"), e.get("first_wall_s"), e.get("first_wall")])
