@@ -84,9 +84,7 @@ fn check_path(path: &Path) -> PathBuf {
 
 fn file_hash(path: &Path) -> Result<String, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut h = StateHasher::new();
-    h.bytes(&bytes);
-    Ok(format!("{:016x}", h.finish()))
+    Ok(crate::files::FileDigest::of(&bytes).hash)
 }
 
 /// The cached bed at `path`: None when there is none, an error saying why when its

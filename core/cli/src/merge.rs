@@ -153,7 +153,9 @@ fn cells_of(
 /// holds, with the exact 95 % interval on that fraction of beds.
 fn count_cell(fs: &[Findings], f: impl Fn(&Findings) -> bool) -> String {
     let k = fs.iter().filter(|g| f(g)).count();
-    if fs.len() == 1 {
+    if fs.is_empty() {
+        "–".to_string()
+    } else if fs.len() == 1 {
         (if k == 1 { "yes" } else { "no" }).to_string()
     } else {
         let (lo, hi) = clopper_pearson(k as u64, fs.len() as u64, 0.95);

@@ -281,13 +281,6 @@ struct CheckpointHeader {
     body: Option<(u64, String)>,
 }
 
-/// The FNV-1a hash of `bytes`, in hex.
-pub fn content_hash(bytes: &[u8]) -> String {
-    let mut h = StateHasher::new();
-    h.bytes(bytes);
-    format!("{:016x}", h.finish())
-}
-
 /// Writes the complete state of `run` to `dir/checkpoint.bin`: the header (with the
 /// state's length and hash), then the run (world, histories, neighbour lists,
 /// samples so far) as postcard. Returns its size (bytes).
@@ -305,7 +298,7 @@ fn write_checkpoint(dir: &Path, run: &Run, scenario_hash: &str) -> CliResult<u64
         scenario_hash: scenario_hash.into(),
         steps: run.world.steps(),
         time_s: run.world.time_s(),
-        body: Some((body.len() as u64, content_hash(&body))),
+        body: Some((body.len() as u64, FileDigest::of(&body).hash)),
     };
     let head = serde_json::to_string(&header).map_err(|e| e.to_string())?;
     let pause = std::env::var(PAUSE_ENV).ok().and_then(|v| v.parse().ok());
@@ -365,7 +358,7 @@ fn read_checkpoint(dir: &Path, m: &Manifest) -> CliResult<Run> {
                     body.len()
                 )));
             }
-            let got = content_hash(body);
+            let got = FileDigest::of(body).hash;
             if got != *hash {
                 return Err(bad(format!(
                     "the state's hash is {got} where its header says {hash}: the file is corrupt; run the shard again without --resume"

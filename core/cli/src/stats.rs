@@ -20,8 +20,11 @@ pub fn binomial_cdf(k: u64, n: u64, p: f64) -> f64 {
 /// The exact (Clopper–Pearson) two-sided interval on a binomial fraction, at
 /// confidence `level` (0.95 for 95 %), from `k` successes in `n` trials: the p at
 /// which P(X ≥ k) and P(X ≤ k) are each (1 − level)/2, found by bisection.
+/// With no trials (or k > n) every fraction is possible: [0, 1].
 pub fn clopper_pearson(k: u64, n: u64, level: f64) -> (f64, f64) {
-    assert!(n > 0 && k <= n, "k = {k} of n = {n}");
+    if n == 0 || k > n {
+        return (0.0, 1.0);
+    }
     let tail = (1.0 - level) / 2.0;
     // Bisection on a function that rises with p from below `target` to above it.
     let solve = |f: &dyn Fn(f64) -> f64, target: f64| {
@@ -54,6 +57,9 @@ pub fn clopper_pearson(k: u64, n: u64, level: f64) -> (f64, f64) {
 /// The two-sided sign test of `k` successes in `n` against p = ½: the chance of a
 /// split at least as uneven under a coin toss.
 pub fn sign_test_p(k: u64, n: u64) -> f64 {
+    if n == 0 || k > n {
+        return 1.0;
+    }
     let low = binomial_cdf(k.min(n - k), n, 0.5);
     (2.0 * low).min(1.0)
 }
