@@ -37,10 +37,14 @@ for k in seeds:
         t = os.path.join(src, name + ".time")
         user = sys_s = wall = 0.0
         if os.path.exists(t):
+            # One line per sitting ("Command terminated by signal" lines are
+            # skipped: a sitting killed by the session's end is not timed).
             for line in open(t):
                 p = line.split()
-                if len(p) >= 3:
+                try:
                     user += float(p[0]); sys_s += float(p[1]); wall += float(p[2])
+                except (IndexError, ValueError):
+                    pass
         mp = os.path.join(src, name, "manifest.json")
         if not os.path.exists(mp):
             continue
