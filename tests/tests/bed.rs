@@ -272,3 +272,57 @@ fn poured_pile_angle_of_repose() {
     );
     assert!((20.0..=40.0).contains(&angle), "angle of repose {angle}°");
 }
+
+/// The Coulomb limit on a saved contact history (Mindlin's tangential spring capped
+/// at μ Fn): with k_t = 8 G* a and Fn = 4/3 E* a δ, |ξ| ≤ μ E* δ / (6 G*), and for two
+/// bodies of one material E*/G* = 2 (2 − ν)/(1 − ν). A prepared bed's histories pass
+/// `check_contacts`, whose bound is that limit at the deepest overlap a step allows,
+/// doubled; the bound is recomputed here by hand from E, ν and μ. A history above it,
+/// a pair listed twice and a grain index outside the bed are refused, naming the row.
+#[test]
+fn saved_histories_are_bounded_by_the_coulomb_limit() {
+    use tetherdem::bed::{check_contacts, coulomb_xi_bound};
+    let mut s = Scenario::preset(Scale::Reduced);
+    s.detectors.enabled = false;
+    s.tether.enabled = false;
+    let bed = prepare_bed(&s, &mut |_| {}).expect("bed prepares");
+    let nu = s.grains.material.poisson_ratio;
+    let mu = s.pairs.grain_grain.friction;
+    let r_max = bed.grains.iter().map(|g| g.radius).fold(0.0, f64::max);
+    let by_hand =
+        2.0 * mu * (2.0 * (2.0 - nu) / (1.0 - nu)) / 6.0 * s.time_step.max_overlap_ratio * r_max;
+    let c = tetherdem::contact_constants::ContactConstants::new(&s);
+    let bound = coulomb_xi_bound(&c.grain_grain, s.time_step.max_overlap_ratio, r_max);
+    let largest = bed
+        .contacts
+        .iter()
+        .map(|k| k.xi.length())
+        .fold(0.0, f64::max);
+    println!(
+        "{} histories, largest |ξ| {largest:.3e} m; bound {bound:.4e} m (by hand {by_hand:.4e} m)",
+        bed.contacts.len()
+    );
+    assert!(
+        (bound - by_hand).abs() <= 1e-12 * by_hand,
+        "bound {bound} vs {by_hand}"
+    );
+    check_contacts(&s, &bed.grains, &bed.contacts).expect("a prepared bed's histories pass");
+    let k = bed
+        .contacts
+        .iter()
+        .position(|k| k.j >= 0)
+        .expect("a grain pair");
+    let mut over = bed.contacts.clone();
+    over[k].xi = DVec3::new(1.01 * bound, 0.0, 0.0);
+    let e = check_contacts(&s, &bed.grains, &over).expect_err("above the limit");
+    println!("above the limit: {e}");
+    assert!(e.to_string().contains(&format!("row {k}")) && e.to_string().contains("Coulomb"));
+    let mut twice = bed.contacts.clone();
+    twice.push(twice[k]);
+    let e = check_contacts(&s, &bed.grains, &twice).expect_err("a pair twice");
+    assert!(e.to_string().contains("listed twice"), "{e}");
+    let mut outside = bed.contacts.clone();
+    outside[k].j = bed.grains.len() as i64;
+    let e = check_contacts(&s, &bed.grains, &outside).expect_err("outside the bed");
+    assert!(e.to_string().contains("of the bed"), "{e}");
+}
