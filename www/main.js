@@ -21,6 +21,7 @@ let running = true;
 let settings = null;
 let drawn = -1;      // the round last drawn
 let rounds = 0;      // rounds completed
+let startFailed = false; // the page could not start (its message stays up)
 let summaryShown = false; // the end-of-study card was shown for this run
 let hiddenPaused = false; // the page is hidden, so no steps are asked for
 let groove = [1.4, 1.1, 0.15];
@@ -75,7 +76,8 @@ class Sim {
     if (m.type === 'frame') onFrame(this, m);
     else if (m.type === 'csv' && this.csvWaiter) { this.csvWaiter(m.text); this.csvWaiter = null; }
     else if (m.type === 'error') {
-      showMessage(m.message);
+      // Once the start has failed, its message (with the way back) stays.
+      if (!startFailed) showMessage(m.message);
       if (this.waiting) { this.waiting.reject(new Error(m.message)); this.waiting = null; }
     } else if (this.waiting && m.type === this.waiting.answer) {
       const w = this.waiting;
@@ -1080,6 +1082,7 @@ window.tetherdem = {
 };
 function atEndSafe() { return Boolean(main && contract && atEnd()); }
 ready.catch((e) => {
+  startFailed = true;
   showMessage(`The demo could not start: ${e && e.message ? e.message : e}. `);
   // A recording that cannot be read (a mistyped address): the way back.
   if (new URLSearchParams(location.search).has('replay')) {
