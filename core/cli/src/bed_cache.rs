@@ -132,10 +132,7 @@ fn write_check(path: &Path, grains: usize, contacts: usize) -> CliResult<()> {
         contacts_hash: file_hash(&contacts_path(path))?,
     };
     let text = serde_json::to_string_pretty(&c).map_err(|e| e.to_string())?;
-    let p = check_path(path);
-    let tmp = p.with_extension("json.tmp");
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, &p).map_err(|e| format!("{}: {e}", p.display()))
+    crate::files::write_atomically(&check_path(path), text.as_bytes(), None)
 }
 
 /// The bed of scenario `s` (its seed in `s.bed.seed`): from `cache` if there, else

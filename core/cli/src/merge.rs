@@ -324,11 +324,19 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> CliResult<MergeReport> {
     merge_expecting(dirs, out, &[])
 }
 
-/// Reads and checks the shards in `dirs` as [`merge_expecting`] does (they belong
-/// together, their files match their manifests' hashes, their rows are whole and
-/// finite), writing nothing.
-pub fn check_inputs(dirs: &[PathBuf], expected: &[(u8, u64)]) -> CliResult<()> {
-    load(&check(dirs)?, expected).map(|_| ())
+/// The shards of a merge, read and checked, before anything is written.
+pub struct MergeInputs {
+    shards: Vec<(PathBuf, Manifest)>,
+    study: Shards,
+}
+
+/// Reads and checks the shards in `dirs` (they belong together, their files match
+/// their manifests' hashes, their rows are whole and finite), writing nothing; with
+/// `expected` as in [`merge_expecting`].
+pub fn load_inputs(dirs: &[PathBuf], expected: &[(u8, u64)]) -> CliResult<MergeInputs> {
+    let shards = check(dirs)?;
+    let study = load(&shards, expected)?;
+    Ok(MergeInputs { shards, study })
 }
 
 /// As [`merge`], with the runs (condition, seed) that the study lists (its
@@ -339,8 +347,12 @@ pub fn merge_expecting(
     out: &Path,
     expected: &[(u8, u64)],
 ) -> CliResult<MergeReport> {
-    let shards = check(dirs)?;
-    let study = load(&shards, expected)?;
+    write_merge(load_inputs(dirs, expected)?, out)
+}
+
+/// Writes the comparison of the shards `inputs` (see [`load_inputs`]) to `out`.
+pub fn write_merge(inputs: MergeInputs, out: &Path) -> CliResult<MergeReport> {
+    let MergeInputs { shards, study } = inputs;
     copy_series(out, &study)?;
     let compared = compute(&study, None)?;
     let at_ends: Vec<(f64, Vec<Compared>)> = END_TIMES_S
@@ -698,6 +710,24 @@ impl Variant {
     }
 }
 
+/// Puts the mean of the metrics `per_seed` into a comparison entry, and with
+/// `several` seeds their sd, min and max too.
+fn put_over_beds(
+    entry: &mut serde_json::Map<String, Value>,
+    per_seed: &[Metrics],
+    several: bool,
+) -> CliResult<()> {
+    let (mean, sd) = Metrics::mean_sd(per_seed);
+    put_metrics(entry, &mean, Variant::Mean)?;
+    if several {
+        let (lo, hi) = min_max(per_seed);
+        for (m, v) in [(&sd, Variant::Sd), (&lo, Variant::Min), (&hi, Variant::Max)] {
+            put_metrics(entry, m, v)?;
+        }
+    }
+    Ok(())
+}
+
 /// Puts metrics `m` into a comparison entry of `comparison.json` as `variant`.
 fn put_metrics(
     entry: &mut serde_json::Map<String, Value>,
@@ -742,16 +772,7 @@ fn end_time_json(c: &Compared) -> CliResult<Value> {
     let mut e = serde_json::Map::new();
     e.insert("id".into(), json!(c.id));
     e.insert("seeds_compared".into(), json!(c.per_seed.len()));
-    let (mean, sd) = Metrics::mean_sd(&c.per_seed);
-    let (lo, hi) = min_max(&c.per_seed);
-    for (m, v) in [
-        (&mean, Variant::Mean),
-        (&sd, Variant::Sd),
-        (&lo, Variant::Min),
-        (&hi, Variant::Max),
-    ] {
-        put_metrics(&mut e, m, v)?;
-    }
+    put_over_beds(&mut e, &c.per_seed, true)?;
     e.insert("findings".into(), findings_json(&c.found));
     Ok(Value::Object(e))
 }
@@ -837,14 +858,7 @@ fn write_json(
             json!((c.cond.vy_m_s * 1000.0).round() as i64),
         );
         e.insert("seeds_compared".into(), json!(c.per_seed.len()));
-        let (mean, sd) = Metrics::mean_sd(&c.per_seed);
-        put_metrics(&mut e, &mean, Variant::Mean)?;
-        if several {
-            put_metrics(&mut e, &sd, Variant::Sd)?;
-            let (lo, hi) = min_max(&c.per_seed);
-            put_metrics(&mut e, &lo, Variant::Min)?;
-            put_metrics(&mut e, &hi, Variant::Max)?;
-        }
+        put_over_beds(&mut e, &c.per_seed, several)?;
         // Up to the first wall contact of either run (the whole run where none).
         if !c.before_wall.is_empty() {
             let (bm, bs) = Metrics::mean_sd(&c.before_wall);

@@ -5,8 +5,7 @@
 
 use crate::bed_cache::load_or_prepare;
 use crate::common::{CliResult, Progress};
-pub use crate::files::write_atomically;
-use crate::files::{write_atomically_with, write_hashed, FileDigest};
+use crate::files::{write_atomically, write_atomically_with, write_hashed, FileDigest};
 use crate::locks::FileLock;
 use crate::recording;
 use crate::signals::{self, Signal};

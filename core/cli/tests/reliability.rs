@@ -35,6 +35,17 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// `tetherdem compare SHARDS --out OUT`: its exit code and stderr.
+fn compare(shards: &Path, out: &Path) -> (i32, String) {
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        "--out".into(),
+        out.as_os_str().to_owned(),
+    ]);
+    (code, err)
+}
+
 /// Temporary files left anywhere under `dir`.
 fn temporaries(dir: &Path) -> Vec<String> {
     snapshot(dir)
@@ -76,12 +87,7 @@ fn corrupt_checkpoints_and_time_series_are_refused_naming_the_file() {
     let csv = read(&cut.join("oc2.csv"));
     std::fs::write(cut.join("oc2.csv"), &csv[..csv.len() / 2]).expect("cut");
     let out = d.join("merged_cut");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        cut.clone().into_os_string(),
-        "--out".into(),
-        out.clone().into_os_string(),
-    ]);
+    let (code, err) = compare(&cut, &out);
     println!("cut in half: rc {code}: {err}");
     assert_ne!(code, 0);
     assert!(
@@ -103,12 +109,7 @@ fn corrupt_checkpoints_and_time_series_are_refused_naming_the_file() {
     lines[3] = cells.join(",");
     std::fs::write(nan.join("oc2.csv"), lines.join("\n") + "\n").expect("nan");
     let out = d.join("merged_nan");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        nan.clone().into_os_string(),
-        "--out".into(),
-        out.clone().into_os_string(),
-    ]);
+    let (code, err) = compare(&nan, &out);
     println!("NaN: rc {code}: {err}");
     assert_ne!(code, 0);
     assert!(
@@ -125,12 +126,7 @@ fn corrupt_checkpoints_and_time_series_are_refused_naming_the_file() {
     ));
     assert_eq!(code, 0, "{err}");
     std::fs::remove_dir_all(study.join("runs").join("oc2-seed1")).expect("delete");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        study.clone().into_os_string(),
-        "--out".into(),
-        d.join("merged_study").into_os_string(),
-    ]);
+    let (code, err) = compare(&study, &d.join("merged_study"));
     println!("deleted shard: rc {code}: {err}");
     assert_ne!(code, 0);
     assert!(err.contains("OC2 seed 1: missing"), "{err}");

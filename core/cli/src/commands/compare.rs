@@ -2,7 +2,7 @@
 //! its tables and its plots (see [`crate::merge`]).
 
 use crate::common::CliResult;
-use crate::merge::{check_inputs, find_shards, merge_expecting};
+use crate::merge::{find_shards, load_inputs, write_merge};
 use crate::study::{Study, STUDY_FILE};
 use clap::Args;
 use std::path::PathBuf;
@@ -36,9 +36,9 @@ pub fn compare(a: CompareArgs) -> CliResult<()> {
     // Every input is checked before anything is written; then one writer per output
     // folder (a study that `paper` is still running there, or another merge, holds
     // it).
-    check_inputs(&dirs, &expected)?;
+    let inputs = load_inputs(&dirs, &expected)?;
     let _lock = crate::locks::FileLock::output(&a.out)?;
-    let report = merge_expecting(&dirs, &a.out, &expected)?;
+    let report = write_merge(inputs, &a.out)?;
     println!(
         "{} shards merged into {}: oc*.csv, comparison.json, comparison.md, plots/",
         report.done,
