@@ -22,6 +22,7 @@ INPUTS = [
     ('tangential-one-minus-nu', 'G* with (1 − ν): tangential stiffness ×2.43 ((2 − ν))', 'G* with (1 − ν): St × 2.43'),
     ('start-gap-20mm', 'start gap 20 mm (5 mm)', 'start gap 20 mm (5)'),
     ('tether-lowest', 'tether at the lowest points, taut (equators)', 'taut tether, lowest points'),
+    ('packing-loose', "one drop spot per grain, bulk packing 0.58 (four, 0.60)", 'packing 0.58 (0.60)'),
     ('modulus-model', "grains' E ×3, the model's 26 MPa (8.67 MPa)", "grains' E × 3, the model's"),
     ('start-gap-2mm', 'start gap 2 mm (5 mm)', 'start gap 2 mm (5)'),
     ('tether-diameter-8mm', 'tether diameter 8 mm (4 mm)', 'tether diameter 8 mm (4)'),
@@ -30,6 +31,7 @@ INPUTS = [
     ('detector-rolling-half', 'grain–detector μr 0.125 (0.25)', 'grain–detector μr 0.125 (0.25)'),
     ('restitution-0.5', 'grain–grain and grain–detector e 0.5 (0.8)', 'restitution 0.5 (0.8)'),
     ('modulus-ten', "grains' E ×10, 86.7 MPa (8.67 MPa)", "grains' E × 10"),
+    ('surface-rough-10mm', 'sinusoidal surface roughness 10 mm (flat)', 'surface roughness 10 mm (0)'),
 ]
 # (key, label, unit, colour): the comparison's figures, then the first impact's.
 FIGURES = [
@@ -98,10 +100,19 @@ def main():
     base, base_seeds = baseline(SEEDS)
     rows, done, cost = [], [], []
     os.makedirs(docs, exist_ok=True)
+    # The costs already reported, for inputs whose runs are no longer in OUT.
+    committed_cost = []
+    if os.path.exists(os.path.join(docs, 'cost.csv')):
+        committed_cost = list(csv.DictReader(open(os.path.join(docs, 'cost.csv'))))
     for name, what, short in INPUTS:
         p = os.path.join(out, name, 'points', 'p0', 'comparison.json')
+        runs = os.path.join(out, name, 'points', 'p0', 'runs')
         if not os.path.exists(p):
-            continue
+            # An input screened earlier (on another machine): its committed copy.
+            p = os.path.join(docs, f'{name}.json')
+            runs = None
+            if not os.path.exists(p):
+                continue
         doc = json.load(open(p))
         if abs(doc['duration_s'] - END_S) > 1e-9 or doc['seed_list'] != SEEDS:
             sys.exit(f'{p}: a {doc["duration_s"]} s study on beds {doc["seed_list"]}, not {END_S} s on {SEEDS}')
@@ -110,12 +121,15 @@ def main():
             print(f'{name}: not finished ({", ".join(missing) or doc["not_compared"]}); left out')
             continue
         done.append((name, what, short))
-        runs = os.path.join(out, name, 'points', 'p0', 'runs')
-        for r in sorted(os.listdir(runs)):
-            m = json.load(open(os.path.join(runs, r, 'manifest.json')))
-            cost.append(dict(input=name, run=r, wall_s=round(m.get('wall_s', 0.0), 1)))
-        with open(os.path.join(docs, f'{name}.json'), 'w') as f:
-            json.dump(doc, f, indent=1)
+        if runs is None:
+            cost += [dict(input=name, run=r['run'], wall_s=float(r['wall_s']))
+                     for r in committed_cost if r['input'] == name]
+        else:
+            for r in sorted(os.listdir(runs)):
+                m = json.load(open(os.path.join(runs, r, 'manifest.json')))
+                cost.append(dict(input=name, run=r, wall_s=round(m.get('wall_s', 0.0), 1)))
+            with open(os.path.join(docs, f'{name}.json'), 'w') as f:
+                json.dump(doc, f, indent=1)
         for c in doc['comparisons']:
             fp = figures(c, doc)
             for key, label, unit, _ in FIGURES:

@@ -14,11 +14,15 @@ bin=${TETHERDEM:-target/release/tetherdem}
 # The grains' modulus goes up only: the surrogate's grains are already 3x softer than
 # the model's, and 10x softer than the model's overrun the overlap limit under the
 # detectors (core/docs/surrogate.md), so the model's own E and 10x the surrogate's.
+# The packing: one drop spot per grain (Visscher & Bolsterli's rule, bulk 0.58)
+# against the study's four (0.60); a poured bed costs a full-bed DEM deposition of
+# several seconds per seed, beyond the screen's budget.
 inputs=(
   "tether-draped-lowest|tether.attach_below_equator_deg=90 tether.slack_m=0.1 tether.initial_shape=draped"
   "tangential-one-minus-nu|conventions.tangential_modulus=one_minus_nu"
   "start-gap-20mm|detectors.start_gap_m=0.02"
   "tether-lowest|tether.attach_below_equator_deg=90"
+  "packing-loose|bed.drop_tries=1"
   "modulus-model|grains.material.youngs_modulus_pa=2.6e7"
   "start-gap-2mm|detectors.start_gap_m=0.002"
   "tether-diameter-8mm|tether.diameter_m=0.008"
@@ -27,6 +31,7 @@ inputs=(
   "detector-rolling-half|pairs.grain_detector.rolling_friction=0.125"
   "restitution-0.5|pairs.grain_grain.restitution=0.5 pairs.grain_detector.restitution=0.5"
   "modulus-ten|grains.material.youngs_modulus_pa=8.67e7"
+  "surface-rough-10mm|bed.roughness_m=0.01"
 )
 want=("$@")
 for entry in "${inputs[@]}"; do
