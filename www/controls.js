@@ -94,7 +94,8 @@ export function bindControls() {
   $('step').addEventListener('click', () => {
     state.scrub = null;
     // One output interval, or one recorded frame.
-    state.stepRequest = Math.max(state.contract.output_interval_s, state.main.latest ? state.main.latest.dt : 0);
+    state.stepRequest = state.replayInfo ? state.replayInfo.frameSpacing
+      : Math.max(state.contract.output_interval_s, state.main.latest ? state.main.latest.dt : 0);
     plan(performance.now());
   });
   $('keep').addEventListener('click', () => {

@@ -113,6 +113,22 @@ export function restart() {
   writeUrl(state.settings);
 }
 
+/**
+ * A recording played from time `t` (s), paused there: the threads start again at the
+ * recorded step at or before `t`, with the samples and marks up to it (a recording
+ * holds the whole run, so any time can be shown, ahead of what has played too).
+ */
+export function seekRecording(t) {
+  const f = state.main.latest;
+  if (!state.replayInfo || !f) return;
+  if (state.running) setRunning(false);
+  state.asked += 1;
+  newRun();
+  const steps = Math.max(0, Math.min(Math.floor(t / f.dt + 1e-9), f.studySteps));
+  state.goal = steps * f.dt;
+  for (const sim of sims()) sim.post({ type: 'seek', id: state.asked, steps });
+}
+
 /** Forgets the last run's rounds: the new one starts at t = 0. */
 export function newRun() {
   for (const sim of [state.main, state.twin]) sim.shown = null;

@@ -73,6 +73,8 @@ async function start() {
   state.grainDiameter = ready.grainDiameter;
   if (replay) {
     state.replayInfo = ready;
+    // A recording can be scrubbed to any of its drawn steps (a live run, to its kept frames).
+    $('timeline').step = String(ready.dt);
     [state.settings.vx, state.settings.vy] = ready.speeds;
     syncControls(state.settings);
   }
@@ -110,7 +112,8 @@ window.tetherdem = {
     const pair = state.runCompare && twin && twin.current() ? twin.shown || twin.latest : null;
     return {
       mode: settings && settings.replay ? 'replay' : 'live',
-      replay: replayInfo ? { label: replayInfo.label, grains: replayInfo.grainTotal, drawn: replayInfo.grains, bytes: replayInfo.bytes, load_ms: replayInfo.loadMs } : null,
+      replay: replayInfo ? { label: replayInfo.label, grains: replayInfo.grainTotal, drawn: replayInfo.grains, bytes: replayInfo.bytes, load_ms: replayInfo.loadMs,
+        frame_spacing_s: replayInfo.frameSpacing, step_s: replayInfo.dt } : null,
       source_note: document.getElementById('source-note').textContent,
       badge: document.getElementById('badge').textContent,
       approx_note: document.getElementById('approx').hidden ? '' : document.getElementById('approx').textContent,
@@ -122,6 +125,9 @@ window.tetherdem = {
       running: state.running,
       grains: state.grainCount,
       tether_nodes: latest ? latest.tether.length / 3 : 0,
+      // The detectors of the frame last drawn: centres of a and b (m), attitudes, radii.
+      detectors: latest ? Array.from(latest.detectors) : [],
+      frames_drawn: perf.frames,
       tether_geometry: latest && latest.params ? latest.params.tether_geometry : null,
       // Grains touching each rod, as drawn (rods on the soil are violet).
       tether_touching: latest && latest.touching ? latest.touching : [],

@@ -17,7 +17,8 @@ export function showSource(ready) {
     $('about-source').textContent = `Study replay: ${ready.label}. The engineering runs' native solver computed every `
       + `one of the ${ready.grainTotal.toLocaleString('en')} grains; the recording keeps ten frames per simulated second, `
       + `with the ${ready.grains.toLocaleString('en')} grains near the surface or ever in motion (positions to 0.25 mm, `
-      + 'each written again once it moved 2 mm), and the runs\' samples and events in full, so the plots, marks and '
+      + 'each written again once it moved 2 mm; the page draws three more frames between two recorded ones, interpolated '
+      + 'linearly), and the runs\' samples and events in full, so the plots, marks and '
       + 'metrics are the study\'s own. Scrub the timeline, pause, or change the speed; the Study buttons open the other comparisons\' recordings.';
     el.append(`Study replay: a recording of a ${ready.grainTotal.toLocaleString('en')}-grain native run (${ready.label}); not live: `
       + 'the Study buttons and the tether toggle open its recorded conditions, "Try it live" runs any speeds in your browser.');

@@ -4,7 +4,7 @@
 
 import { state } from './state.js';
 import { $ } from './dom.js';
-import { currentFrame, setRunning } from './lockstep.js';
+import { currentFrame, seekRecording, setRunning } from './lockstep.js';
 
 /** The time shown (s): the scrubbed one, or the run's latest. */
 export function shownTime() {
@@ -31,29 +31,41 @@ export function frameAt(sim, t) {
   return h.length ? h[h.length - 1] : sim.history[0];
 }
 
+/** The end of the run that can be shown (s): a recording's whole run, or how far a live one has computed. */
+function computedTime(f) {
+  if (!f) return 0;
+  return state.replayInfo ? Math.max(f.time, f.studySteps * f.dt) : f.time;
+}
+
 /** The timeline: the time shown over the study's, and how far the run has computed. */
 export function showTimeline() {
   const { contract } = state;
   const f = currentFrame();
-  const computed = f ? f.time : 0;
+  const computed = computedTime(f);
   const end = Math.max(contract.study_duration_s, computed);
   const tl = $('timeline');
   if (Number(tl.max) !== end) tl.max = String(end);
   const t = shownTime();
   if (document.activeElement !== tl || state.scrub === null) tl.value = String(t);
   tl.style.setProperty('--computed', `${(100 * computed) / end}%`);
-  $('timeline-out').textContent = state.scrub === null
+  $('timeline-out').textContent = state.scrub === null || state.replayInfo
     ? `${t.toFixed(2)} / ${contract.study_duration_s} s`
     : `${t.toFixed(2)} s (run at ${computed.toFixed(2)})`;
   tl.setAttribute('aria-valuetext', `${t.toFixed(2)} seconds of ${contract.study_duration_s}`);
 }
 
-/** Shows the run at time `t` (s), pausing it first; past the run's latest, the latest. */
+/**
+ * Shows the run at time `t` (s), pausing it first: any time of a recording (played on
+ * from there), a live run's kept frames up to its latest.
+ */
 export function scrubTo(t) {
   if (state.running) setRunning(false);
   const f = currentFrame();
   if (!f) return;
-  state.scrub = Math.max(0, Math.min(t, f.time));
+  const to = Math.max(0, Math.min(t, computedTime(f)));
+  $('cta').hidden = true; // the user has found the controls
+  if (state.replayInfo) seekRecording(to);
+  state.scrub = to;
   state.forceRedraw = true;
   state.perf.measured = -Infinity;
 }

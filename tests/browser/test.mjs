@@ -1057,6 +1057,35 @@ async function main() {
         await pd.locator('#cta').click();
         await waitForState(pd, (s) => s.running && s.time_s > 0.3, 10_000, 'playing after the call to action');
         assert(await pd.locator('#cta').isHidden(), 'the call to action stays after it was used');
+        // Scrubbing a recording reaches any of its drawn steps, ahead of what has
+        // played too: at 15 s (0.3 s played), with the samples and marks up to there, and it plays on from there.
+        const scrub = (t) => pd.evaluate((v) => {
+          const tl = document.getElementById('timeline');
+          tl.value = String(v);
+          tl.dispatchEvent(new Event('input', { bubbles: true }));
+        }, t);
+        const { frame_spacing_s: sp, step_s: step } = s0.replay;
+        assert(sp > 0.09 && sp < 0.11 && Math.abs(step - sp / 4) < 1e-12, `frames every ${sp} s, drawn every ${step} s`);
+        const topBefore = await canvasHash(pd, '#top-view');
+        await scrub(15);
+        const ahead = await waitForState(pd, (s) => Math.abs(s.scrub_s - 15) < step && s.shown_time_s > 15 - 2 * step, 5_000, 'scrubbed ahead to 15 s');
+        assert(ahead.running === false && ahead.shown_time_s <= 15 + step && ahead.samples > 250 && ahead.marks.length > 0
+          && ahead.marks.every((m) => m.t_s <= ahead.shown_time_s + 1e-9), `at 15 s: shown ${ahead.shown_time_s}, ${ahead.samples} samples, ${ahead.marks.length} marks`);
+        await sleep(300);
+        assert(await canvasHash(pd, '#top-view') !== topBefore, 'the top view did not change when scrubbed ahead');
+        console.log(`# scrubbed ahead to ${ahead.shown_time_s.toFixed(3)} s of a recording played to 0.3 s: ${ahead.samples} samples, ${ahead.marks.length} marks`);
+        // Linear interpolation between recorded frames (50 and 51): the step drawn
+        // half way between them puts each detector's centre at the mean of theirs.
+        const at = async (t, what) => { await scrub(t); return waitForState(pd, (s) => Math.abs(s.scrub_s - t) < 0.5 * step && Math.abs(s.shown_time_s - t) < 1e-3 * step, 5_000, what); };
+        const [fa, fm, fb] = [await at(50 * sp + 1e-9, 'recorded frame 50'), await at(50.5 * sp + 1e-9, 'half way to frame 51'), await at(51 * sp + 1e-9, 'recorded frame 51')];
+        const worst = Math.max(...[0, 1, 2, 3, 4, 5].map((i) => Math.abs(fm.detectors[i] - 0.5 * (fa.detectors[i] + fb.detectors[i]))));
+        const moved = Math.hypot(fb.detectors[0] - fa.detectors[0], fb.detectors[1] - fa.detectors[1], fb.detectors[2] - fa.detectors[2]);
+        console.log(`# interpolated replay step at ${fm.shown_time_s.toFixed(4)} s: centres ${worst.toExponential(2)} m from the recorded frames' mean (a moved ${(moved * 1e3).toFixed(2)} mm between them)`);
+        assert(moved > 1e-4 && worst < 1e-9, `half-way centres ${worst} m from the mean; a moved ${moved} m`);
+        // Play goes on from the time scrubbed to.
+        await pd.locator('#play').click();
+        const on = await waitForState(pd, (s) => s.running && s.time_s > fb.shown_time_s + 0.2, 10_000, 'playing on from frame 51');
+        assert(on.scrub_s === null && on.time_s < fb.shown_time_s + 3 && on.samples < 200, `played on to ${on.time_s} s (${on.samples} samples) from ${fb.shown_time_s} s`);
         // Single run: the tether toggle plays the recorded untethered run, then the tethered one.
         await pd.locator('#compare').click();
         const s1 = await waitForState(pd, (s) => s.core && s.core.compare === false, 3_000, 'a single recorded run');
