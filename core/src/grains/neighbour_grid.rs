@@ -3,7 +3,10 @@
 //!
 //! Everything here is deterministic (cells and neighbour lists are ordered by grain
 //! index; no hashing) and scales linearly with the grain count. The list is rebuilt
-//! only when some grain has moved more than half the skin since the last build.
+//! only when some grain has moved more than half the skin since the last build, and
+//! then only the rows near grains that moved: a row whose grain and neighbours all
+//! kept their positions is kept as it is, which is bit for bit what searching it
+//! again would write (rows are sorted, so a row depends only on those positions).
 //! Buffers are reused, so a warmed-up list allocates nothing.
 
 use glam::DVec3;
@@ -207,6 +210,9 @@ pub struct NeighbourList {
     /// Number of builds so far.
     pub builds: u64,
     valid: bool,
+    /// The search reach of the last build (m): rows are kept only for the same reach.
+    #[serde(skip)]
+    last_reach: f64,
     /// Whether a grain moved more than half the skin in the last step, as the
     /// integrator found while it moved them; `None` when unknown (then the next
     /// update checks every moving grain itself). Not state. Code that moves grains
@@ -221,7 +227,15 @@ struct ListScratch {
     start: Vec<u32>,
     partner: Vec<u32>,
     history: Vec<DVec3>,
+    /// Grains whose position changed since the last build.
+    moved: Vec<u32>,
+    /// Rows that must be searched again (the others are kept).
+    dirty: Vec<bool>,
 }
+
+/// A rebuild searches every row again when more than this share of the grains moved:
+/// marking the rows near each moved grain would then cost more than it saves.
+const REUSE_MAX_MOVED_SHARE: f64 = 0.25;
 
 impl NeighbourList {
     /// A list with skin `skin` (m), built on the first [`NeighbourList::update`].
@@ -281,6 +295,7 @@ impl NeighbourList {
         let n = pos.len();
         let reach = 2.0 * max_radius + self.skin;
         self.grid.build_packed(pos, radius, reach);
+        let reuse = self.mark_dirty_rows(pos, reach);
         self.scratch.start.clear();
         self.scratch.partner.clear();
         self.scratch.history.clear();
@@ -293,6 +308,18 @@ impl NeighbourList {
         };
         for i in 0..n {
             self.scratch.start.push(self.scratch.partner.len() as u32);
+            if reuse && !self.scratch.dirty[i] {
+                // Its grain and every grain within reach kept their positions: the
+                // row (pairs and their history) is what a search would give again.
+                let (os, oe) = (self.start[i] as usize, self.start[i + 1] as usize);
+                self.scratch
+                    .partner
+                    .extend_from_slice(&self.partner[os..oe]);
+                self.scratch
+                    .history
+                    .extend_from_slice(&self.history[os..oe]);
+                continue;
+            }
             let p = pos[i];
             let ri = radius[i] + self.skin;
             let row = self.scratch.partner.len();
@@ -339,6 +366,42 @@ impl NeighbourList {
         self.valid = true;
         self.moved = None;
         self.builds += 1;
+    }
+
+    /// Marks in `scratch.dirty` the rows a rebuild must search again: those of the
+    /// grains whose position changed since the last build, and of every grain within
+    /// `reach` (m) of such a grain's old or new position (it may gain or lose that
+    /// partner). Returns false, marking nothing, when the rows cannot be kept (no
+    /// valid list for these grains, or too many grains moved): then every row is
+    /// searched.
+    fn mark_dirty_rows(&mut self, pos: &[DVec3], reach: f64) -> bool {
+        let n = pos.len();
+        if !self.valid || self.ref_pos.len() != n || self.start.len() != n + 1 || reach != self.last_reach {
+            self.last_reach = reach;
+            return false;
+        }
+        let ListScratch { moved, dirty, .. } = &mut self.scratch;
+        moved.clear();
+        moved.extend((0..n as u32).filter(|&i| pos[i as usize] != self.ref_pos[i as usize]));
+        if moved.len() as f64 > REUSE_MAX_MOVED_SHARE * n as f64 {
+            return false;
+        }
+        dirty.clear();
+        dirty.resize(n, false);
+        let r = DVec3::splat(reach);
+        for &j in moved.iter() {
+            let j = j as usize;
+            dirty[j] = true;
+            // Row i lists only partners j > i.
+            for q in [pos[j], self.ref_pos[j]] {
+                self.grid.for_each_packed_in_box(q - r, q + r, |i, _, _| {
+                    if i < j {
+                        dirty[i] = true;
+                    }
+                });
+            }
+        }
+        true
     }
 
     /// The reverse index: counting sort of the slots by partner.
@@ -446,5 +509,51 @@ mod tests {
             }
         }
         assert_eq!(found, list.pairs());
+    }
+
+    /// A rebuild that keeps the rows far from every moved grain writes exactly what
+    /// searching every row writes: the same rows, partners, histories and reverse
+    /// index, bit for bit, while a tenth of the grains move up to twice the skin.
+    #[test]
+    fn kept_rows_equal_a_full_search() {
+        let mut pos = Vec::new();
+        let mut radius = Vec::new();
+        let mut rng = crate::math::lcg::Lcg(777);
+        let mut rnd = || rng.uniform();
+        for _ in 0..3000 {
+            pos.push(DVec3::new(rnd(), rnd() * 0.3, rnd() * 0.6));
+            radius.push(0.009 + 0.002 * rnd());
+        }
+        let (skin, r_max) = (0.004, 0.011);
+        let mut list = NeighbourList::new(skin);
+        list.update(&pos, &radius, r_max);
+        let mut rng = crate::math::lcg::Lcg(99);
+        let mut rnd = || rng.uniform();
+        let mut kept_total = 0;
+        for round in 0..4 {
+            for (k, h) in list.history.iter_mut().enumerate() {
+                *h = DVec3::new(k as f64 * 1e-7, round as f64 * 1e-6, 1e-8);
+            }
+            let before = list.partner.clone();
+            for p in pos.iter_mut().step_by(10) {
+                *p += DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * (4.0 * skin);
+            }
+            let mut full = list.clone();
+            full.last_reach = f64::NAN; // never equal: every row searched
+            full.rebuild(&pos, &radius, r_max);
+            list.rebuild(&pos, &radius, r_max);
+            let kept = list.scratch.dirty.iter().filter(|d| !**d).count();
+            kept_total += kept;
+            assert!(kept > 0, "round {round}: every row searched again");
+            assert_ne!(before, list.partner, "round {round}: no pair changed, the test shows nothing");
+            assert_eq!(list.start, full.start, "round {round}: row starts");
+            assert_eq!(list.partner, full.partner, "round {round}: partners");
+            let bits = |v: &[DVec3]| v.iter().flat_map(|h| h.to_array().map(f64::to_bits)).collect::<Vec<_>>();
+            assert_eq!(bits(&list.history), bits(&full.history), "round {round}: histories");
+            assert_eq!(list.rev_start, full.rev_start, "round {round}: reverse starts");
+            assert_eq!(list.rev, full.rev, "round {round}: reverse index");
+        }
+        println!("kept rows over 4 rebuilds: {kept_total} of {} (the rest searched again)", 4 * pos.len());
+        assert!(kept_total > pos.len(), "few rows kept: {kept_total}");
     }
 }
