@@ -932,6 +932,10 @@ async function main() {
       if (short) assert(/here/.test(seen.option) && seen.option.includes(seen.rtf.toFixed(2).slice(0, 3)), `speed list says "${seen.option}"`);
     });
 
+    // The measuring page is done: left running at 4×, it would take the cores from
+    // the pages after it.
+    await page.goto('about:blank').catch(() => {});
+
     // i. The study replay: a recording of the same two native runs (run.sh records
     //    them with `paper --record` and serves them as replay-test/), played in the
     //    page's views and plots, scrubbed, ending with the paper's metrics; the live
@@ -1113,6 +1117,23 @@ async function main() {
         assert(/Watch the recording/.test(await pd.locator('#source-switch').innerText()), 'no way back to the recording');
       } finally {
         await pd.close().catch(() => {});
+      }
+    });
+
+    // The default recording's frame rate at 1280×720 (a figure: this machine is
+    // shared), 10 s played from its call to action.
+    await figure('the full-scale recording\'s frame rate at 1280×720 (10 s)', 40_000, async () => {
+      const c = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+      try {
+        const pf = await c.newPage();
+        await pf.goto(pageUrl(''), { waitUntil: 'load' });
+        await waitReady(pf, 20_000);
+        await pf.locator('#cta').click();
+        const m = await overTenSeconds(pf);
+        console.log(`replay_fps_1280x720=${m.pageFps.toFixed(1)} (frames drawn; ${m.fps.toFixed(1)} animation callbacks) realtime_factor=${m.rtf.toFixed(3)}`);
+        assert(Number.isFinite(m.pageFps) && m.dt > 0, `not a measurement: ${JSON.stringify(m)}`);
+      } finally {
+        await c.close().catch(() => {});
       }
     });
 
