@@ -376,7 +376,11 @@ impl NeighbourList {
     /// searched.
     fn mark_dirty_rows(&mut self, pos: &[DVec3], reach: f64) -> bool {
         let n = pos.len();
-        if !self.valid || self.ref_pos.len() != n || self.start.len() != n + 1 || reach != self.last_reach {
+        if !self.valid
+            || self.ref_pos.len() != n
+            || self.start.len() != n + 1
+            || reach != self.last_reach
+        {
             self.last_reach = reach;
             return false;
         }
@@ -545,15 +549,32 @@ mod tests {
             let kept = list.scratch.dirty.iter().filter(|d| !**d).count();
             kept_total += kept;
             assert!(kept > 0, "round {round}: every row searched again");
-            assert_ne!(before, list.partner, "round {round}: no pair changed, the test shows nothing");
+            assert_ne!(
+                before, list.partner,
+                "round {round}: no pair changed, the test shows nothing"
+            );
             assert_eq!(list.start, full.start, "round {round}: row starts");
             assert_eq!(list.partner, full.partner, "round {round}: partners");
-            let bits = |v: &[DVec3]| v.iter().flat_map(|h| h.to_array().map(f64::to_bits)).collect::<Vec<_>>();
-            assert_eq!(bits(&list.history), bits(&full.history), "round {round}: histories");
-            assert_eq!(list.rev_start, full.rev_start, "round {round}: reverse starts");
+            let bits = |v: &[DVec3]| {
+                v.iter()
+                    .flat_map(|h| h.to_array().map(f64::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(
+                bits(&list.history),
+                bits(&full.history),
+                "round {round}: histories"
+            );
+            assert_eq!(
+                list.rev_start, full.rev_start,
+                "round {round}: reverse starts"
+            );
             assert_eq!(list.rev, full.rev, "round {round}: reverse index");
         }
-        println!("kept rows over 4 rebuilds: {kept_total} of {} (the rest searched again)", 4 * pos.len());
+        println!(
+            "kept rows over 4 rebuilds: {kept_total} of {} (the rest searched again)",
+            4 * pos.len()
+        );
         assert!(kept_total > pos.len(), "few rows kept: {kept_total}");
     }
 }
