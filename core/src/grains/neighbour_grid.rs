@@ -369,9 +369,9 @@ impl NeighbourList {
     }
 
     /// Marks in `scratch.dirty` the rows a rebuild must search again: those of the
-    /// grains whose position changed since the last build, and of every grain within
-    /// `reach` (m) of such a grain's old or new position (it may gain or lose that
-    /// partner). Returns false, marking nothing, when the rows cannot be kept (no
+    /// grains whose position changed since the last build, of every grain whose row
+    /// listed such a grain, and of every grain within `reach` (m) of its new
+    /// position (it may gain that partner). Returns false, marking nothing, when the rows cannot be kept (no
     /// valid list for these grains, or too many grains moved): then every row is
     /// searched.
     fn mark_dirty_rows(&mut self, pos: &[DVec3], reach: f64) -> bool {
@@ -379,6 +379,7 @@ impl NeighbourList {
         if !self.valid
             || self.ref_pos.len() != n
             || self.start.len() != n + 1
+            || self.rev_start.len() != n + 1
             || reach != self.last_reach
         {
             self.last_reach = reach;
@@ -396,14 +397,17 @@ impl NeighbourList {
         for &j in moved.iter() {
             let j = j as usize;
             dirty[j] = true;
-            // Row i lists only partners j > i.
-            for q in [pos[j], self.ref_pos[j]] {
-                self.grid.for_each_packed_in_box(q - r, q + r, |i, _, _| {
-                    if i < j {
-                        dirty[i] = true;
-                    }
-                });
+            // Row i lists only partners j > i: the rows that listed j (the reverse
+            // index of the last build), and those near its new position.
+            for &(i, _) in &self.rev[self.rev_start[j] as usize..self.rev_start[j + 1] as usize] {
+                dirty[i as usize] = true;
             }
+            let q = pos[j];
+            self.grid.for_each_packed_in_box(q - r, q + r, |i, _, _| {
+                if i < j {
+                    dirty[i] = true;
+                }
+            });
         }
         true
     }
