@@ -42,8 +42,13 @@ export function drawTop(cv, view, frame, det, tether, touching = []) {
   // Tracks, faint before the last TRACK_WINDOW_S, with a dot every mark_interval_s.
   const mark = contract.mark_interval_s, half = 0.5 * contract.output_interval_s;
   const recent = (view.now ?? Infinity) - TRACK_WINDOW_S;
-  // The labels' boxes, kept apart and inside the view (CSS px).
-  const used = [];
+  // The labels' boxes, kept apart and inside the view (CSS px), the axis captions'
+  // first (the x caption on its baseline, the z caption turned down the left edge).
+  g.font = '12px system-ui';
+  const used = [
+    [ox, H - 8 - 12, ox + g.measureText(`x → (0 to ${lx} m)`).width, H - 8],
+    [10, oz + 4, 26, oz + 4 + g.measureText(`z → (0 to ${wz} m)`).width],
+  ];
   for (const [k, col] of [[0, COLOR_A], [1, COLOR_B]]) {
     g.strokeStyle = col;
     g.lineWidth = 2;
