@@ -5,8 +5,9 @@
 # at 5, 10 and 15 s), the plots (comparison plots of the first bed, each
 # condition's fan over beds), cpu.csv (every shard's CPU time) and figures.csv (every
 # run's first impact and hops).
-# Usage: bash core/docs/over-beds/make.sh [SHARDS] ["SEEDS"]
-#   default: out/surrogate/20s/surrogate "1 2 3"
+# Usage: bash core/docs/over-beds/make.sh [SHARDS] ["SEEDS"] [DEST]
+#   default: out/surrogate/20s/surrogate "1 2 3" core/docs/over-beds (another DEST
+#   for another geometry's study, e.g. core/docs/over-beds-draped)
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 src=${1:-out/surrogate/20s/surrogate}
@@ -23,7 +24,8 @@ rm -rf "$out"
 # It exits 1 when a run is missing or unfinished, after writing the others' tables.
 target/release/tetherdem compare "${dirs[@]}" --out "$out" \
   || echo "(not every run is done: comparison.md lists the missing ones)"
-dest=core/docs/over-beds
+dest=${3:-core/docs/over-beds}
+mkdir -p "$dest"
 rm -rf "$dest/plots"
 cp "$out/comparison.md" "$out/comparison.json" "$dest/"
 cp -r "$out/plots" "$dest/"

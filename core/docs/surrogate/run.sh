@@ -7,7 +7,9 @@
 # e.g. bash core/docs/surrogate/run.sh zone30-soft3 "1 2" "1 2 3" 3
 #      bash core/docs/surrogate/run.sh surrogate "1 2 3 4 5 6" "1 2 3" 20 out/surrogate/20s
 # CANDIDATE: one of the keys below (each a row of the report's candidates' table;
-# `surrogate` is the shipped scale). A shard already done is kept; a stopped one (the
+# `surrogate` is the shipped scale; `surrogate-draped-lowest` and
+# `surrogate-taut-lowest` are it with the tether geometries that the sensitivity
+# screen found to move the study's figures, for their 20 s runs). A shard already done is kept; a stopped one (the
 # session ended, or SIGTERM) resumes from its last checkpoint (every 0.5 s).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
@@ -16,6 +18,8 @@ bin=${TETHERDEM_BIN:-target/release/tetherdem}  # a copy keeps long runs off reb
 declare -A keys=(
   [full]="--scale full"
   [surrogate]="--scale surrogate"
+  [surrogate-draped-lowest]="--scale surrogate --set tether.attach_below_equator_deg=90 --set tether.slack_m=0.1 --set tether.initial_shape=draped"
+  [surrogate-taut-lowest]="--scale surrogate --set tether.attach_below_equator_deg=90"
   [d10]="--scale full --set bed.depth_m=0.1"
   [d10-soft10]="--scale full --set bed.depth_m=0.1 --set grains.material.youngs_modulus_pa=2.6e6"
   [zone20]="--scale full --set active_zone.enabled=true --set active_zone.radius_m=0.2"
