@@ -127,7 +127,6 @@ window.tetherdem = {
       tether_nodes: latest ? latest.tether.length / 3 : 0,
       // The detectors of the frame last drawn: centres of a and b (m), attitudes, radii.
       detectors: latest ? Array.from(latest.detectors) : [],
-      frames_drawn: perf.frames,
       tether_geometry: latest && latest.params ? latest.params.tether_geometry : null,
       // Grains touching each rod, as drawn (rods on the soil are violet).
       tether_touching: latest && latest.touching ? latest.touching : [],

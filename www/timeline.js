@@ -9,7 +9,9 @@ import { currentFrame, seekRecording, setRunning } from './lockstep.js';
 /** The time shown (s): the scrubbed one, or the run's latest. */
 export function shownTime() {
   const f = currentFrame();
-  const t = f ? f.time : 0;
+  // Between a recording's seek and its first frame, the time sought.
+  if (!f) return state.scrub ?? 0;
+  const t = f.time;
   return state.scrub === null ? t : Math.min(state.scrub, t);
 }
 
@@ -60,7 +62,8 @@ export function showTimeline() {
  */
 export function scrubTo(t) {
   if (state.running) setRunning(false);
-  const f = currentFrame();
+  // A recording is the same whole run whichever seek its last frame answered.
+  const f = state.replayInfo ? state.main.latest : currentFrame();
   if (!f) return;
   const to = Math.max(0, Math.min(t, computedTime(f)));
   $('cta').hidden = true; // the user has found the controls

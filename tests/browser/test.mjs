@@ -979,7 +979,7 @@ async function main() {
         tl.value = '5';
         tl.dispatchEvent(new Event('input', { bubbles: true }));
       });
-      const back = await waitForState(pr, (s) => s.scrub_s !== null && Math.abs(s.shown_time_s - 5) < 0.11, 5_000, 'scrubbed to 5 s');
+      const back = await waitForState(pr, (s) => s.scrub_s !== null && Math.abs(s.time_s - 5) < 0.11 && Math.abs(s.shown_time_s - 5) < 0.11, 5_000, 'scrubbed to 5 s');
       await sleep(300);
       assert(await canvasHash(pr, '#top-view') !== before, 'the top view did not change when scrubbed');
       assert(back.running === false, 'scrubbing pauses');
@@ -1072,15 +1072,26 @@ async function main() {
         assert(sp > 0.09 && sp < 0.11 && Math.abs(step - sp / 4) < 1e-12, `frames every ${sp} s, drawn every ${step} s`);
         const topBefore = await canvasHash(pd, '#top-view');
         await scrub(15);
-        const ahead = await waitForState(pd, (s) => Math.abs(s.scrub_s - 15) < step && s.shown_time_s > 15 - 2 * step, 5_000, 'scrubbed ahead to 15 s');
+        const ahead = await waitForState(pd, (s) => Math.abs(s.scrub_s - 15) < step && s.time_s > 15 - 2 * step && s.shown_time_s > 15 - 2 * step, 5_000, 'scrubbed ahead to 15 s');
         assert(ahead.running === false && ahead.shown_time_s <= 15 + step && ahead.samples > 250 && ahead.marks.length > 0
           && ahead.marks.every((m) => m.t_s <= ahead.shown_time_s + 1e-9), `at 15 s: shown ${ahead.shown_time_s}, ${ahead.samples} samples, ${ahead.marks.length} marks`);
         await sleep(300);
         assert(await canvasHash(pd, '#top-view') !== topBefore, 'the top view did not change when scrubbed ahead');
         console.log(`# scrubbed ahead to ${ahead.shown_time_s.toFixed(3)} s of a recording played to 0.3 s: ${ahead.samples} samples, ${ahead.marks.length} marks`);
+        // Quick scrubs (a drag) end where the last one asked, not at a seek still in flight.
+        await pd.evaluate(() => {
+          const tl = document.getElementById('timeline');
+          for (const v of ['12', '12.5', '13']) {
+            tl.value = v;
+            tl.dispatchEvent(new Event('input', { bubbles: true }));
+          }
+        });
+        await sleep(500);
+        const dragged = await waitForState(pd, (s) => Math.abs(s.time_s - 13) < step && Math.abs(s.shown_time_s - 13) < step && Math.abs(s.scrub_s - 13) < step, 5_000, 'the last of three quick scrubs');
+        assert(dragged.time_s <= 13 + step, `after three quick scrubs: at ${dragged.time_s} s, shown ${dragged.shown_time_s} s`);
         // Linear interpolation between recorded frames (50 and 51): the step drawn
         // half way between them puts each detector's centre at the mean of theirs.
-        const at = async (t, what) => { await scrub(t); return waitForState(pd, (s) => Math.abs(s.scrub_s - t) < 0.5 * step && Math.abs(s.shown_time_s - t) < 1e-3 * step, 5_000, what); };
+        const at = async (t, what) => { await scrub(t); return waitForState(pd, (s) => Math.abs(s.scrub_s - t) < 0.5 * step && Math.abs(s.time_s - t) < 1e-3 * step && Math.abs(s.shown_time_s - t) < 1e-3 * step, 5_000, what); };
         const [fa, fm, fb] = [await at(50 * sp + 1e-9, 'recorded frame 50'), await at(50.5 * sp + 1e-9, 'half way to frame 51'), await at(51 * sp + 1e-9, 'recorded frame 51')];
         const worst = Math.max(...[0, 1, 2, 3, 4, 5].map((i) => Math.abs(fm.detectors[i] - 0.5 * (fa.detectors[i] + fb.detectors[i]))));
         const moved = Math.hypot(fb.detectors[0] - fa.detectors[0], fb.detectors[1] - fa.detectors[1], fb.detectors[2] - fa.detectors[2]);
