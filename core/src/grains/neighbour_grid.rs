@@ -371,9 +371,9 @@ impl NeighbourList {
     /// Marks in `scratch.dirty` the rows a rebuild must search again: those of the
     /// grains whose position changed since the last build, of every grain whose row
     /// listed such a grain, and of every grain within `reach` (m) of its new
-    /// position (it may gain that partner). Returns false, marking nothing, when the rows cannot be kept (no
-    /// valid list for these grains, or too many grains moved): then every row is
-    /// searched.
+    /// position (it may gain that partner). Returns false, marking nothing, when the
+    /// rows cannot be kept (no valid list for these grains, or too many grains
+    /// moved): then every row is searched.
     fn mark_dirty_rows(&mut self, pos: &[DVec3], reach: f64) -> bool {
         let n = pos.len();
         if !self.valid
