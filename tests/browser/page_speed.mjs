@@ -3,8 +3,8 @@
 // the default page (the full-scale recording of comparison 1, played from its call
 // to action, at 1280×720), alternating, `ROUNDS` rounds (default 3); prints every
 // round and the medians (frames drawn: the page's own count of redrawn views;
-// callbacks: requestAnimationFrame's). At SPEED 1 (the default) the page holds real time when it can; at 4 the
-// factor is the headroom. Usage: node tests/browser/page_speed.mjs URL [ROUNDS [SPEED]],
+// callbacks: requestAnimationFrame's). At SPEED 1 (the default) the page holds real
+// time when it can; at 4 the factor is the headroom. Usage: node tests/browser/page_speed.mjs URL [ROUNDS [SPEED]],
 // with www/ served at URL (as tests/browser/run.sh serves it).
 import { chromium } from 'playwright-core';
 import { overTenSeconds } from './measure.mjs';
@@ -23,7 +23,7 @@ const seen = Object.fromEntries(presets.map((p) => [p, []]));
 for (let r = 0; r < rounds; r += 1) {
   for (const preset of presets) {
     const recording = preset === 'recording';
-    const p = page;
+    const p = page; // one page at a time: another left open would share the cores
     await p.setViewportSize(recording ? { width: 1280, height: 720 } : { width: 1400, height: 900 });
     await p.goto(recording ? `${url}?speed=${speed}` : `${url}?preset=${preset}&compare=1&speed=${speed}`, { waitUntil: 'load' });
     await p.waitForFunction(() => window.tetherdem && window.tetherdem.ready, null, { timeout: 30_000 });
