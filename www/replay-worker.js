@@ -20,6 +20,7 @@ let sent = 0;        // samples already sent for this run
 let grains = true;   // whether frames carry the grains (the twin's are not drawn)
 let info = null;     // what the page is told of the recording
 let cached = [];     // the recorded frames' grains last decoded: { run, k, grains }
+let layout = null;   // the detectors' buffer layout (the contract's)
 
 /** The recording at `url`, as bytes. */
 async function fetchBytes(url) {
@@ -59,9 +60,10 @@ function lerp(a, b, f, out = new Float64Array(a.length)) {
  * normalised lerp of the quaternions (the shorter way round), radii kept.
  */
 function detectorsBetween(a, b, f) {
-  if (a.length !== 16 || b.length !== 16) return a;
+  const L = layout;
+  if (a.length !== L.len || b.length !== L.len) return a;
   const out = lerp(a, b, f);
-  for (const q of [6, 10]) {
+  for (const q of [L.attitude, L.attitude + 4]) {
     const dot = a[q] * b[q] + a[q + 1] * b[q + 1] + a[q + 2] * b[q + 2] + a[q + 3] * b[q + 3];
     const s = dot < 0 ? -1 : 1;
     let n = 0;
@@ -69,8 +71,8 @@ function detectorsBetween(a, b, f) {
     n = Math.sqrt(n) || 1;
     for (let i = 0; i < 4; i++) out[q + i] /= n;
   }
-  out[14] = a[14];
-  out[15] = a[15];
+  out[L.radius] = a[L.radius];
+  out[L.radius + 1] = a[L.radius + 1];
   return Array.from(out);
 }
 
@@ -120,6 +122,7 @@ onmessage = async (ev) => {
         const t0 = performance.now();
         const bytes = await fetchBytes(m.replay);
         replay = new StudyReplay(bytes);
+        layout = contract().detectors;
         const tethered = Boolean(m.params.tethered);
         const r = replay.run_index(tethered);
         if (r === undefined) throw new Error(`${m.replay} has no ${tethered ? 'tethered' : 'untethered'} run`);
