@@ -5,8 +5,8 @@
 // of simulated time): the three steps between two recorded frames are drawn from
 // them by linear interpolation (positions and speeds of the grains, the detectors'
 // centres and attitudes, the tether's nodes), so a replay draws 40 frames per
-// simulated second; samples, marks and metrics are the recorded ones, never
-// interpolated. The page asks for steps in lockstep as it asks a live run.
+// simulated second; samples, marks, metrics and the rods' grain contacts are the
+// recorded ones, never interpolated. The page asks for steps in lockstep as it asks a live run.
 import init, { contract, StudyReplay } from './pkg/tetherdem_web.js';
 
 /** Steps drawn per recorded frame: one recorded, the others interpolated. */
@@ -94,6 +94,9 @@ function sendFrame() {
   }
   let detectors = replay.detectors(run, k);
   let tether = replay.tether(run, k);
+  // The grains touching each rod, as recorded at the nearer frame (none in a
+  // recording of version 1).
+  const touching = Array.from(replay.tether_touching(run, f < 0.5 ? k : k + 1));
   if (f) {
     detectors = detectorsBetween(detectors, replay.detectors(run, k + 1), f);
     tether = Array.from(lerp(tether, replay.tether(run, k + 1), f));
@@ -102,7 +105,7 @@ function sendFrame() {
   sent = replay.sample_count_until(run, time);
   postMessage({
     type: 'frame', runId, steps: at, time, frame, samples,
-    detectors, tether, touching: [],
+    detectors, tether, touching,
     params: { oc: replay.oc(run), tethered: info.tethered, recorded: true }, failed: null,
     stateHash: '', hashSteps: -1, awake: null, dt: info.dt, studySteps: info.studySteps,
     busyMs: 0, marks: replay.marks_until(run, time),

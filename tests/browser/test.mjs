@@ -951,6 +951,9 @@ async function main() {
       assert(first.mode === 'replay' && first.replay && /comparison 1/.test(first.replay.label), `mode ${first.mode}, replay ${JSON.stringify(first.replay)}`);
       assert(/recording of a [\d,]+-grain native run/.test(first.source_note) && /not live/.test(first.source_note), `note "${first.source_note}"`);
       assert(first.replay.grains > 1000, `the recording has ${first.replay.grains} grains`);
+      // The rods' grain contacts come from the recording (version 2), one count per rod.
+      assert(first.tether_nodes > 1 && first.tether_touching.length === first.tether_nodes - 1,
+        `${first.tether_touching.length} recorded rod counts for ${first.tether_nodes} nodes`);
       assert(first.vx_mm_s === 300 && first.vy_mm_s === -100, `the controls show ${first.vx_mm_s} / ${first.vy_mm_s} mm/s`);
       // A recording shows no live-only controls.
       assert(await pr.locator('#vx').isHidden() && await pr.locator('#preset').isHidden(), 'the live-only controls are shown in a replay');

@@ -1,11 +1,13 @@
 //! The tether's geometry as scenario inputs and its contact with the soil: the new
 //! fields refused out of range, a draped tether at rest on the bed before release,
 //! a tether at the detectors' lowest points in the soil within a second, the soil's
-//! force on the tether against the chain's momentum balance, and its spells and mark.
+//! force on the tether against the chain's momentum balance, its spells and mark, and
+//! a recording's grain contacts per rod.
 
 use tetherdem::bed::{prepare_bed, PreparedBed};
 use tetherdem::params::{TetherGeometry, TetherShape};
 use tetherdem::study::marks::{marks, MarkKind};
+use tetherdem::study::replay::{Recorder, Replay, RunRecording};
 use tetherdem::study::run::Run;
 use tetherdem::world::drape::DRAPE_REST_S;
 use tetherdem::{DVec3, OperatingCondition, Scale, Scenario};
@@ -416,4 +418,56 @@ fn the_untethered_twin_starts_where_the_tethered_run_does() {
         tethered[0].y > study[0].y,
         "the lowest-point tether needed a lift here"
     );
+}
+
+/// A recording keeps, frame by frame, the grains touching each rod of a tether
+/// draped on the bed (what the page's replay draws as rods on the soil), equal to
+/// the chain's own count at that step, through the file's bytes.
+#[test]
+fn a_recording_keeps_each_rods_grain_contacts_frame_by_frame() {
+    let mut s = calibrated_oc2();
+    s.duration_s = 1.0;
+    TetherGeometry::DrapedLowest.apply(&mut s.tether);
+    let bed = bed_of(&s);
+    let mut run = Run::with_contacts(&s, &bed.grains, &bed.contacts).expect("valid");
+    let mut rec = Recorder::new(&run.world);
+    let mut counts = Vec::new();
+    let rods = |w: &tetherdem::World| w.tether().map_or_else(Vec::new, |t| t.rod_touching.clone());
+    rec.record(&run.world);
+    counts.push(rods(&run.world));
+    while !run.finished() {
+        run.step().expect("stable");
+        if rec.due(&run.world) {
+            rec.record(&run.world);
+            counts.push(rods(&run.world));
+        }
+    }
+    let replay = Replay::pack(
+        "touching",
+        [s.groove.length_x_m, s.groove.width_z_m, s.bed.depth_m],
+        s.grains.diameter_m,
+        0.0,
+        &[RunRecording {
+            oc: 2,
+            tethered: true,
+            samples_csv: "t_s\n".into(),
+            marks: Vec::new(),
+            recorder: &rec,
+        }],
+    )
+    .expect("packs");
+    let back = Replay::from_bytes(&replay.to_bytes()).expect("reads back");
+    let frames = &back.runs[0].frames;
+    let recorded: Vec<Vec<u16>> = frames.iter().map(|f| f.touching.clone()).collect();
+    let touching = recorded.iter().filter(|c| c.iter().any(|&n| n > 0)).count();
+    println!(
+        "{} frames, {touching} with a rod on the soil; contacts per frame {:?}",
+        frames.len(),
+        recorded
+            .iter()
+            .map(|c| c.iter().map(|&n| n as u32).sum::<u32>())
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(recorded, counts, "the frames' contacts are the chain's");
+    assert!(touching > 0, "no frame has the tether on the soil");
 }

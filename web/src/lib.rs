@@ -818,6 +818,13 @@ impl StudyReplay {
             .map_or_else(Vec::new, |f| f.tether.iter().map(|&x| x as f64).collect())
     }
 
+    /// Grains touching each rod of the tether in frame `k` of run `run` (0 for a
+    /// rod off the soil); empty when untethered, or in a recording of version 1.
+    pub fn tether_touching(&self, run: usize, k: usize) -> Vec<u16> {
+        self.frame_of(run, k)
+            .map_or_else(Vec::new, |f| f.touching.clone())
+    }
+
     /// Samples of run `run` at times up to `t_s` (s), from index `from` on, as
     /// [`PAGE_FIELDS`] each.
     pub fn samples_until(&self, run: usize, from: usize, t_s: f64) -> Vec<f64> {

@@ -22,8 +22,12 @@ pub const QUANTUM_M: f64 = 2.5e-4;
 /// A grain is written again when it moved more than this (m) since it was last
 /// written: 2 mm, a tenth of a full-scale grain.
 pub const MOVE_M: f64 = 2e-3;
-/// The version of the file layout; a reader refuses any other.
-pub const REPLAY_VERSION: u32 = 1;
+/// The version of the file layout that this build writes: 2 adds each frame's
+/// grain–rod contacts per rod. A reader takes it and version 1 (whose frames read
+/// as having none), and refuses any other.
+pub const REPLAY_VERSION: u32 = 2;
+/// The oldest version a reader takes.
+const OLDEST_VERSION: u32 = 1;
 /// The first bytes of a replay file.
 pub const MAGIC: &[u8; 8] = b"TDREPLAY";
 /// The first bytes of a recorder's state (a shard's recording so far).
@@ -52,6 +56,9 @@ pub struct Frame {
     pub detectors: Vec<f64>,
     /// The tether's nodes, x, y, z each (m); empty when untethered.
     pub tether: Vec<f32>,
+    /// Grains touching each rod of the tether (0 for a rod off the soil); empty
+    /// when untethered, or in a recording of version 1.
+    pub touching: Vec<u16>,
     /// The grains written in this frame.
     pub moved: Vec<Moved>,
 }
@@ -148,6 +155,7 @@ impl Recorder {
             tether: w.tether().map_or_else(Vec::new, |t| {
                 t.pos.iter().flat_map(|p| p.as_vec3().to_array()).collect()
             }),
+            touching: w.tether().map_or_else(Vec::new, |t| t.rod_touching.clone()),
             moved,
         });
     }
@@ -555,6 +563,8 @@ impl Bytes {
             f.detectors.iter().for_each(|&x| self.f64(x));
             self.u32(f.tether.len() as u32);
             f.tether.iter().for_each(|&x| self.f32(x));
+            self.u32(f.touching.len() as u32);
+            f.touching.iter().for_each(|&x| self.u16(x));
             self.u32(f.moved.len() as u32);
             let mut prev = 0u32;
             for m in &f.moved {
@@ -600,11 +610,17 @@ impl Bytes {
 struct Reader<'a> {
     b: &'a [u8],
     at: usize,
+    /// The layout's version, from the magic's header.
+    version: u32,
 }
 
 impl<'a> Reader<'a> {
     fn new(b: &'a [u8]) -> Reader<'a> {
-        Reader { b, at: 0 }
+        Reader {
+            b,
+            at: 0,
+            version: REPLAY_VERSION,
+        }
     }
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
         let end = self.at.checked_add(n).filter(|&e| e <= self.b.len());
@@ -623,11 +639,12 @@ impl<'a> Reader<'a> {
             return Err(format!("not {what} (its first bytes are not {magic:?})"));
         }
         let v = self.u32()?;
-        if v != REPLAY_VERSION {
+        if !(OLDEST_VERSION..=REPLAY_VERSION).contains(&v) {
             return Err(format!(
-                "{what} of version {v}; this build reads version {REPLAY_VERSION}"
+                "{what} of version {v}; this build reads versions {OLDEST_VERSION} to {REPLAY_VERSION}"
             ));
         }
+        self.version = v;
         Ok(())
     }
     fn u8(&mut self) -> Result<u8, String> {
@@ -660,6 +677,12 @@ impl<'a> Reader<'a> {
             let detectors = (0..k).map(|_| self.f64()).collect::<Result<_, _>>()?;
             let k = self.u32()? as usize;
             let tether = (0..k).map(|_| self.f32()).collect::<Result<_, _>>()?;
+            let touching = if self.version >= 2 {
+                let k = self.u32()? as usize;
+                (0..k).map(|_| self.u16()).collect::<Result<_, _>>()?
+            } else {
+                Vec::new()
+            };
             let k = self.u32()? as usize;
             let mut moved = Vec::with_capacity(k.min(1 << 20));
             let mut grain = 0u32;
@@ -689,6 +712,7 @@ impl<'a> Reader<'a> {
                 t_s,
                 detectors,
                 tether,
+                touching,
                 moved,
             });
         }
