@@ -12,6 +12,7 @@
 //! step when it spins ([`rolling_decrement`]), or against the spin the step's other
 //! torques would give it when it starts from rest ([`static_rolling`]).
 
+use crate::math::select;
 use glam::DVec3;
 
 /// Below this angular speed (rad/s) a body is taken as not rolling: the rolling torque
@@ -42,8 +43,8 @@ pub fn static_rolling(spin_up: DVec3, capacity: f64) -> DVec3 {
 #[inline(always)]
 pub fn rolling_decrement(limit_nm: f64, dt: f64, along: f64, inv_inertia_along: f64) -> f64 {
     let wanted = limit_nm * dt;
-    let cap = along.max(0.0) / inv_inertia_along;
-    wanted.min(cap)
+    let cap = select::max(along, 0.0) / inv_inertia_along;
+    select::min(wanted, cap)
 }
 
 /// Applies a rolling limit to a sphere (scalar inverse inertia): returns the new ω.
@@ -66,7 +67,10 @@ pub fn apply_to_sphere(
         return omega_start + static_rolling(omega_pre - omega_start, limit_nm * dt * inv_inertia);
     }
     let dir = omega_start * (1.0 / w2.sqrt());
-    let dw = (limit_nm * dt * inv_inertia).min(omega_pre.dot(dir).max(0.0));
+    let dw = select::min(
+        limit_nm * dt * inv_inertia,
+        select::max(omega_pre.dot(dir), 0.0),
+    );
     omega_pre - dw * dir
 }
 
@@ -100,7 +104,7 @@ pub fn relative_torque(
     }
     let wanted = limit_nm * len / w2.sqrt();
     let cap = len / (dt * inv_inertia_sum(rolling));
-    rolling * (-wanted.min(cap) / len)
+    rolling * (-select::min(wanted, cap) / len)
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ use crate::grains::sleep::Sleep;
 use crate::grains::{GrainLoads, GrainSlices, Grains};
 use crate::math::lanes::V2;
 use crate::math::prefetch::prefetch;
+use crate::math::select;
 use glam::DVec3;
 
 /// Hertz–Mindlin between grains i and j (the pair's row owner i, its history `xi`),
@@ -346,7 +347,8 @@ impl Queue {
         s.acc.force[j] -= l.force;
         s.acc.torque[j] += l.torque_j;
         s.acc.roll[j] += l.roll[1];
-        s.stats.record(overlap, s.v.radius[i].min(s.v.radius[j]), i);
+        s.stats
+            .record(overlap, select::min(s.v.radius[i], s.v.radius[j]), i);
         if s.any_asleep {
             s.sleep.touch(j);
         }
@@ -384,7 +386,8 @@ fn add_held(s: &mut Stage, p: &Held) {
     s.acc.force[i] -= l.force;
     s.acc.torque[i] += l.torque_j;
     s.acc.roll[i] += l.roll[1];
-    s.stats.record(overlap, s.v.radius[i].min(s.v.radius[h]), i);
+    s.stats
+        .record(overlap, select::min(s.v.radius[i], s.v.radius[h]), i);
     s.sleep.touch(h);
 }
 
