@@ -1,6 +1,7 @@
 // Renders the reports the page links to (core/docs/*.md) into www/docs/*.html with
 // marked: UTF-8, the figures inline, links between reports pointing at their HTML,
-// links to other files of the repository shown as their paths. Their asset folders
+// links to other files of the repository shown as their paths, headings with GitHub's
+// anchors (a section link that names no heading stops the build). Their asset folders
 // (plots, CSVs) are copied beside them by build.sh.
 // Usage: node web/docs.mjs SRC_DIR OUT_DIR
 import { marked } from 'marked';
@@ -33,8 +34,39 @@ renderer.link = function (token) {
   return `<span title="in the repository: core/docs/${escape(href)}">${this.parser.parseInline(token.tokens)}</span>`;
 };
 
+// Headings get GitHub's anchors (lower case, punctuation dropped, spaces as hyphens,
+// a repeat numbered), so a link to a section works here as it does on GitHub.
+const plain = (html) => html.replace(/<[^>]*>/g, '')
+  .replace(/&(amp|lt|gt|quot|#39);/g, (_, e) => ({ amp: '&', lt: '<', gt: '>', quot: '"', '#39': "'" })[e]);
+let slugs = new Map();
+const heading = renderer.heading.bind(renderer);
+renderer.heading = function (token) {
+  const base = plain(this.parser.parseInline(token.tokens)).toLowerCase()
+    .replace(/[^\p{L}\p{N}\p{M}\- _]/gu, '').replace(/ /g, '-');
+  const n = slugs.get(base) || 0;
+  slugs.set(base, n + 1);
+  const id = n ? `${base}-${n}` : base;
+  return heading(token).replace(/^<h(\d)>/, `<h$1 id="${escape(id)}">`);
+};
+
+// Every section link (`#x` in a report, `other.md#x`) must name a heading of its
+// page: the build stops on one that does not.
+const ids = new Map();
+const wanted = [];
 for (const name of docs) {
   const text = fs.readFileSync(path.join(src, name), 'utf8');
+  slugs = new Map();
+  const tokens = marked.lexer(text, { gfm: true });
+  marked.walkTokens(tokens, (t) => {
+    if (t.type !== 'link' || /^[a-z]+:/i.test(t.href)) return;
+    const [file, anchor] = t.href.split('#');
+    if (anchor !== undefined && (file === '' || rendered.has(file))) wanted.push([name, file || name, anchor]);
+  });
+}
+
+for (const name of docs) {
+  const text = fs.readFileSync(path.join(src, name), 'utf8');
+  slugs = new Map();
   const title = (text.match(/^#\s+(.*)$/m) || [null, name])[1];
   const body = marked.parse(text, { renderer, gfm: true });
   const html = `<!doctype html>
@@ -61,5 +93,9 @@ ${body}
 </html>
 `;
   fs.writeFileSync(path.join(out, name.replace(/\.md$/, '.html')), html);
+  ids.set(name, new Set([...body.matchAll(/<h\d id="([^"]*)"/g)].map((m) => m[1])));
 }
-console.log(`rendered ${docs.length} reports into ${out}`);
+const broken = wanted.filter(([, file, anchor]) => !ids.get(file).has(anchor));
+for (const [name, file, anchor] of broken) console.error(`${name}: a link to ${file}#${anchor}, which has no such section`);
+if (broken.length) process.exit(1);
+console.log(`rendered ${docs.length} reports into ${out} (${wanted.length} section links, all found)`);
