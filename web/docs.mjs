@@ -56,19 +56,14 @@ const wanted = [];
 for (const name of docs) {
   const text = fs.readFileSync(path.join(src, name), 'utf8');
   slugs = new Map();
+  const title = (text.match(/^#\s+(.*)$/m) || [null, name])[1];
   const tokens = marked.lexer(text, { gfm: true });
   marked.walkTokens(tokens, (t) => {
     if (t.type !== 'link' || /^[a-z]+:/i.test(t.href)) return;
     const [file, anchor] = t.href.split('#');
     if (anchor !== undefined && (file === '' || rendered.has(file))) wanted.push([name, file || name, anchor]);
   });
-}
-
-for (const name of docs) {
-  const text = fs.readFileSync(path.join(src, name), 'utf8');
-  slugs = new Map();
-  const title = (text.match(/^#\s+(.*)$/m) || [null, name])[1];
-  const body = marked.parse(text, { renderer, gfm: true });
+  const body = marked.parser(tokens, { renderer, gfm: true });
   const html = `<!doctype html>
 <html lang="en">
 <head>
