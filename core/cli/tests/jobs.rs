@@ -18,8 +18,14 @@ fn shard_args(dir: &Path) -> Vec<OsString> {
     support::shard(dir, DURATION)
 }
 
-/// The uninterrupted reference shard: its time series and final state hash.
-fn reference(name: &str) -> (String, String) {
+/// The uninterrupted reference shard: its time series, final state hash and peak
+/// overlap (the manifest's JSON of it).
+type Reference = (String, String, String);
+
+/// Runs the reference shard. Its peak overlap is that of a resting reduced bed
+/// under a landing detector: above nothing and below the overlap limit (10 %), at a
+/// step within the run.
+fn reference(name: &str) -> Reference {
     let dir = tmp(name);
     let (code, _, err) = run(&shard_args(&dir));
     assert_eq!(code, 0, "reference shard: {err}");
@@ -29,14 +35,28 @@ fn reference(name: &str) -> (String, String) {
         !dir.join("checkpoint.bin").exists(),
         "a done shard keeps no checkpoint"
     );
+    let peak = &m["peak_overlap"];
+    let (ratio, at) = (peak["ratio"].as_f64(), peak["time_s"].as_f64());
+    println!("reference peak overlap: {ratio:?} of a radius at t = {at:?} s");
+    let duration: f64 = DURATION.parse().expect("duration");
+    assert!(
+        ratio.is_some_and(|r| r > 0.0 && r < 0.1),
+        "peak overlap {peak}"
+    );
+    assert!(
+        at.is_some_and(|t| t > 0.0 && t <= duration),
+        "peak overlap {peak}"
+    );
     (
         read(&dir.join("oc2.csv")),
         m["state_hash"].as_str().expect("hash").to_string(),
+        peak.to_string(),
     )
 }
 
-/// Resumes `dir` to the end and checks its outputs against the reference.
-fn resume_and_check(dir: &Path, reference: &(String, String), case: &str) {
+/// Resumes `dir` to the end and checks its outputs against the reference: the same
+/// rows, final state and peak overlap (carried over from the sittings before).
+fn resume_and_check(dir: &Path, reference: &Reference, case: &str) {
     let (code, _, err) = run(&args(&["paper"], &[("--resume", dir)]));
     assert_eq!(code, 0, "{case}: resume failed: {err}");
     let m = manifest(dir).expect("manifest");
@@ -52,6 +72,11 @@ fn resume_and_check(dir: &Path, reference: &(String, String), case: &str) {
         m["state_hash"].as_str(),
         Some(reference.1.as_str()),
         "{case}: final state hash"
+    );
+    assert_eq!(
+        m["peak_overlap"].to_string(),
+        reference.2,
+        "{case}: peak overlap"
     );
 }
 

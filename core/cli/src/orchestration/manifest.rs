@@ -143,6 +143,25 @@ pub struct CheckpointInfo {
     pub write_s: f64,
 }
 
+/// The largest overlap a run met.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PeakOverlap {
+    /// Overlap over the smaller radius of the pair (0–1).
+    pub ratio: f64,
+    /// Simulated time of the step that met it (s).
+    pub time_s: f64,
+}
+
+impl PeakOverlap {
+    /// `peak` raised to `ratio` at `time_s` when that is larger (or the first).
+    pub fn raise(peak: Option<PeakOverlap>, ratio: f64, time_s: f64) -> Option<PeakOverlap> {
+        match peak {
+            Some(p) if p.ratio >= ratio => Some(p),
+            _ => Some(PeakOverlap { ratio, time_s }),
+        }
+    }
+}
+
 /// `manifest.json`: what a shard is, and how far it got.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Manifest {
@@ -186,6 +205,11 @@ pub struct Manifest {
     /// The tether's contact with the soil in brief, when tethered.
     #[serde(default)]
     pub tether_soil: Option<TetherSoil>,
+    /// The largest overlap of any contact over the steps taken (all sittings), and
+    /// when: how near the run came to `time_step.max_overlap_ratio`. Absent in
+    /// manifests of builds before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_overlap: Option<PeakOverlap>,
     /// The last checkpoint written, if any.
     pub checkpoint: Option<CheckpointInfo>,
     /// The files it wrote that later steps read (time series, events, recording,

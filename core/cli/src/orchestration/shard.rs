@@ -168,6 +168,7 @@ impl Manifest {
             state_hash: None,
             events: None,
             tether_soil: None,
+            peak_overlap: None,
             checkpoint: None,
             files: BTreeMap::new(),
             scenario_hash: scenario_hash(s),
@@ -195,6 +196,7 @@ impl Manifest {
         }
         self.wall_s = p.wall_s;
         self.checkpoint = p.checkpoint.clone();
+        self.peak_overlap = p.peak_overlap;
         Ok(false)
     }
 
@@ -236,6 +238,7 @@ fn start_run(
     }
     let _ = std::fs::remove_file(&checkpoint_path);
     m.checkpoint = None;
+    m.peak_overlap = None;
     // A fresh start: the manifest is there before the bed, so a job stopped while
     // its bed is prepared leaves a shard that says so.
     m.write(dir)?;
@@ -301,6 +304,9 @@ fn step_to_the_end(
             pb.finish();
             return finish(dir, m, run, clock, Some(e.to_string())).map(Some);
         }
+        let w = &run.world;
+        m.peak_overlap =
+            PeakOverlap::raise(m.peak_overlap, w.stats().max_overlap_ratio, w.time_s());
         if let Some(r) = rec.as_mut().filter(|r| r.due(&run.world)) {
             r.record(&run.world);
         }

@@ -348,11 +348,17 @@ pub fn shard_job(shard: &Shard, resume: bool) -> StudyResult<()> {
     let dir = shard.dir.display();
     match ended {
         Ended::Done => {
+            let peak = Manifest::read(&shard.dir).ok().and_then(|m| m.peak_overlap);
             println!(
-                "{} done ({:.1} s wall this session); outputs in {dir}: oc{}.csv, {MANIFEST}",
+                "{} done ({:.1} s wall this session); outputs in {dir}: oc{}.csv, {MANIFEST}{}",
                 shard.label(),
                 started.elapsed().as_secs_f64(),
-                shard.oc
+                shard.oc,
+                peak.map_or(String::new(), |p| format!(
+                    "; peak overlap {:.2}% of a radius at t = {:.3} s",
+                    100.0 * p.ratio,
+                    p.time_s
+                ))
             );
             Ok(())
         }
