@@ -16,14 +16,22 @@ use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{prep_time_bound, prepare_bed_until};
 use tetherdem::math::hash::StateHasher;
+use tetherdem::params::TimeStepParams;
 use tetherdem::{ContactRecord, GrainRecord, Scenario};
 use thiserror::Error;
 
 /// A bed's grains and the tangential histories of their contacts.
 pub type Bed = (Vec<GrainRecord>, Vec<ContactRecord>);
 
-/// The cache key of a bed: everything that shapes it, and its seed.
+/// The cache key of a bed: everything that shapes it, and its seed. The overlap
+/// limit (`time_step.max_overlap_ratio`) is left out (taken at its default): it
+/// only stops a preparation and shapes no bed, so a run with the limit raised
+/// starts from the same cached bed.
 pub fn bed_key(s: &Scenario) -> String {
+    let time_step = TimeStepParams {
+        max_overlap_ratio: TimeStepParams::default().max_overlap_ratio,
+        ..s.time_step.clone()
+    };
     let parts = serde_json::to_string(&(
         tetherdem::bed::REVISION,
         &s.grains,
@@ -32,7 +40,7 @@ pub fn bed_key(s: &Scenario) -> String {
         &s.gravity_m_s2,
         &s.pairs.grain_grain,
         &s.pairs.grain_wall,
-        &s.time_step,
+        &time_step,
     ))
     .unwrap_or_default();
     let mut h = StateHasher::new();
@@ -209,4 +217,27 @@ pub fn load_or_prepare(
     write_bed(&path, &b.grains).map_err(IoError::from)?;
     write_check(&path, b.grains.len(), b.contacts.len())?;
     Ok((b.grains, b.contacts))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The overlap limit does not change a bed's key (it shapes no bed), the
+    /// time step and the seed do.
+    #[test]
+    fn the_overlap_limit_leaves_the_bed_key_alone() {
+        let s = Scenario::preset(tetherdem::Scale::Surrogate);
+        let key = bed_key(&s);
+        let mut higher = s.clone();
+        higher.time_step.max_overlap_ratio = 0.5;
+        println!("{key}; limit 50 %: {}", bed_key(&higher));
+        assert_eq!(bed_key(&higher), key);
+        let mut finer = s.clone();
+        finer.time_step.rayleigh_fraction *= 0.5;
+        assert_ne!(bed_key(&finer), key, "the time step shapes the bed");
+        let mut other = s;
+        other.bed.seed += 1;
+        assert_ne!(bed_key(&other), key, "the seed shapes the bed");
+    }
 }
