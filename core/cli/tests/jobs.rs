@@ -353,6 +353,43 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
         "{err}"
     );
 
+    // Shards belong together by their scenarios, not by the study hash a manifest
+    // recorded (an older build's hash held the overlap limit): a stale recorded
+    // hash merges to the same comparison, a scenario changed beyond condition and
+    // seed is refused.
+    let path = shards.join("oc2-seed1").join("manifest.json");
+    let original = read(&path);
+    let mut m: serde_json::Value = serde_json::from_str(&original).expect("manifest");
+    m["study_hash"] = "0000000000000000".into();
+    std::fs::write(&path, m.to_string()).expect("write");
+    let stale = d.join("stale");
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        "--out".into(),
+        stale.as_os_str().to_owned(),
+    ]);
+    assert_eq!(code, 0, "a stale recorded study hash: {err}");
+    assert!(
+        read(&stale.join("comparison.json")) == read(&merged.join("comparison.json")),
+        "the same comparison"
+    );
+    m["scenario"]["grains"]["material"]["youngs_modulus_pa"] = 1e7.into();
+    std::fs::write(&path, m.to_string()).expect("write");
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        "--out".into(),
+        d.join("other").into_os_string(),
+    ]);
+    println!("another scenario: {err}");
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("OC2 seed 1") && err.contains("differs beyond condition and seed"),
+        "{err}"
+    );
+    std::fs::write(&path, original).expect("restore");
+
     // A missing shard is listed, and the merge says so in its exit status.
     std::fs::remove_dir_all(shards.join("oc2-seed2")).expect("remove");
     let part = d.join("part");

@@ -8,7 +8,7 @@ use crate::orchestration::comparison_json::{
     Fractions, MetricSet, PeakFalls, PerDetector, RunEntry, Variant,
 };
 use crate::orchestration::error::{StudyError, StudyResult};
-use crate::orchestration::manifest::{Manifest, Status, EVENTS, MANIFEST};
+use crate::orchestration::manifest::{study_hash, Manifest, Status, EVENTS, MANIFEST};
 use crate::reports::plots;
 use crate::reports::stats::{clopper_pearson, sign_test_p};
 use std::path::{Path, PathBuf};
@@ -441,10 +441,14 @@ fn check(dirs: &[PathBuf]) -> StudyResult<Vec<(PathBuf, Manifest)>> {
                     "duration {} s (not {} s)",
                     m.duration_s, m0.duration_s
                 ))
-            } else if m.study_hash != m0.study_hash {
+            } else if study_hash(&m.scenario) != study_hash(&m0.scenario) {
+                // From the scenarios, not the hashes the manifests recorded: a
+                // shard that an older build let through with a raised overlap
+                // limit recorded a hash with the limit in it.
                 Some(format!(
                     "a scenario that differs beyond condition and seed (study hash {}, not {})",
-                    m.study_hash, m0.study_hash
+                    study_hash(&m.scenario),
+                    study_hash(&m0.scenario)
                 ))
             } else {
                 None
