@@ -9,7 +9,7 @@ mod support;
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use support::{args, checkpoint_steps, manifest, read, run, signal, spawn, tmp, wait_for};
+use support::{args, checkpoint_steps, compare, manifest, read, run, signal, spawn, tmp, wait_for};
 
 /// A shard of the reduced OC 2 over `DURATION` s with a checkpoint every 0.1 s.
 const DURATION: &str = "1.0";
@@ -306,12 +306,7 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
     }
     let shards = d.join("shards");
     let merged = d.join("merged");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        shards.as_os_str().to_owned(),
-        "--out".into(),
-        merged.as_os_str().to_owned(),
-    ]);
+    let (code, err) = compare(&shards, &merged);
     assert_eq!(code, 0, "compare: {err}");
     let mut files = vec![
         "comparison.json".to_string(),
@@ -363,12 +358,7 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
     m["study_hash"] = "0000000000000000".into();
     std::fs::write(&path, m.to_string()).expect("write");
     let stale = d.join("stale");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        shards.as_os_str().to_owned(),
-        "--out".into(),
-        stale.as_os_str().to_owned(),
-    ]);
+    let (code, err) = compare(&shards, &stale);
     assert_eq!(code, 0, "a stale recorded study hash: {err}");
     assert!(
         read(&stale.join("comparison.json")) == read(&merged.join("comparison.json")),
@@ -376,12 +366,7 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
     );
     m["scenario"]["grains"]["material"]["youngs_modulus_pa"] = 1e7.into();
     std::fs::write(&path, m.to_string()).expect("write");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        shards.as_os_str().to_owned(),
-        "--out".into(),
-        d.join("other").into_os_string(),
-    ]);
+    let (code, err) = compare(&shards, &d.join("other"));
     println!("another scenario: {err}");
     assert_ne!(code, 0);
     assert!(
@@ -393,12 +378,7 @@ fn shards_merge_to_the_outputs_of_one_paper_run() {
     // A missing shard is listed, and the merge says so in its exit status.
     std::fs::remove_dir_all(shards.join("oc2-seed2")).expect("remove");
     let part = d.join("part");
-    let (code, _, err) = run(&[
-        "compare".into(),
-        shards.as_os_str().to_owned(),
-        "--out".into(),
-        part.as_os_str().to_owned(),
-    ]);
+    let (code, err) = compare(&shards, &part);
     assert_ne!(code, 0);
     assert!(err.contains("OC2 seed 2: missing"), "{err}");
     assert!(

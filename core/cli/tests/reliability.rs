@@ -9,7 +9,8 @@ mod support;
 use std::ffi::OsString;
 use std::path::Path;
 use support::{
-    args, checkpoint_steps, manifest, read, run, shard, signal, snapshot, spawn, tmp, wait_for,
+    args, checkpoint_steps, compare, manifest, read, run, shard, signal, snapshot, spawn, tmp,
+    wait_for,
 };
 
 /// A shard of `duration` s run to its end in `dir`.
@@ -33,17 +34,6 @@ fn copy_dir(from: &Path, to: &Path) {
             std::fs::copy(e.path(), to.join(e.file_name())).expect("copy");
         }
     }
-}
-
-/// `tetherdem compare SHARDS --out OUT`: its exit code and stderr.
-fn compare(shards: &Path, out: &Path) -> (i32, String) {
-    let (code, _, err) = run(&[
-        "compare".into(),
-        shards.as_os_str().to_owned(),
-        "--out".into(),
-        out.as_os_str().to_owned(),
-    ]);
-    (code, err)
 }
 
 /// Temporary files left anywhere under `dir`.

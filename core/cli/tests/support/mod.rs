@@ -47,6 +47,17 @@ pub fn run(a: &[OsString]) -> (i32, String, String) {
     )
 }
 
+/// `tetherdem compare SHARDS --out OUT`: its exit code and stderr.
+pub fn compare(shards: &Path, out: &Path) -> (i32, String) {
+    let (code, _, err) = run(&[
+        "compare".into(),
+        shards.as_os_str().to_owned(),
+        "--out".into(),
+        out.as_os_str().to_owned(),
+    ]);
+    (code, err)
+}
+
 /// Starts `tetherdem` with `a` and the environment `env`; stderr is piped.
 pub fn spawn(a: &[OsString], env: &[(&str, &str)]) -> Child {
     let mut c = bin();
