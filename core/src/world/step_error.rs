@@ -23,7 +23,7 @@ pub enum StepError {
         z: f64,
     },
     /// Two bodies overlap by more than the allowed fraction of a radius.
-    #[error("unstable at t = {time_s:.6} s (step {step}): overlap {percent:.2}% of a radius (limit {limit:.1}%) at grain {grain} near ({x:.4}, {y:.4}, {z:.4}) m; reduce the time step or the speeds")]
+    #[error("unstable at t = {time_s:.6} s (step {step}): overlap {percent:.2}% of a radius (limit {limit:.1}%) at grain {grain} near ({x:.4}, {y:.4}, {z:.4}) m; reduce the time step or the speeds (a grain that a body presses into a wall or another body needs a higher time_step.max_overlap_ratio instead: the limit only stops runs and changes no state)")]
     Overlap {
         /// Simulated time (s).
         time_s: f64,
