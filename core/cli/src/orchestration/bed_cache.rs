@@ -12,11 +12,11 @@ use crate::io::error::{BedFileError, IoError, IoResult};
 use crate::io::files::{contacts_path, read_bed, read_contacts, write_bed, write_contacts};
 use crate::io::locks::FileLock;
 use crate::orchestration::error::{StudyError, StudyResult};
+use crate::orchestration::manifest::with_default_overlap_limit;
 use indicatif::MultiProgress;
 use std::path::{Path, PathBuf};
 use tetherdem::bed::{prep_time_bound, prepare_bed_until};
 use tetherdem::math::hash::StateHasher;
-use tetherdem::params::TimeStepParams;
 use tetherdem::{ContactRecord, GrainRecord, Scenario};
 use thiserror::Error;
 
@@ -28,10 +28,7 @@ pub type Bed = (Vec<GrainRecord>, Vec<ContactRecord>);
 /// only stops a preparation and shapes no bed, so a run with the limit raised
 /// starts from the same cached bed.
 pub fn bed_key(s: &Scenario) -> String {
-    let time_step = TimeStepParams {
-        max_overlap_ratio: TimeStepParams::default().max_overlap_ratio,
-        ..s.time_step.clone()
-    };
+    let time_step = with_default_overlap_limit(&s.time_step);
     let parts = serde_json::to_string(&(
         tetherdem::bed::REVISION,
         &s.grains,

@@ -57,8 +57,18 @@ pub fn study_hash(s: &Scenario) -> String {
     c.bed.seed = 0;
     c.detectors.velocity_m_s = [0.0; 3];
     c.tether.enabled = false;
-    c.time_step.max_overlap_ratio = TimeStepParams::default().max_overlap_ratio;
+    c.time_step = with_default_overlap_limit(&c.time_step);
     scenario_hash(&c)
+}
+
+/// `t` with the overlap limit (`max_overlap_ratio`) at its default. The limit only
+/// stops a run or a bed's preparation and changes no state, so the hashes of what
+/// runs share (a study's, a cached bed's) take this in its place.
+pub fn with_default_overlap_limit(t: &TimeStepParams) -> TimeStepParams {
+    TimeStepParams {
+        max_overlap_ratio: TimeStepParams::default().max_overlap_ratio,
+        ..t.clone()
+    }
 }
 
 /// The options of a study that every shard of it shares (recorded in manifests, so

@@ -427,9 +427,12 @@ pub fn write_merge(inputs: MergeInputs, out: &Path) -> StudyResult<MergeReport> 
 /// duration and scenario) with no condition and seed twice.
 fn check(dirs: &[PathBuf]) -> StudyResult<Vec<(PathBuf, Manifest)>> {
     let mut shards: Vec<(PathBuf, Manifest)> = Vec::new();
+    // The first shard's study hash, which every other shard's must equal.
+    let mut first_hash: Option<String> = None;
     for d in dirs {
         let m = Manifest::read(d)?;
-        if let Some((d0, m0)) = shards.first() {
+        let hash = study_hash(&m.scenario);
+        if let (Some((d0, m0)), Some(hash0)) = (shards.first(), &first_hash) {
             let differs = if m.scale != m0.scale {
                 Some(format!(
                     "scale {} (not {})",
@@ -441,14 +444,12 @@ fn check(dirs: &[PathBuf]) -> StudyResult<Vec<(PathBuf, Manifest)>> {
                     "duration {} s (not {} s)",
                     m.duration_s, m0.duration_s
                 ))
-            } else if study_hash(&m.scenario) != study_hash(&m0.scenario) {
+            } else if hash != *hash0 {
                 // From the scenarios, not the hashes the manifests recorded: a
                 // shard that an older build let through with a raised overlap
                 // limit recorded a hash with the limit in it.
                 Some(format!(
-                    "a scenario that differs beyond condition and seed (study hash {}, not {})",
-                    study_hash(&m.scenario),
-                    study_hash(&m0.scenario)
+                    "a scenario that differs beyond condition and seed (study hash {hash}, not {hash0})"
                 ))
             } else {
                 None
@@ -474,6 +475,7 @@ fn check(dirs: &[PathBuf]) -> StudyResult<Vec<(PathBuf, Manifest)>> {
                 m.label()
             )));
         }
+        first_hash.get_or_insert(hash);
         shards.push((d.clone(), m));
     }
     if shards.is_empty() {
